@@ -1,0 +1,240 @@
+//! Substitutions with a trail, so that a depth-first search can undo bindings when it
+//! backtracks, and unification of run-time terms with stored clauses.
+//!
+//! Clauses are stored with their own variables numbered `0..n` ("local" variables). A
+//! clause is used through an [`Env`], which maps its local variables to run-time terms;
+//! [`Bindings::unify_pattern`] matches a stored term against a run-time term without
+//! copying the stored term, and [`Bindings::instantiate`] copies it only once it matched.
+
+use crate::term::{Term, Var};
+use std::sync::Arc;
+
+/// A position in a [`Bindings`] store's history, to undo to.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Mark {
+    vars: usize,
+    trail: usize,
+}
+
+/// The variable store: every run-time variable and what it is bound to.
+#[derive(Clone, Debug, Default)]
+pub struct Bindings {
+    slots: Vec<Option<Term>>,
+    trail: Vec<u32>,
+}
+
+/// The run-time values of one stored clause's local variables.
+#[derive(Clone, Debug, Default)]
+pub struct Env {
+    slots: Vec<Option<Term>>,
+}
+
+impl Env {
+    /// An environment for a clause with `n` local variables, all unset.
+    pub fn new(n: usize) -> Env {
+        Env {
+            slots: vec![None; n],
+        }
+    }
+
+    /// Clears the environment for reuse with a clause of `n` local variables.
+    pub fn reset(&mut self, n: usize) {
+        self.slots.clear();
+        self.slots.resize(n, None);
+    }
+
+    /// The run-time value of local variable `v`, if set.
+    pub fn get(&self, v: Var) -> Option<&Term> {
+        self.slots.get(v.0 as usize).and_then(Option::as_ref)
+    }
+
+    /// Sets local variable `v`.
+    pub fn set(&mut self, v: Var, t: Term) {
+        self.slots[v.0 as usize] = Some(t);
+    }
+}
+
+impl Bindings {
+    /// An empty store.
+    pub fn new() -> Bindings {
+        Bindings::default()
+    }
+
+    /// A new unbound variable.
+    pub fn fresh(&mut self) -> Term {
+        let id = u32::try_from(self.slots.len()).expect("more than 2^32 variables");
+        self.slots.push(None);
+        Term::Var(Var(id))
+    }
+
+    /// The number of variables made so far.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// Whether no variable was made yet.
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+
+    /// The current position, to [`undo`](Self::undo) to later.
+    pub fn mark(&self) -> Mark {
+        Mark {
+            vars: self.slots.len(),
+            trail: self.trail.len(),
+        }
+    }
+
+    /// Undoes every binding and variable made since `mark`.
+    pub fn undo(&mut self, mark: Mark) {
+        for &v in &self.trail[mark.trail..] {
+            if let Some(slot) = self.slots.get_mut(v as usize) {
+                *slot = None;
+            }
+        }
+        self.trail.truncate(mark.trail);
+        self.slots.truncate(mark.vars);
+    }
+
+    /// Follows variable bindings until an unbound variable or a non-variable.
+    pub fn deref<'a>(&'a self, mut t: &'a Term) -> &'a Term {
+        while let Term::Var(v) = t {
+            match &self.slots[v.0 as usize] {
+                Some(next) => t = next,
+                None => return t,
+            }
+        }
+        t
+    }
+
+    fn bind(&mut self, v: Var, t: Term) {
+        self.slots[v.0 as usize] = Some(t);
+        self.trail.push(v.0);
+    }
+
+    /// Whether variable `v` occurs in `t` (under the current bindings).
+    fn occurs(&self, v: Var, t: &Term) -> bool {
+        match self.deref(t) {
+            Term::Var(w) => *w == v,
+            Term::App(_, args) => args.iter().any(|a| self.occurs(v, a)),
+            _ => false,
+        }
+    }
+
+    /// Unifies two run-time terms, with occurs check. On failure some bindings may have
+    /// been made: undo to a mark taken before.
+    pub fn unify(&mut self, a: &Term, b: &Term) -> bool {
+        let a = self.deref(a).clone();
+        let b = self.deref(b).clone();
+        match (&a, &b) {
+            (Term::Var(x), Term::Var(y)) if x == y => true,
+            (Term::Var(x), other) | (other, Term::Var(x)) => {
+                if self.occurs(*x, other) {
+                    return false;
+                }
+                self.bind(*x, other.clone());
+                true
+            }
+            (Term::App(f, xs), Term::App(g, ys)) => {
+                f == g
+                    && xs.len() == ys.len()
+                    && xs.iter().zip(ys.iter()).all(|(x, y)| self.unify(x, y))
+            }
+            _ => a == b,
+        }
+    }
+
+    /// Unifies a stored term `pat` (local variables, values in `env`) with the run-time
+    /// term `t`, setting `env` and binding run-time variables as needed.
+    pub fn unify_pattern(&mut self, pat: &Term, env: &mut Env, t: &Term) -> bool {
+        match pat {
+            Term::Var(v) => match env.get(*v) {
+                Some(val) => {
+                    let val = val.clone();
+                    self.unify(&val, t)
+                }
+                None => {
+                    env.set(*v, t.clone());
+                    true
+                }
+            },
+            Term::App(f, pargs) => {
+                let t = self.deref(t).clone();
+                match &t {
+                    Term::App(g, targs) => {
+                        f == g
+                            && pargs.len() == targs.len()
+                            && pargs
+                                .iter()
+                                .zip(targs.iter())
+                                .all(|(p, a)| self.unify_pattern(p, env, a))
+                    }
+                    Term::Var(x) => {
+                        let inst = self.instantiate(pat, env);
+                        if self.occurs(*x, &inst) {
+                            return false;
+                        }
+                        self.bind(*x, inst);
+                        true
+                    }
+                    _ => false,
+                }
+            }
+            atomic => {
+                let t = self.deref(t).clone();
+                match t {
+                    Term::Var(x) => {
+                        self.bind(x, atomic.clone());
+                        true
+                    }
+                    other => other == *atomic,
+                }
+            }
+        }
+    }
+
+    /// Copies the stored term `pat` into run-time form, making a fresh variable for each
+    /// local variable not yet set in `env`.
+    pub fn instantiate(&mut self, pat: &Term, env: &mut Env) -> Term {
+        match pat {
+            Term::Var(v) => match env.get(*v) {
+                Some(t) => t.clone(),
+                None => {
+                    let fresh = self.fresh();
+                    env.set(*v, fresh.clone());
+                    fresh
+                }
+            },
+            Term::App(f, args) => {
+                if pat.is_ground() {
+                    return pat.clone();
+                }
+                let args: Arc<[Term]> = args.iter().map(|a| self.instantiate(a, env)).collect();
+                Term::App(*f, args)
+            }
+            atomic => atomic.clone(),
+        }
+    }
+
+    /// The term with every bound variable replaced by its value.
+    pub fn resolve(&self, t: &Term) -> Term {
+        match self.deref(t) {
+            Term::App(f, args) => {
+                if args.iter().all(|a| matches!(a, Term::Sym(_) | Term::Int(_) | Term::Time(_))) {
+                    return Term::App(*f, args.clone());
+                }
+                Term::App(*f, args.iter().map(|a| self.resolve(a)).collect())
+            }
+            other => other.clone(),
+        }
+    }
+
+    /// Whether `t` is ground under the current bindings.
+    pub fn is_ground(&self, t: &Term) -> bool {
+        match self.deref(t) {
+            Term::Var(_) => false,
+            Term::App(_, args) => args.iter().all(|a| self.is_ground(a)),
+            _ => true,
+        }
+    }
+}

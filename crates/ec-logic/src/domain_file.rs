@@ -1,0 +1,455 @@
+//! Domain files: a theory (and optionally a problem) as RON, with errors that give
+//! file:line:column.
+//!
+//! ```ron
+//! (
+//!     fluents: ["At(room)"],
+//!     primitives: ["Go(from, to)"],
+//!     statics: ["Next(from, to)"],
+//!     axioms: [
+//!         "Initiates(Go(X, Y), At(Y), T) <- HoldsAt(At(X), T), Next(X, Y)",
+//!         "Terminates(Go(X, Y), At(X), T)",
+//!     ],
+//!     facts: ["Next(r1, r2)", "Next(r2, r1)"],
+//!     initially: ["At(r1)"],
+//!     goal: ["At(r2)"],
+//! )
+//! ```
+//!
+//! Every clause is a string in the syntax of [`crate::syntax`]; an error inside one is
+//! reported at its line and column in the file. See `docs/domain-language.md`.
+
+use crate::syntax;
+use crate::theory::{ActionKind, ClauseError, NameKind, Origin, Problem, Theory};
+use serde::Deserialize;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Domain files larger than this are refused.
+pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
+
+/// The RON form of a domain file.
+#[derive(Debug, Default, Deserialize)]
+#[serde(rename = "Theory", deny_unknown_fields)]
+pub struct TheoryFile {
+    /// A short name.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// What the domain is.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Fluent signatures, e.g. `"At(room)"`.
+    #[serde(default)]
+    pub fluents: Vec<String>,
+    /// Primitive action signatures.
+    #[serde(default)]
+    pub primitives: Vec<String>,
+    /// Compound action signatures.
+    #[serde(default)]
+    pub compounds: Vec<String>,
+    /// Static predicate signatures.
+    #[serde(default)]
+    pub statics: Vec<String>,
+    /// Clauses: effect axioms, compound-action definitions, static rules, `Initially(F)`.
+    #[serde(default)]
+    pub axioms: Vec<String>,
+    /// Ground static facts.
+    #[serde(default)]
+    pub facts: Vec<String>,
+    /// Initial fluents of the problem.
+    #[serde(default)]
+    pub initially: Vec<String>,
+    /// Goal literals of the problem.
+    #[serde(default)]
+    pub goal: Vec<String>,
+}
+
+/// A loaded domain file.
+#[derive(Clone, Debug)]
+pub struct DomainFile {
+    /// Its name, from the file or the file name.
+    pub name: String,
+    /// Its description.
+    pub description: String,
+    /// The theory.
+    pub theory: Theory,
+    /// The problem (initial state and goal; both may be empty).
+    pub problem: Problem,
+}
+
+/// An error loading a domain file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LoadError {
+    /// The file.
+    pub file: PathBuf,
+    /// 1-based line, 0 when the error concerns the whole file.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line == 0 {
+            write!(f, "{}: {}", self.file.display(), self.message)
+        } else {
+            write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file.display(),
+                self.line,
+                self.column,
+                self.message
+            )
+        }
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+/// Reads and loads a domain file.
+pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
+    let whole = |message: String| LoadError {
+        file: path.to_owned(),
+        line: 0,
+        column: 0,
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(whole(format!(
+            "file is {} bytes; domain files are limited to {MAX_FILE_BYTES}",
+            meta.len()
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let (line, column) = line_col(
+            &String::from_utf8_lossy(&e.as_bytes()[..e.utf8_error().valid_up_to()]),
+            e.utf8_error().valid_up_to(),
+        );
+        LoadError {
+            file: path.to_owned(),
+            line,
+            column,
+            message: "the file is not valid UTF-8".into(),
+        }
+    })?;
+    let default_name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    load_str(&text, path, &default_name)
+}
+
+/// Loads a domain file's text; `path` is used in messages only.
+pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFile, LoadError> {
+    let file: TheoryFile = ron::Options::default().from_str(text).map_err(|e| LoadError {
+        file: path.to_owned(),
+        line: e.span.start.line,
+        column: e.span.start.col,
+        message: e.code.to_string(),
+    })?;
+    let literals = StringLiterals::scan(text);
+    let mut cursor = literals.cursor();
+    let mut at = |s: &str, e: ClauseError| -> LoadError {
+        let offset = cursor.locate(s, e.offset);
+        let (line, column) = offset.map_or((0, 0), |o| line_col(text, o));
+        LoadError {
+            file: path.to_owned(),
+            line,
+            column,
+            message: e.message,
+        }
+    };
+    let origin_of = |s: &str, literals: &StringLiterals| -> Origin {
+        let (line, column) = literals.find(s).map_or((0, 0), |o| line_col(text, o));
+        Origin(format!("{}:{line}:{column}", path.display()))
+    };
+
+    let mut theory = Theory::new();
+    let groups: [(&Vec<String>, NameKind); 4] = [
+        (&file.fluents, NameKind::Fluent),
+        (&file.primitives, NameKind::Action(ActionKind::Primitive)),
+        (&file.compounds, NameKind::Action(ActionKind::Compound)),
+        (&file.statics, NameKind::Static),
+    ];
+    for (list, kind) in groups {
+        for sig in list {
+            theory.declare_signature(sig, kind).map_err(|e| at(sig, e))?;
+        }
+    }
+    for clause in &file.axioms {
+        let origin = origin_of(clause, &literals);
+        theory.add_clause(clause, origin).map_err(|e| at(clause, e))?;
+    }
+    for fact in &file.facts {
+        let t = theory.parse_ground_term(fact).map_err(|e| at(fact, e))?;
+        theory.add_fact(t).map_err(|message| at(fact, ClauseError { offset: 0, message }))?;
+    }
+    let mut problem = Problem::default();
+    for f in &file.initially {
+        problem.initially.push(theory.parse_fluent(f).map_err(|e| at(f, e))?);
+    }
+    for g in &file.goal {
+        problem.goal.push(theory.parse_goal(g).map_err(|e| at(g, e))?.0);
+    }
+    if let Err(errors) = theory.check() {
+        let first = &errors[0];
+        let sig = file
+            .compounds
+            .iter()
+            .find(|s| syntax::parse_signature(s).is_ok_and(|(n, a)| format!("{n}/{a}") == first.name));
+        let (line, column) = sig
+            .and_then(|s| literals.find(s))
+            .map_or((0, 0), |o| line_col(text, o));
+        return Err(LoadError {
+            file: path.to_owned(),
+            line,
+            column,
+            message: first.message.clone(),
+        });
+    }
+    Ok(DomainFile {
+        name: file.name.unwrap_or_else(|| default_name.to_owned()),
+        description: file.description.unwrap_or_default(),
+        theory,
+        problem,
+    })
+}
+
+/// 1-based line and column (in characters) of byte `offset` in `text`.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[line_start..].chars().count() + 1)
+}
+
+/// The string literals of a RON text, in order, with where their contents start.
+struct StringLiterals {
+    items: Vec<Literal>,
+}
+
+struct Literal {
+    value: String,
+    /// File byte offset of each decoded byte of `value` (plus one past the end).
+    offsets: Vec<usize>,
+}
+
+struct Cursor<'a> {
+    literals: &'a StringLiterals,
+    used: Vec<bool>,
+}
+
+impl StringLiterals {
+    fn scan(text: &str) -> StringLiterals {
+        let b = text.as_bytes();
+        let mut items = Vec::new();
+        let mut i = 0;
+        while i < b.len() {
+            match b[i] {
+                b'/' if b.get(i + 1) == Some(&b'/') => {
+                    while i < b.len() && b[i] != b'\n' {
+                        i += 1;
+                    }
+                }
+                b'/' if b.get(i + 1) == Some(&b'*') => {
+                    let mut depth = 1;
+                    i += 2;
+                    while i < b.len() && depth > 0 {
+                        if b[i] == b'/' && b.get(i + 1) == Some(&b'*') {
+                            depth += 1;
+                            i += 2;
+                        } else if b[i] == b'*' && b.get(i + 1) == Some(&b'/') {
+                            depth -= 1;
+                            i += 2;
+                        } else {
+                            i += 1;
+                        }
+                    }
+                }
+                b'r' if matches!(b.get(i + 1), Some(b'"' | b'#'))
+                    && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_')) =>
+                {
+                    let mut j = i + 1;
+                    let mut hashes = 0;
+                    while b.get(j) == Some(&b'#') {
+                        hashes += 1;
+                        j += 1;
+                    }
+                    if b.get(j) != Some(&b'"') {
+                        i = j;
+                        continue;
+                    }
+                    let start = j + 1;
+                    let close: String = std::iter::once('"').chain(std::iter::repeat_n('#', hashes)).collect();
+                    let end = text[start..].find(&close).map_or(b.len(), |k| start + k);
+                    let value = text[start..end].to_owned();
+                    let offsets = (start..=end).collect();
+                    items.push(Literal { value, offsets });
+                    i = end + close.len();
+                }
+                b'\'' => {
+                    // A char literal: skip it.
+                    let mut j = i + 1;
+                    while j < b.len() && b[j] != b'\'' && b[j] != b'\n' {
+                        j += if b[j] == b'\\' { 2 } else { 1 };
+                    }
+                    i = j + 1;
+                }
+                b'"' => {
+                    let mut value = String::new();
+                    let mut offsets = Vec::new();
+                    let mut j = i + 1;
+                    while j < b.len() && b[j] != b'"' {
+                        let ch_start = j;
+                        let decoded: String = if b[j] == b'\\' {
+                            let (s, len) = unescape(&text[j..]);
+                            j += len;
+                            s
+                        } else {
+                            let c = text[j..].chars().next().unwrap_or('\u{fffd}');
+                            j += c.len_utf8();
+                            c.to_string()
+                        };
+                        for _ in 0..decoded.len() {
+                            offsets.push(ch_start);
+                        }
+                        value.push_str(&decoded);
+                    }
+                    offsets.push(j);
+                    items.push(Literal { value, offsets });
+                    i = j + 1;
+                }
+                _ => i += 1,
+            }
+        }
+        StringLiterals { items }
+    }
+
+    fn find(&self, s: &str) -> Option<usize> {
+        self.items.iter().find(|l| l.value == s).map(|l| l.offsets[0])
+    }
+
+    fn cursor(&self) -> Cursor<'_> {
+        Cursor {
+            literals: self,
+            used: vec![false; self.items.len()],
+        }
+    }
+}
+
+impl Cursor<'_> {
+    /// The file offset of byte `offset` of the first not-yet-reported literal equal to `s`.
+    fn locate(&mut self, s: &str, offset: usize) -> Option<usize> {
+        let idx = (0..self.literals.items.len())
+            .find(|&i| !self.used[i] && self.literals.items[i].value == s)
+            .or_else(|| self.literals.items.iter().position(|l| l.value == s))?;
+        self.used[idx] = true;
+        let l = &self.literals.items[idx];
+        Some(l.offsets[offset.min(l.offsets.len() - 1)])
+    }
+}
+
+fn unescape(s: &str) -> (String, usize) {
+    let b = s.as_bytes();
+    match b.get(1) {
+        Some(b'n') => ("\n".into(), 2),
+        Some(b't') => ("\t".into(), 2),
+        Some(b'r') => ("\r".into(), 2),
+        Some(b'0') => ("\0".into(), 2),
+        Some(b'u') if b.get(2) == Some(&b'{') => {
+            let end = s.find('}').unwrap_or(s.len() - 1);
+            let c = u32::from_str_radix(&s[3..end], 16)
+                .ok()
+                .and_then(char::from_u32)
+                .unwrap_or('\u{fffd}');
+            (c.to_string(), end + 1)
+        }
+        Some(b'x') if s.len() >= 4 => {
+            let c = u8::from_str_radix(&s[2..4], 16).map_or('\u{fffd}', char::from);
+            (c.to_string(), 4)
+        }
+        Some(&c) if c.is_ascii() => ((c as char).to_string(), 2),
+        _ => ("\\".into(), 1),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load(text: &str) -> Result<DomainFile, LoadError> {
+        load_str(text, Path::new("t.ron"), "t")
+    }
+
+    const OK: &str = r#"(
+    fluents: ["At(room)"],
+    primitives: ["Go(from, to)"],
+    statics: ["Next(from, to)"],
+    axioms: [
+        "Initiates(Go(X, Y), At(Y), T) <- HoldsAt(At(X), T), Next(X, Y)",
+        "Terminates(Go(X, Y), At(X), T)",
+    ],
+    facts: ["Next(r1, r2)"],
+    initially: ["At(r1)"],
+    goal: ["At(r2)"],
+)"#;
+
+    #[test]
+    fn loads_a_small_domain() {
+        let d = load(OK).unwrap();
+        assert_eq!(d.theory.effects.len(), 2);
+        assert_eq!(d.problem.goal.len(), 1);
+    }
+
+    #[test]
+    fn ron_syntax_error_has_position() {
+        let e = load("(\n  fluents: [\"At(room)\"\n  primitives: [],\n)").unwrap_err();
+        assert_eq!((e.line, e.file.to_str().unwrap()), (3, "t.ron"), "{e}");
+    }
+
+    #[test]
+    fn clause_error_points_inside_the_string() {
+        let bad = OK.replace("HoldsAt(At(X), T), Next", "HoldsAt(At(X) T), Next");
+        let e = load(&bad).unwrap_err();
+        assert_eq!((e.line, e.column), (6, 57), "{e}");
+        assert!(e.message.contains("expected `,` or `)`"), "{e}");
+    }
+
+    #[test]
+    fn wrong_arity_is_named() {
+        let bad = OK.replace("Next(X, Y)\"", "Next(X)\"");
+        let e = load(&bad).unwrap_err();
+        assert!(e.message.contains("`Next` takes 2 arguments, not 1"), "{e}");
+        assert_eq!(e.line, 6);
+    }
+
+    #[test]
+    fn escapes_keep_columns() {
+        let bad = OK.replace("\"Terminates(Go(X, Y), At(X), T)\"", "\"Term\\u{69}nates(Go(X, Y), At(X), T) <- Zz(X)\"");
+        let e = load(&bad).unwrap_err();
+        assert!(e.message.contains("unknown static predicate `Zz/1`"), "{e}");
+        assert_eq!((e.line, e.column), (7, 49), "{e}");
+    }
+
+    #[test]
+    fn compound_without_base_case() {
+        let text = r#"(
+    fluents: ["At(room)"],
+    primitives: ["Go(from, to)"],
+    compounds: ["Wander(to)"],
+    axioms: [
+        "Initiates(Go(X, Y), At(Y), T) <- HoldsAt(At(X), T)",
+        "Happens(Wander(Y), T1, T3) <- Happens(Go(X, Y), T1), T1 < T2, Happens(Wander(Y), T2, T3)",
+    ],
+)"#;
+        let e = load(text).unwrap_err();
+        assert!(e.message.contains("no base case"), "{e}");
+        assert_eq!((e.line, e.column), (4, 18));
+    }
+}

@@ -1,0 +1,251 @@
+//! Replaying a narrative of primitive actions: the validator every plan must pass.
+//!
+//! Semantics (the event calculus with a closed-world initial state, for a totally ordered
+//! narrative):
+//! - the state before the first action is the initial fluents;
+//! - an action is **executable** in a state when the body of at least one of its
+//!   `Initiates` axioms holds there (its preconditions, Definition 2 of the paper); an
+//!   action with no `Initiates` axiom is executable when one of its `Terminates` axioms'
+//!   bodies holds, or when it has no effect axiom at all;
+//! - all effect axioms whose bodies hold in the state before the action fire together:
+//!   terminated fluents are removed, then initiated ones added;
+//! - the goal holds when every positive goal fluent is in the final state and no negative
+//!   one is.
+
+use crate::bindings::{Bindings, Env};
+use crate::statics::{self, Flow, StaticGoal, StaticLimits};
+use crate::term::Term;
+use crate::theory::{ActionKind, EffectKind, GoalLiteral, Literal, Theory};
+use std::collections::HashSet;
+use std::fmt;
+
+/// Why a narrative does not replay.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ReplayError {
+    /// Index of the offending action, or the narrative's length for the goal.
+    pub step: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ReplayError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "step {}: {}", self.step, self.message)
+    }
+}
+
+impl std::error::Error for ReplayError {}
+
+/// A state: the set of fluents that hold.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct State {
+    fluents: HashSet<Term>,
+}
+
+impl State {
+    /// A state from a list of ground fluents.
+    pub fn new(fluents: impl IntoIterator<Item = Term>) -> State {
+        State {
+            fluents: fluents.into_iter().collect(),
+        }
+    }
+
+    /// Whether ground fluent `f` holds.
+    pub fn holds(&self, f: &Term) -> bool {
+        self.fluents.contains(f)
+    }
+
+    /// The fluents, sorted by their text.
+    pub fn sorted(&self) -> Vec<Term> {
+        let mut v: Vec<Term> = self.fluents.iter().cloned().collect();
+        v.sort_by_cached_key(|t| t.to_string());
+        v
+    }
+}
+
+/// The effects of executing `action` in `state`: `None` if it is not executable.
+pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<(Vec<Term>, Vec<Term>)>, String> {
+    let mut b = Bindings::new();
+    let mut adds = Vec::new();
+    let mut dels = Vec::new();
+    let mut any_initiates = false;
+    let mut enabled_initiates = false;
+    let mut enabled_terminates = false;
+    for &id in theory.effects_of(action) {
+        let ax = &theory.effects[id];
+        let mut env = Env::new(ax.nvars);
+        let mark = b.mark();
+        if ax.kind == EffectKind::Initiates {
+            any_initiates = true;
+        }
+        if b.unify_pattern(&ax.action, &mut env, action) {
+            let mut results = Vec::new();
+            let mut err = None;
+            eval_body(theory, state, &ax.body, &mut b, &mut env, &mut |b, env| {
+                let f = b.instantiate(&ax.fluent, &mut env.clone());
+                let f = b.resolve(&f);
+                if !f.is_ground() {
+                    err = Some(format!("effect `{f}` of `{action}` is not ground"));
+                    return Flow::Stop;
+                }
+                results.push(f);
+                Flow::Continue
+            })?;
+            if let Some(e) = err {
+                return Err(e);
+            }
+            if !results.is_empty() {
+                match ax.kind {
+                    EffectKind::Initiates => {
+                        enabled_initiates = true;
+                        adds.extend(results);
+                    }
+                    EffectKind::Terminates => {
+                        enabled_terminates = true;
+                        dels.extend(results);
+                    }
+                }
+            }
+        }
+        b.undo(mark);
+    }
+    let has_any = !theory.effects_of(action).is_empty();
+    let executable = if any_initiates {
+        enabled_initiates
+    } else {
+        !has_any || enabled_terminates
+    };
+    Ok(executable.then_some((adds, dels)))
+}
+
+fn eval_body(
+    theory: &Theory,
+    state: &State,
+    body: &[Literal],
+    b: &mut Bindings,
+    env: &mut Env,
+    on_solution: &mut dyn FnMut(&mut Bindings, &mut Env) -> Flow,
+) -> Result<Flow, String> {
+    let Some((lit, rest)) = body.split_first() else {
+        return Ok(on_solution(b, env));
+    };
+    match lit {
+        Literal::HoldsAt { fluent, positive, .. } => {
+            let f = b.instantiate(fluent, env);
+            if *positive {
+                let mut candidates: Vec<&Term> = state
+                    .fluents
+                    .iter()
+                    .filter(|s| s.functor() == b.deref(&f).functor() || matches!(b.deref(&f), Term::Var(_)))
+                    .collect();
+                candidates.sort_by_cached_key(|t| t.to_string());
+                for s in candidates {
+                    let mark = b.mark();
+                    if b.unify(&f, s) {
+                        let mut env2 = env.clone();
+                        if eval_body(theory, state, rest, b, &mut env2, on_solution)? == Flow::Stop {
+                            b.undo(mark);
+                            return Ok(Flow::Stop);
+                        }
+                    }
+                    b.undo(mark);
+                }
+                Ok(Flow::Continue)
+            } else {
+                let f = b.resolve(&f);
+                let mut b2 = b.clone();
+                let any = state.fluents.iter().any(|s| {
+                    let m = b2.mark();
+                    let u = b2.unify(&f, s);
+                    b2.undo(m);
+                    u
+                });
+                if any {
+                    Ok(Flow::Continue)
+                } else {
+                    eval_body(theory, state, rest, b, env, on_solution)
+                }
+            }
+        }
+        Literal::Static { .. } | Literal::Compare { .. } => {
+            let goal: StaticGoal = lit.to_static_goal(b, env);
+            let mut steps = 0;
+            let mut inner_err = None;
+            let mut stop = false;
+            theory
+                .statics
+                .solve(&[goal], b, StaticLimits::default(), &mut steps, &mut |b| {
+                    let mut env2 = env.clone();
+                    match eval_body(theory, state, rest, b, &mut env2, on_solution) {
+                        Ok(Flow::Stop) => {
+                            stop = true;
+                            Flow::Stop
+                        }
+                        Ok(Flow::Continue) => Flow::Continue,
+                        Err(e) => {
+                            inner_err = Some(e);
+                            Flow::Stop
+                        }
+                    }
+                })
+                .map_err(|e| e.to_string())?;
+            if let Some(e) = inner_err {
+                return Err(e);
+            }
+            Ok(if stop { Flow::Stop } else { Flow::Continue })
+        }
+        other => Err(format!("literal {other:?} cannot be evaluated in a state")),
+    }
+}
+
+/// Replays `actions` from `initially`; checks that each is a primitive action, ground and
+/// executable, and that `goal` holds at the end. Returns the final state.
+pub fn replay(
+    theory: &Theory,
+    initially: &[Term],
+    actions: &[Term],
+    goal: &[GoalLiteral],
+) -> Result<State, ReplayError> {
+    let mut state = State::new(initially.iter().cloned());
+    for (i, a) in actions.iter().enumerate() {
+        let fail = |message: String| ReplayError { step: i, message };
+        if !a.is_ground() {
+            return Err(fail(format!("action `{a}` is not ground")));
+        }
+        match theory.action_kind(a) {
+            Some(ActionKind::Primitive) => {}
+            Some(ActionKind::Compound) => {
+                return Err(fail(format!("`{a}` is a compound action, not executable")));
+            }
+            None => return Err(fail(format!("`{a}` is not a declared action"))),
+        }
+        let Some((adds, dels)) = effects(theory, &state, a).map_err(fail)? else {
+            return Err(fail(format!("`{a}` is not executable: its preconditions do not hold")));
+        };
+        for d in dels {
+            state.fluents.remove(&d);
+        }
+        state.fluents.extend(adds);
+    }
+    let mut b = Bindings::new();
+    for g in goal {
+        let mut env = Env::default();
+        let _ = &mut env;
+        let holds = state.fluents.iter().any(|s| {
+            let m = b.mark();
+            let u = b.unify(&g.fluent, s);
+            b.undo(m);
+            u
+        });
+        if holds != g.positive {
+            return Err(ReplayError {
+                step: actions.len(),
+                message: format!("goal `{g}` does not hold at the end"),
+            });
+        }
+    }
+    Ok(state)
+}
+
+/// Evaluates a comparison between ground terms (re-exported for the planner).
+pub use statics::compare;

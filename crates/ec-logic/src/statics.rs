@@ -1,0 +1,357 @@
+//! Static knowledge: facts and Horn clauses with negation as failure, indexed on the
+//! predicate and its first argument, and a bounded depth-first solver for them.
+//!
+//! Static predicates are those that do not change over time: `NextNode(n1, n2)`,
+//! `EntryNode(s1, n4, s2)`, `Dist(n1, n2, 150)`. In HiPAWO they are generated from each
+//! level's world model.
+
+use crate::bindings::{Bindings, Env};
+use crate::symbol::Sym;
+use crate::syntax::CmpOp;
+use crate::term::Term;
+use crate::theory::Literal;
+use std::collections::HashMap;
+
+/// A static fact or rule `head <- body`, stored with local variables.
+#[derive(Clone, Debug)]
+pub struct StaticClause {
+    /// The head atom.
+    pub head: Term,
+    /// Body literals: static atoms and comparisons only.
+    pub body: Vec<Literal>,
+    /// Number of local variables.
+    pub nvars: usize,
+}
+
+#[derive(Clone, Debug, Default)]
+struct Predicate {
+    clauses: Vec<StaticClause>,
+    /// Clause indices by the first argument's value, for clauses whose first argument is
+    /// a constant or integer.
+    by_first: HashMap<Key, Vec<u32>>,
+    /// Clauses whose first argument is a variable or compound: they match anything.
+    open_first: Vec<u32>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Key {
+    Sym(Sym),
+    Int(i64),
+    Functor(Sym, usize),
+}
+
+fn key_of(t: &Term) -> Option<Key> {
+    match t {
+        Term::Sym(s) => Some(Key::Sym(*s)),
+        Term::Int(i) => Some(Key::Int(*i)),
+        Term::App(f, a) => Some(Key::Functor(*f, a.len())),
+        _ => None,
+    }
+}
+
+/// Why a static proof stopped without an answer.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum StaticError {
+    /// Rules recursed deeper than [`StaticLimits::max_depth`].
+    TooDeep(String),
+    /// More than [`StaticLimits::max_steps`] resolution steps.
+    TooManySteps,
+    /// An integer comparison met a non-integer.
+    NotAnInteger(String),
+}
+
+impl std::fmt::Display for StaticError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StaticError::TooDeep(g) => write!(f, "static rules recursed too deep proving {g}"),
+            StaticError::TooManySteps => f.write_str("static proof took too many steps"),
+            StaticError::NotAnInteger(g) => write!(f, "comparison of non-integers in {g}"),
+        }
+    }
+}
+
+/// Bounds on one static proof.
+#[derive(Copy, Clone, Debug)]
+pub struct StaticLimits {
+    /// Deepest chain of rule applications.
+    pub max_depth: usize,
+    /// Most resolution steps.
+    pub max_steps: u64,
+}
+
+impl Default for StaticLimits {
+    fn default() -> Self {
+        StaticLimits {
+            max_depth: 256,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+/// Whether to look for more solutions.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on enumerating.
+    Continue,
+    /// Stop: enough solutions.
+    Stop,
+}
+
+/// A run-time static goal.
+#[derive(Clone, Debug)]
+pub enum StaticGoal {
+    /// A positive or negated atom.
+    Atom(Term, bool),
+    /// A comparison, possibly negated.
+    Compare(CmpOp, Term, Term, bool),
+}
+
+/// The static facts and rules of a theory.
+#[derive(Clone, Debug, Default)]
+pub struct StaticDb {
+    preds: HashMap<(Sym, usize), Predicate>,
+}
+
+struct Cont<'a> {
+    goals: &'a [StaticGoal],
+    next: Option<&'a Cont<'a>>,
+}
+
+impl StaticDb {
+    /// Adds a fact or rule.
+    pub fn add(&mut self, clause: StaticClause) {
+        let Some((f, n)) = clause.head.functor() else {
+            return;
+        };
+        let pred = self.preds.entry((f, n)).or_default();
+        let id = pred.clauses.len() as u32;
+        match clause.head.args().first().and_then(key_of) {
+            Some(k) if !matches!(k, Key::Functor(..)) => pred.by_first.entry(k).or_default().push(id),
+            _ => pred.open_first.push(id),
+        }
+        pred.clauses.push(clause);
+    }
+
+    /// Adds a ground fact.
+    pub fn add_fact(&mut self, atom: Term) {
+        self.add(StaticClause {
+            head: atom,
+            body: Vec::new(),
+            nvars: 0,
+        });
+    }
+
+    /// Number of clauses of `name/arity`.
+    pub fn count(&self, name: Sym, arity: usize) -> usize {
+        self.preds.get(&(name, arity)).map_or(0, |p| p.clauses.len())
+    }
+
+    /// Every ground fact of `name/arity` (rules are not run).
+    pub fn facts(&self, name: Sym, arity: usize) -> impl Iterator<Item = &Term> {
+        self.preds
+            .get(&(name, arity))
+            .into_iter()
+            .flat_map(|p| p.clauses.iter())
+            .filter(|c| c.body.is_empty() && c.nvars == 0)
+            .map(|c| &c.head)
+    }
+
+    /// Proves the conjunction `goals`, calling `on_solution` with the bindings of each
+    /// solution in clause order. Bindings made are undone before returning. Returns
+    /// [`Flow::Stop`] if `on_solution` asked to stop. `steps` counts resolution steps.
+    pub fn solve(
+        &self,
+        goals: &[StaticGoal],
+        b: &mut Bindings,
+        limits: StaticLimits,
+        steps: &mut u64,
+        on_solution: &mut dyn FnMut(&mut Bindings) -> Flow,
+    ) -> Result<Flow, StaticError> {
+        let cont = Cont { goals, next: None };
+        let mark = b.mark();
+        let r = self.solve_cont(&cont, b, 0, limits, steps, on_solution);
+        b.undo(mark);
+        r
+    }
+
+    /// Whether the conjunction has a solution. Bindings are undone.
+    pub fn provable(
+        &self,
+        goals: &[StaticGoal],
+        b: &mut Bindings,
+        limits: StaticLimits,
+        steps: &mut u64,
+    ) -> Result<bool, StaticError> {
+        let mut found = false;
+        self.solve(goals, b, limits, steps, &mut |_| {
+            found = true;
+            Flow::Stop
+        })?;
+        Ok(found)
+    }
+
+    fn solve_cont(
+        &self,
+        cont: &Cont<'_>,
+        b: &mut Bindings,
+        depth: usize,
+        limits: StaticLimits,
+        steps: &mut u64,
+        on_solution: &mut dyn FnMut(&mut Bindings) -> Flow,
+    ) -> Result<Flow, StaticError> {
+        let Some((goal, rest)) = cont.goals.split_first() else {
+            return match cont.next {
+                Some(next) => self.solve_cont(next, b, depth, limits, steps, on_solution),
+                None => Ok(on_solution(b)),
+            };
+        };
+        let rest = Cont {
+            goals: rest,
+            next: cont.next,
+        };
+        *steps += 1;
+        if *steps > limits.max_steps {
+            return Err(StaticError::TooManySteps);
+        }
+        match goal {
+            StaticGoal::Compare(op, l, r, positive) => {
+                let mark = b.mark();
+                let holds = compare(*op, l, r, b)?;
+                let ok = holds == *positive;
+                if !*positive || *op != CmpOp::Eq {
+                    b.undo(mark);
+                }
+                if ok {
+                    let flow = self.solve_cont(&rest, b, depth, limits, steps, on_solution);
+                    b.undo(mark);
+                    return flow;
+                }
+                b.undo(mark);
+                Ok(Flow::Continue)
+            }
+            StaticGoal::Atom(atom, false) => {
+                let one = [StaticGoal::Atom(atom.clone(), true)];
+                if self.provable_at(&one, b, depth + 1, limits, steps)? {
+                    Ok(Flow::Continue)
+                } else {
+                    self.solve_cont(&rest, b, depth, limits, steps, on_solution)
+                }
+            }
+            StaticGoal::Atom(atom, true) => {
+                if depth > limits.max_depth {
+                    return Err(StaticError::TooDeep(b.resolve(atom).to_string()));
+                }
+                let atom = b.deref(atom).clone();
+                let Some((f, n)) = atom.functor() else {
+                    return Ok(Flow::Continue);
+                };
+                let Some(pred) = self.preds.get(&(f, n)) else {
+                    return Ok(Flow::Continue);
+                };
+                let first = atom.args().first().map(|a| b.deref(a).clone());
+                let mut env = Env::default();
+                let mut try_clause = |id: u32, b: &mut Bindings, steps: &mut u64| {
+                    let clause = &pred.clauses[id as usize];
+                    env.reset(clause.nvars);
+                    let mark = b.mark();
+                    if !b.unify_pattern(&clause.head, &mut env, &atom) {
+                        b.undo(mark);
+                        return Ok(Flow::Continue);
+                    }
+                    let flow = if clause.body.is_empty() {
+                        self.solve_cont(&rest, b, depth, limits, steps, on_solution)
+                    } else {
+                        let body: Vec<StaticGoal> =
+                            clause.body.iter().map(|l| l.to_static_goal(b, &mut env)).collect();
+                        let inner = Cont {
+                            goals: &body,
+                            next: Some(&rest),
+                        };
+                        self.solve_cont(&inner, b, depth + 1, limits, steps, on_solution)
+                    };
+                    b.undo(mark);
+                    flow
+                };
+                let indexed = first.as_ref().and_then(key_of).filter(|k| !matches!(k, Key::Functor(..)));
+                match indexed {
+                    Some(k) => {
+                        let hits = pred.by_first.get(&k).map_or(&[][..], |v| &v[..]);
+                        let (mut i, mut j) = (0, 0);
+                        let open = &pred.open_first;
+                        while i < hits.len() || j < open.len() {
+                            let id = if j >= open.len() || (i < hits.len() && hits[i] < open[j]) {
+                                i += 1;
+                                hits[i - 1]
+                            } else {
+                                j += 1;
+                                open[j - 1]
+                            };
+                            if try_clause(id, b, steps)? == Flow::Stop {
+                                return Ok(Flow::Stop);
+                            }
+                        }
+                    }
+                    None => {
+                        for id in 0..pred.clauses.len() as u32 {
+                            if try_clause(id, b, steps)? == Flow::Stop {
+                                return Ok(Flow::Stop);
+                            }
+                        }
+                    }
+                }
+                Ok(Flow::Continue)
+            }
+        }
+    }
+
+    fn provable_at(
+        &self,
+        goals: &[StaticGoal],
+        b: &mut Bindings,
+        depth: usize,
+        limits: StaticLimits,
+        steps: &mut u64,
+    ) -> Result<bool, StaticError> {
+        let mark = b.mark();
+        let mut found = false;
+        let cont = Cont { goals, next: None };
+        let r = self.solve_cont(&cont, b, depth, limits, steps, &mut |_| {
+            found = true;
+            Flow::Stop
+        });
+        b.undo(mark);
+        r.map(|_| found)
+    }
+}
+
+/// Evaluates a comparison. `=` unifies (bindings are left for the caller to keep or undo).
+pub fn compare(op: CmpOp, l: &Term, r: &Term, b: &mut Bindings) -> Result<bool, StaticError> {
+    match op {
+        CmpOp::Eq => Ok(b.unify(l, r)),
+        CmpOp::Ne => {
+            let mark = b.mark();
+            let unifies = b.unify(l, r);
+            b.undo(mark);
+            Ok(!unifies)
+        }
+        _ => {
+            let (x, y) = match (b.deref(l), b.deref(r)) {
+                (Term::Int(x), Term::Int(y)) => (*x, *y),
+                _ => {
+                    return Err(StaticError::NotAnInteger(format!(
+                        "{} {op} {}",
+                        b.resolve(l),
+                        b.resolve(r)
+                    )));
+                }
+            };
+            Ok(match op {
+                CmpOp::Lt => x < y,
+                CmpOp::Le => x <= y,
+                CmpOp::Gt => x > y,
+                CmpOp::Ge => x >= y,
+                CmpOp::Eq | CmpOp::Ne => unreachable!(),
+            })
+        }
+    }
+}

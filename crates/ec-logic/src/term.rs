@@ -1,0 +1,143 @@
+//! Terms of the event-calculus language: constants, integers, variables, time points
+//! and compound terms.
+
+use crate::symbol::Sym;
+use std::fmt;
+use std::sync::Arc;
+
+/// A variable: an index into a [`Bindings`](crate::Bindings) store at run time, or into a
+/// clause's own variables while the clause is stored in a theory.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Var(pub u32);
+
+/// A time point of a narrative. [`TimePoint::START`] is the initial time (the time of
+/// `Initially`); the planner makes the others as it abduces events.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TimePoint(pub u32);
+
+impl TimePoint {
+    /// The initial time point, written `0` in domain files.
+    pub const START: TimePoint = TimePoint(0);
+}
+
+/// A term.
+#[derive(Clone, PartialEq, Eq, Hash)]
+pub enum Term {
+    /// A logic variable.
+    Var(Var),
+    /// A constant such as `n1`, `left` or `cup`.
+    Sym(Sym),
+    /// An integer such as `150`.
+    Int(i64),
+    /// A time point.
+    Time(TimePoint),
+    /// A compound term `f(t1, …, tn)`; also fluents and actions such as `AtNode(n1)`.
+    App(Sym, Arc<[Term]>),
+}
+
+impl Term {
+    /// A constant.
+    pub fn sym(name: &str) -> Term {
+        Term::Sym(Sym::new(name))
+    }
+
+    /// A compound term `functor(args…)`.
+    pub fn app(functor: &str, args: impl IntoIterator<Item = Term>) -> Term {
+        Term::App(Sym::new(functor), args.into_iter().collect())
+    }
+
+    /// The functor and arity of a compound term or constant, used to index clauses.
+    pub fn functor(&self) -> Option<(Sym, usize)> {
+        match self {
+            Term::App(f, args) => Some((*f, args.len())),
+            Term::Sym(s) => Some((*s, 0)),
+            _ => None,
+        }
+    }
+
+    /// The arguments of a compound term (empty for anything else).
+    pub fn args(&self) -> &[Term] {
+        match self {
+            Term::App(_, args) => args,
+            _ => &[],
+        }
+    }
+
+    /// Whether the term contains no variable.
+    pub fn is_ground(&self) -> bool {
+        match self {
+            Term::Var(_) => false,
+            Term::App(_, args) => args.iter().all(Term::is_ground),
+            _ => true,
+        }
+    }
+
+    /// Calls `f` on every variable of the term.
+    pub fn for_each_var(&self, f: &mut impl FnMut(Var)) {
+        match self {
+            Term::Var(v) => f(*v),
+            Term::App(_, args) => args.iter().for_each(|a| a.for_each_var(f)),
+            _ => {}
+        }
+    }
+
+    /// The integer, if this term is one.
+    pub fn as_int(&self) -> Option<i64> {
+        match self {
+            Term::Int(i) => Some(*i),
+            _ => None,
+        }
+    }
+
+    /// The constant's name, if this term is a constant.
+    pub fn as_sym(&self) -> Option<Sym> {
+        match self {
+            Term::Sym(s) => Some(*s),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for Term {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Term::Var(v) => write!(f, "_G{}", v.0),
+            Term::Sym(s) => {
+                let name = s.as_str();
+                if needs_quotes(name) {
+                    write!(f, "'{}'", name.replace('\\', "\\\\").replace('\'', "\\'"))
+                } else {
+                    f.write_str(name)
+                }
+            }
+            Term::Int(i) => write!(f, "{i}"),
+            Term::Time(t) => write!(f, "t{}", t.0),
+            Term::App(s, args) => {
+                write!(f, "{s}(")?;
+                for (i, a) in args.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(", ")?;
+                    }
+                    write!(f, "{a}")?;
+                }
+                f.write_str(")")
+            }
+        }
+    }
+}
+
+impl fmt::Debug for Term {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
+
+/// Whether a constant must be written quoted to read back as the same constant.
+fn needs_quotes(name: &str) -> bool {
+    let mut chars = name.chars();
+    match chars.next() {
+        Some(c) if c.is_ascii_lowercase() => {}
+        _ => return true,
+    }
+    !chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}

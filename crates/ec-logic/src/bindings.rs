@@ -16,6 +16,29 @@ pub struct Mark {
     trail: usize,
 }
 
+/// Matches a stored term `pat` against a ground, fully resolved term `t`, setting `env`;
+/// needs no variable store and allocates nothing. `false` if `t` is not an instance.
+pub fn match_ground(pat: &Term, env: &mut Env, t: &Term) -> bool {
+    match pat {
+        Term::Var(v) => match env.get(*v) {
+            Some(val) => val == t,
+            None => {
+                env.set(*v, t.clone());
+                true
+            }
+        },
+        Term::App(f, pargs) => match t {
+            Term::App(g, targs) => {
+                f == g
+                    && pargs.len() == targs.len()
+                    && pargs.iter().zip(targs.iter()).all(|(p, a)| match_ground(p, env, a))
+            }
+            _ => false,
+        },
+        atomic => atomic == t,
+    }
+}
+
 /// The variable store: every run-time variable and what it is bound to.
 #[derive(Clone, Debug, Default)]
 pub struct Bindings {

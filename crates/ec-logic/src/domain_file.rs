@@ -34,10 +34,10 @@ pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
 pub struct TheoryFile {
     /// A short name.
     #[serde(default)]
-    pub name: Option<String>,
+    pub name: String,
     /// What the domain is.
     #[serde(default)]
-    pub description: Option<String>,
+    pub description: String,
     /// Fluent signatures, e.g. `"At(room)"`.
     #[serde(default)]
     pub fluents: Vec<String>,
@@ -213,8 +213,12 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
         });
     }
     Ok(DomainFile {
-        name: file.name.unwrap_or_else(|| default_name.to_owned()),
-        description: file.description.unwrap_or_default(),
+        name: if file.name.is_empty() {
+            default_name.to_owned()
+        } else {
+            file.name
+        },
+        description: file.description,
         theory,
         problem,
     })

@@ -10,7 +10,7 @@ use crate::symbol::Sym;
 use crate::syntax::CmpOp;
 use crate::term::Term;
 use crate::theory::Literal;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// A static fact or rule `head <- body`, stored with local variables.
 #[derive(Clone, Debug)]

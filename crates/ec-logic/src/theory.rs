@@ -9,7 +9,7 @@ use crate::syntax::{
     self, AstClause, AstLiteral, AstLiteralKind, AstTerm, AstTermKind, CmpOp, Span,
 };
 use crate::term::{Term, TimePoint, Var};
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::fmt;
 
 /// Whether an action is executable by the agent or defined by decomposition.
@@ -150,6 +150,8 @@ pub struct EffectAxiom {
     pub action: Term,
     /// The fluent pattern.
     pub fluent: Term,
+    /// The local variable for the event's time.
+    pub time: Var,
     /// The body.
     pub body: Vec<Literal>,
     /// Number of local variables.
@@ -473,6 +475,7 @@ impl Theory {
                     kind,
                     action,
                     fluent,
+                    time,
                     body,
                     nvars: c.vars.len(),
                     origin,
@@ -604,7 +607,7 @@ impl Theory {
         }
         // Grounded compounds: those with a definition whose compound sub-actions are all
         // grounded (least fixpoint).
-        let mut grounded: HashSet<(Sym, usize)> = HashSet::new();
+        let mut grounded: HashSet<(Sym, usize)> = HashSet::default();
         loop {
             let before = grounded.len();
             for d in &self.decompositions {
@@ -658,9 +661,9 @@ impl<'t> Compiler<'t> {
         Compiler {
             theory,
             vars: Vec::new(),
-            by_name: HashMap::new(),
-            time_vars: HashSet::new(),
-            term_vars: HashSet::new(),
+            by_name: HashMap::default(),
+            time_vars: HashSet::default(),
+            term_vars: HashSet::default(),
         }
     }
 
@@ -680,7 +683,7 @@ impl<'t> Compiler<'t> {
 
     /// First pass: which variable names are time points (arguments in time positions).
     fn collect_times(&mut self, ast: &AstClause) -> Result<(), ClauseError> {
-        let mut names = HashSet::new();
+        let mut names = HashSet::default();
         for lit in std::iter::once(&ast.head).chain(&ast.body) {
             if let AstLiteralKind::Atom(t) = &lit.kind {
                 if let AstTermKind::App(name, args) = &t.kind {

@@ -1,0 +1,384 @@
+//! The residue of an abductive proof: abduced events, the ordering between their time
+//! points, and the protected links (`not Clipped` / `not Declipped` goals already proved).
+//!
+//! Everything here only grows during a proof; [`Residue::undo`] returns to a
+//! [`ResidueMark`] when the search backtracks.
+
+use ec_logic::{ActionKind, Term, TimePoint};
+use std::rc::Rc;
+
+/// Index of an event in the residue.
+pub type EventId = u32;
+/// Index of a link in the residue.
+pub type LinkId = u32;
+
+/// The final time point: every event happens before it, and goals are proved at it.
+pub const END: TimePoint = TimePoint(1);
+
+/// An abduced `Happens` atom.
+#[derive(Clone, Debug)]
+pub struct Event {
+    /// The action (may still hold unbound variables during the proof).
+    pub action: Term,
+    /// Start time point; equal to `end` for a primitive action.
+    pub start: TimePoint,
+    /// End time point.
+    pub end: TimePoint,
+    /// Primitive or compound.
+    pub kind: ActionKind,
+    /// The compound event whose decomposition introduced this one.
+    pub parent: Option<EventId>,
+    /// Whether it was abduced by search to establish a fluent (these count against the
+    /// depth bound), rather than introduced by a decomposition.
+    pub abduced: bool,
+    /// Whether `action` is known to be ground and resolved (no bound variable inside).
+    pub ground: bool,
+    /// Once ground: the fluents it terminates and initiates, computed once.
+    pub effects: Option<Rc<GroundEffects>>,
+}
+
+/// The fluents a ground event terminates and initiates, for threat checks.
+#[derive(Clone, Debug, Default)]
+pub struct GroundEffects {
+    /// Ground fluents it terminates.
+    pub terminates: Vec<Term>,
+    /// Ground fluents it initiates.
+    pub initiates: Vec<Term>,
+    /// Some effect axiom's fluent is not fixed by the action: check pairs one by one.
+    pub open: bool,
+}
+
+/// A protected interval: `not Clipped(from, F, to)` when `positive`, else
+/// `not Declipped(from, F, to)`.
+#[derive(Clone, Debug)]
+pub struct Link {
+    /// Where the fluent is established.
+    pub from: TimePoint,
+    /// The fluent.
+    pub fluent: Term,
+    /// Where it is used.
+    pub to: TimePoint,
+    /// Whether the fluent must keep holding (else: keep not holding).
+    pub positive: bool,
+    /// Whether `fluent` is known to be ground and resolved.
+    pub ground: bool,
+}
+
+/// Where the residue was, to undo to.
+#[derive(Copy, Clone, Debug)]
+pub struct ResidueMark {
+    events: usize,
+    links: usize,
+    times: usize,
+    log: usize,
+    abduced: usize,
+}
+
+#[derive(Clone, Debug)]
+enum Change {
+    Edge(TimePoint),
+    Refined(EventId),
+    Primitive(TimePoint),
+    LoopKey(EventId),
+    Support(EventId),
+    Action(EventId, Term),
+    Fluent(LinkId, Term),
+}
+
+/// Events, links and orderings of one proof.
+#[derive(Clone, Debug, Default)]
+pub struct Residue {
+    /// The events, in the order abduced.
+    pub events: Vec<Event>,
+    /// The protected links, in the order proved.
+    pub links: Vec<Link>,
+    /// `succ[t]`: time points directly after `t`.
+    succ: Vec<Vec<TimePoint>>,
+    /// The primitive event at each time point, if any.
+    primitive_at: Vec<Option<EventId>>,
+    refined: Vec<bool>,
+    loop_keys: Vec<Option<(Term, Vec<Term>)>>,
+    support: Vec<Option<usize>>,
+    log: Vec<Change>,
+    abduced: usize,
+    stamp: Vec<u32>,
+    epoch: u32,
+    stack: Vec<TimePoint>,
+}
+
+impl Residue {
+    /// An empty residue with the start and end time points.
+    pub fn new() -> Residue {
+        let mut r = Residue::default();
+        r.reset();
+        r
+    }
+
+    /// Empties the residue.
+    pub fn reset(&mut self) {
+        self.events.clear();
+        self.links.clear();
+        self.succ.clear();
+        self.primitive_at.clear();
+        self.refined.clear();
+        self.loop_keys.clear();
+        self.support.clear();
+        self.log.clear();
+        self.abduced = 0;
+        self.succ.resize(2, Vec::new());
+        self.primitive_at.resize(2, None);
+    }
+
+    /// The current position.
+    pub fn mark(&self) -> ResidueMark {
+        ResidueMark {
+            events: self.events.len(),
+            links: self.links.len(),
+            times: self.succ.len(),
+            log: self.log.len(),
+            abduced: self.abduced,
+        }
+    }
+
+    /// Undoes everything since `m`.
+    pub fn undo(&mut self, m: ResidueMark) {
+        while self.log.len() > m.log {
+            match self.log.pop().expect("log entry") {
+                Change::Edge(from) => {
+                    self.succ[from.0 as usize].pop();
+                }
+                Change::Refined(e) => self.refined[e as usize] = false,
+                Change::Primitive(t) => self.primitive_at[t.0 as usize] = None,
+                Change::LoopKey(e) => self.loop_keys[e as usize] = None,
+                Change::Support(e) => self.support[e as usize] = None,
+                Change::Action(e, old) => {
+                    if let Some(ev) = self.events.get_mut(e as usize) {
+                        ev.action = old;
+                        ev.ground = false;
+                        ev.effects = None;
+                    }
+                }
+                Change::Fluent(l, old) => {
+                    if let Some(link) = self.links.get_mut(l as usize) {
+                        link.fluent = old;
+                        link.ground = false;
+                    }
+                }
+            }
+        }
+        self.events.truncate(m.events);
+        self.refined.truncate(m.events);
+        self.loop_keys.truncate(m.events);
+        self.support.truncate(m.events);
+        self.links.truncate(m.links);
+        self.succ.truncate(m.times);
+        self.primitive_at.truncate(m.times);
+        self.abduced = m.abduced;
+    }
+
+    /// Number of time points, `START` and `END` included.
+    pub fn time_count(&self) -> usize {
+        self.succ.len()
+    }
+
+    /// A new time point, after `START` and before `END`.
+    pub fn new_time(&mut self) -> TimePoint {
+        let t = TimePoint(self.succ.len() as u32);
+        self.succ.push(Vec::new());
+        self.primitive_at.push(None);
+        t
+    }
+
+    /// Number of events abduced by search (not by decomposition).
+    pub fn abduced(&self) -> usize {
+        self.abduced
+    }
+
+    /// Adds an event. A primitive event claims its time point: fails (returns `None`) if
+    /// another primitive event is there already.
+    pub fn add_event(&mut self, event: Event) -> Option<EventId> {
+        let id = self.events.len() as EventId;
+        if event.kind == ActionKind::Primitive {
+            let slot = event.start.0 as usize;
+            if self.primitive_at[slot].is_some() {
+                return None;
+            }
+            self.primitive_at[slot] = Some(id);
+            self.log.push(Change::Primitive(event.start));
+        }
+        if event.abduced {
+            self.abduced += 1;
+        }
+        self.events.push(event);
+        self.refined.push(false);
+        self.loop_keys.push(None);
+        self.support.push(None);
+        Some(id)
+    }
+
+    /// The primitive event at time point `t`.
+    pub fn primitive_at(&self, t: TimePoint) -> Option<EventId> {
+        self.primitive_at[t.0 as usize]
+    }
+
+    /// Adds a link.
+    pub fn add_link(&mut self, link: Link) -> LinkId {
+        self.links.push(link);
+        (self.links.len() - 1) as LinkId
+    }
+
+    /// Whether compound event `e` has been decomposed.
+    pub fn is_refined(&self, e: EventId) -> bool {
+        self.refined[e as usize]
+    }
+
+    /// Marks compound event `e` decomposed.
+    pub fn set_refined(&mut self, e: EventId) {
+        self.refined[e as usize] = true;
+        self.log.push(Change::Refined(e));
+    }
+
+    /// The loop-check key recorded for a decomposed compound event.
+    pub fn loop_key(&self, e: EventId) -> Option<&(Term, Vec<Term>)> {
+        self.loop_keys[e as usize].as_ref()
+    }
+
+    /// The effect axiom whose preconditions were proved for event `e`, if any.
+    pub fn support(&self, e: EventId) -> Option<usize> {
+        self.support[e as usize]
+    }
+
+    /// Records that the preconditions of effect axiom `axiom` were proved for event `e`.
+    pub fn set_support(&mut self, e: EventId, axiom: usize) {
+        self.support[e as usize] = Some(axiom);
+        self.log.push(Change::Support(e));
+    }
+
+    /// Replaces event `e`'s action by its ground, resolved form (undone on backtracking).
+    pub fn set_ground_action(&mut self, e: EventId, action: Term, effects: Rc<GroundEffects>) {
+        let ev = &mut self.events[e as usize];
+        let old = std::mem::replace(&mut ev.action, action);
+        ev.ground = true;
+        ev.effects = Some(effects);
+        self.log.push(Change::Action(e, old));
+    }
+
+    /// Replaces link `l`'s fluent by its ground, resolved form (undone on backtracking).
+    pub fn set_ground_fluent(&mut self, l: LinkId, fluent: Term) {
+        let link = &mut self.links[l as usize];
+        let old = std::mem::replace(&mut link.fluent, fluent);
+        link.ground = true;
+        self.log.push(Change::Fluent(l, old));
+    }
+
+    /// Records the loop-check key of a decomposed compound event.
+    pub fn set_loop_key(&mut self, e: EventId, key: (Term, Vec<Term>)) {
+        self.loop_keys[e as usize] = Some(key);
+        self.log.push(Change::LoopKey(e));
+    }
+
+    /// The first compound event not yet decomposed, earliest in the ordering.
+    pub fn first_unrefined(&mut self) -> Option<EventId> {
+        let candidates: Vec<EventId> = (0..self.events.len() as EventId)
+            .filter(|&e| self.events[e as usize].kind == ActionKind::Compound && !self.refined[e as usize])
+            .collect();
+        let mut best = *candidates.first()?;
+        for &c in &candidates[1..] {
+            if self.precedes(self.events[c as usize].end, self.events[best as usize].start)
+                || self.precedes(self.events[c as usize].start, self.events[best as usize].start)
+            {
+                best = c;
+            }
+        }
+        Some(best)
+    }
+
+    /// Whether `a` is before `b` in the transitive closure of the orderings.
+    pub fn precedes(&mut self, a: TimePoint, b: TimePoint) -> bool {
+        if a == b || b == ec_logic::TimePoint::START || a == END {
+            return false;
+        }
+        if a == ec_logic::TimePoint::START || b == END {
+            return true;
+        }
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.epoch = 1;
+        }
+        if self.stamp.len() < self.succ.len() {
+            self.stamp.resize(self.succ.len(), 0);
+        }
+        self.stack.clear();
+        self.stack.push(a);
+        self.stamp[a.0 as usize] = self.epoch;
+        while let Some(t) = self.stack.pop() {
+            for i in 0..self.succ[t.0 as usize].len() {
+                let n = self.succ[t.0 as usize][i];
+                if n == b {
+                    return true;
+                }
+                if self.stamp[n.0 as usize] != self.epoch {
+                    self.stamp[n.0 as usize] = self.epoch;
+                    self.stack.push(n);
+                }
+            }
+        }
+        false
+    }
+
+    /// Adds `a < b`; false if that would make a cycle.
+    pub fn add_before(&mut self, a: TimePoint, b: TimePoint) -> bool {
+        if a == b || b == ec_logic::TimePoint::START || a == END {
+            return false;
+        }
+        if a == ec_logic::TimePoint::START || b == END || self.precedes(a, b) {
+            return true;
+        }
+        if self.precedes(b, a) {
+            return false;
+        }
+        self.succ[a.0 as usize].push(b);
+        self.log.push(Change::Edge(a));
+        true
+    }
+
+    /// Every explicit ordering `a < b`.
+    pub fn orderings(&self) -> Vec<(TimePoint, TimePoint)> {
+        let mut v = Vec::new();
+        for (a, succ) in self.succ.iter().enumerate() {
+            for &b in succ {
+                v.push((TimePoint(a as u32), b));
+            }
+        }
+        v
+    }
+
+    /// The time points in an order consistent with the orderings, `START` first and `END`
+    /// last; among unordered points, the one made first comes first.
+    pub fn linearize(&self) -> Vec<TimePoint> {
+        let n = self.succ.len();
+        let mut indegree = vec![0usize; n];
+        for succ in &self.succ {
+            for b in succ {
+                indegree[b.0 as usize] += 1;
+            }
+        }
+        let mut ready: std::collections::BinaryHeap<std::cmp::Reverse<u32>> = (2..n as u32)
+            .filter(|&t| indegree[t as usize] == 0)
+            .map(std::cmp::Reverse)
+            .collect();
+        let mut order = vec![ec_logic::TimePoint::START];
+        while let Some(std::cmp::Reverse(t)) = ready.pop() {
+            order.push(TimePoint(t));
+            for b in &self.succ[t as usize] {
+                indegree[b.0 as usize] -= 1;
+                if indegree[b.0 as usize] == 0 && b.0 >= 2 {
+                    ready.push(std::cmp::Reverse(b.0));
+                }
+            }
+        }
+        order.push(END);
+        order
+    }
+}

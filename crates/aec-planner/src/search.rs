@@ -1,0 +1,1065 @@
+//! The abductive proof procedure: a depth-first search over goals with explicit choice
+//! points, inside iterative deepening on the number of abduced events.
+//!
+//! A proof state is the variable bindings, the [`Residue`], and a list of goals. Goals:
+//!
+//! - `HoldsAt(F, T)`: F holds initially and stays unclipped until T; or an event already
+//!   in the residue initiates it before T (reuse); or a new event does (abduction: one
+//!   more event against the depth bound). Each way protects the interval with a link and
+//!   proves the chosen effect axiom's preconditions. `not HoldsAt` is symmetric.
+//! - `Happens(A, T1, T2)` from a decomposition body: a new sub-event; a compound one is
+//!   decomposed in place, a primitive one must have its preconditions proved.
+//! - `T1 < T2`, static atoms and comparisons, `not Clipped(T1, F, T2)`.
+//! - Threat checks: when an event or link is added, every event that could terminate a
+//!   protected fluent inside its interval is ordered before or after it (two choices).
+//!
+//! When no goal is left, the earliest compound event still abstract is decomposed
+//! (refinement); when none is left, the remaining threats are resolved, and the totally
+//! ordered primitives are replayed by [`ec_logic::narrative::replay`] before the plan is
+//! returned.
+
+use crate::plan::{Budget, Outcome, Plan, PlanEvent, Stats};
+use crate::residue::{END, Event, EventId, GroundEffects, Link, LinkId, Residue, ResidueMark};
+use ec_logic::bindings::Mark;
+use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
+use ec_logic::theory::{EffectKind, Literal};
+use ec_logic::{ActionKind, Bindings, Env, GoalLiteral, Problem, Term, Theory, TimePoint};
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+/// Limits and options of one planning call.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// Iterative deepening stops after this bound on abduced events.
+    pub max_depth: usize,
+    /// The first bound tried (0: the goal may already hold).
+    pub start_depth: usize,
+    /// Most events in the residue, decomposition included: bounds recursive compound
+    /// actions.
+    pub max_events: usize,
+    /// Wall-clock budget.
+    pub timeout: Option<Duration>,
+    /// Budget of resolution steps.
+    pub max_steps: Option<u64>,
+    /// Refuse a recursive decomposition that repeats an ancestor's action from the same
+    /// state (the ancestor's guards at its start).
+    pub loop_check: bool,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            max_depth: 64,
+            start_depth: 0,
+            max_events: 100_000,
+            timeout: None,
+            max_steps: None,
+            loop_check: true,
+        }
+    }
+}
+
+/// The abductive event-calculus planner for one theory.
+#[derive(Clone, Debug)]
+pub struct Planner<'t> {
+    theory: &'t Theory,
+    config: Config,
+}
+
+impl<'t> Planner<'t> {
+    /// A planner for `theory`.
+    pub fn new(theory: &'t Theory, config: Config) -> Planner<'t> {
+        Planner { theory, config }
+    }
+
+    /// Plans for `problem`: the initial fluents are the problem's and the theory's
+    /// `Initially` clauses.
+    pub fn plan(&self, problem: &Problem) -> (Outcome, Stats) {
+        let started = Instant::now();
+        let mut initially = self.theory.initially.clone();
+        initially.extend(problem.initially.iter().cloned());
+        let mut search = Search {
+            theory: self.theory,
+            config: &self.config,
+            initially,
+            goal: problem.goal.clone(),
+            b: Bindings::new(),
+            r: Residue::new(),
+            choices: Vec::new(),
+            bound: 0,
+            hit_depth: false,
+            hit_events: false,
+            stats: Stats::default(),
+            deadline: self.config.timeout.map(|t| started + t),
+            env: Env::default(),
+            determined: self.theory.effects.iter().map(fluent_determined_by_action).collect(),
+        };
+        let outcome = search.iterate();
+        search.stats.wall_ms = started.elapsed().as_secs_f64() * 1000.0;
+        (outcome, search.stats)
+    }
+}
+
+type Goals = Option<Rc<Cell>>;
+
+struct Cell {
+    goal: Goal,
+    next: Goals,
+}
+
+fn cons(goal: Goal, next: Goals) -> Goals {
+    Some(Rc::new(Cell { goal, next }))
+}
+
+fn prepend(goals: Vec<Goal>, mut next: Goals) -> Goals {
+    for g in goals.into_iter().rev() {
+        next = cons(g, next);
+    }
+    next
+}
+
+#[derive(Clone, Debug)]
+enum Goal {
+    HoldsAt {
+        fluent: Term,
+        time: Term,
+        positive: bool,
+    },
+    Happens {
+        action: Term,
+        start: Term,
+        end: Term,
+        parent: EventId,
+    },
+    Before(Term, Term),
+    Protect {
+        from: Term,
+        fluent: Term,
+        to: Term,
+        positive: bool,
+    },
+    Static(StaticGoal),
+    Preconditions(EventId),
+    CheckEvent(EventId),
+    CheckLink(LinkId),
+    Resolve(EventId, LinkId),
+    Refine(EventId),
+    LoopCheck(EventId, Vec<Term>),
+}
+
+#[derive(Clone, Debug)]
+enum HoldsAlt {
+    Initially(usize),
+    Reuse(EventId, usize),
+    New(usize),
+}
+
+#[derive(Clone)]
+enum Alts {
+    One,
+    Holds(Rc<[HoldsAlt]>),
+    Solutions(Rc<(Vec<Term>, Vec<Vec<Term>>)>),
+    Axioms(Rc<[usize]>),
+    Two,
+}
+
+impl Alts {
+    fn len(&self) -> usize {
+        match self {
+            Alts::One => 1,
+            Alts::Two => 2,
+            Alts::Holds(a) => a.len(),
+            Alts::Solutions(s) => s.1.len(),
+            Alts::Axioms(a) => a.len(),
+        }
+    }
+}
+
+struct Choice {
+    mark: (Mark, ResidueMark),
+    cell: Rc<Cell>,
+    alts: Alts,
+    next: usize,
+}
+
+enum Stop {
+    Budget(Budget),
+}
+
+#[derive(Copy, Clone, PartialEq, Eq)]
+enum Threat {
+    No,
+    Yes,
+    Maybe,
+}
+
+struct Search<'a> {
+    theory: &'a Theory,
+    config: &'a Config,
+    initially: Vec<Term>,
+    goal: Vec<GoalLiteral>,
+    b: Bindings,
+    r: Residue,
+    choices: Vec<Choice>,
+    bound: usize,
+    hit_depth: bool,
+    hit_events: bool,
+    stats: Stats,
+    deadline: Option<Instant>,
+    env: Env,
+    /// Per effect axiom: whether its fluent's variables all occur in its action.
+    determined: Vec<bool>,
+}
+
+fn fluent_determined_by_action(ax: &ec_logic::EffectAxiom) -> bool {
+    let mut in_action = Vec::new();
+    ax.action.for_each_var(&mut |v| in_action.push(v));
+    let mut ok = true;
+    ax.fluent.for_each_var(&mut |v| ok &= in_action.contains(&v));
+    ok
+}
+
+impl<'a> Search<'a> {
+    fn iterate(&mut self) -> Outcome {
+        let mut bound = self.config.start_depth;
+        loop {
+            self.stats.deepening_rounds += 1;
+            self.bound = bound;
+            self.hit_depth = false;
+            self.hit_events = false;
+            match self.round() {
+                Ok(Some(plan)) => {
+                    self.stats.final_bound = bound;
+                    return Outcome::Found(plan);
+                }
+                Ok(None) => {}
+                Err(Stop::Budget(b)) => return Outcome::BudgetExhausted(b),
+            }
+            if self.hit_events {
+                return Outcome::BudgetExhausted(Budget::Events);
+            }
+            if !self.hit_depth {
+                return Outcome::NoPlan;
+            }
+            if bound >= self.config.max_depth {
+                return Outcome::BudgetExhausted(Budget::Depth);
+            }
+            bound += 1;
+        }
+    }
+
+    fn mark(&self) -> (Mark, ResidueMark) {
+        (self.b.mark(), self.r.mark())
+    }
+
+    fn undo(&mut self, m: (Mark, ResidueMark)) {
+        self.b.undo(m.0);
+        self.r.undo(m.1);
+    }
+
+    fn tick(&mut self) -> Result<(), Stop> {
+        self.stats.resolution_steps += 1;
+        if let Some(max) = self.config.max_steps {
+            if self.stats.resolution_steps > max {
+                return Err(Stop::Budget(Budget::Steps));
+            }
+        }
+        if self.stats.resolution_steps % 256 == 0 {
+            if let Some(d) = self.deadline {
+                if Instant::now() >= d {
+                    return Err(Stop::Budget(Budget::Time));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One depth-first round at the current bound.
+    fn round(&mut self) -> Result<Option<Plan>, Stop> {
+        self.b = Bindings::new();
+        self.r.reset();
+        self.choices.clear();
+        let goals: Vec<Goal> = self
+            .goal
+            .clone()
+            .into_iter()
+            .map(|g| Goal::HoldsAt {
+                fluent: g.fluent,
+                time: Term::Time(END),
+                positive: g.positive,
+            })
+            .collect();
+        let mut goals = prepend(goals, None);
+        loop {
+            let cell = match goals {
+                Some(c) => c,
+                None => match self.next_stage_goal() {
+                    Some(g) => Rc::new(Cell { goal: g, next: None }),
+                    None => {
+                        if let Some(plan) = self.finish() {
+                            return Ok(Some(plan));
+                        }
+                        self.stats.validation_failures += 1;
+                        match self.backtrack()? {
+                            Some(g) => {
+                                goals = g;
+                                continue;
+                            }
+                            None => return Ok(None),
+                        }
+                    }
+                },
+            };
+            let alts = self.alternatives(&cell.goal);
+            goals = match self.try_alts(cell, alts, 0)? {
+                Some(g) => g,
+                None => match self.backtrack()? {
+                    Some(g) => g,
+                    None => return Ok(None),
+                },
+            };
+        }
+    }
+
+    fn try_alts(&mut self, cell: Rc<Cell>, alts: Alts, start: usize) -> Result<Option<Goals>, Stop> {
+        let n = alts.len();
+        for i in start..n {
+            self.tick()?;
+            let mark = self.mark();
+            if let Some(new_goals) = self.apply(&cell, &alts, i) {
+                if i + 1 < n {
+                    self.choices.push(Choice {
+                        mark,
+                        cell,
+                        alts,
+                        next: i + 1,
+                    });
+                }
+                return Ok(Some(new_goals));
+            }
+            self.undo(mark);
+        }
+        Ok(None)
+    }
+
+    fn backtrack(&mut self) -> Result<Option<Goals>, Stop> {
+        while let Some(cp) = self.choices.pop() {
+            self.stats.backtracks += 1;
+            self.undo(cp.mark);
+            if let Some(g) = self.try_alts(cp.cell, cp.alts, cp.next)? {
+                return Ok(Some(g));
+            }
+        }
+        Ok(None)
+    }
+
+    /// With no goal left: decompose the earliest abstract event, or resolve a threat
+    /// that was not decidable earlier; `None` when the plan is complete.
+    fn next_stage_goal(&mut self) -> Option<Goal> {
+        if let Some(e) = self.r.first_unrefined() {
+            return Some(Goal::Refine(e));
+        }
+        for l in 0..self.r.links.len() as LinkId {
+            for e in 0..self.r.events.len() as EventId {
+                if self.threat(e, l) != Threat::No {
+                    return Some(Goal::Resolve(e, l));
+                }
+            }
+        }
+        None
+    }
+
+    /// Time point of a time term, making one for an unbound variable.
+    fn time(&mut self, t: &Term) -> Option<TimePoint> {
+        match self.b.deref(t).clone() {
+            Term::Time(tp) => Some(tp),
+            v @ Term::Var(_) => {
+                let tp = self.r.new_time();
+                let ok = self.b.unify(&v, &Term::Time(tp));
+                debug_assert!(ok);
+                Some(tp)
+            }
+            _ => None,
+        }
+    }
+
+    fn alternatives(&mut self, goal: &Goal) -> Alts {
+        match goal {
+            Goal::HoldsAt { fluent, time, positive } => {
+                let fluent = self.b.deref(fluent).clone();
+                let mut alts = Vec::new();
+                let at_start = matches!(self.b.deref(time), Term::Time(TimePoint::START));
+                let axioms = if at_start {
+                    Vec::new()
+                } else if *positive {
+                    self.theory.initiators_of(&fluent)
+                } else {
+                    self.theory.terminators_of(&fluent)
+                };
+                // Reuse first, the most recent event first: it is the likeliest not to
+                // be clipped before the goal's time. Reuse adds no event, so the order
+                // among these alternatives does not change a plan's length.
+                for e in (0..self.r.events.len() as EventId).rev() {
+                    let action = self.b.deref(&self.r.events[e as usize].action).functor();
+                    for &ax in &axioms {
+                        if self.theory.effects[ax].action.functor() == action {
+                            alts.push(HoldsAlt::Reuse(e, ax));
+                        }
+                    }
+                }
+                if *positive {
+                    for (i, f) in self.initially.iter().enumerate() {
+                        if f.functor() == fluent.functor() || matches!(fluent, Term::Var(_)) {
+                            alts.push(HoldsAlt::Initially(i));
+                        }
+                    }
+                } else {
+                    // Closed world: `not F` holds initially when no initial fluent unifies.
+                    let m = self.b.mark();
+                    let any = self.initially.iter().any(|f| {
+                        let u = self.b.unify(&fluent, f);
+                        self.b.undo(m);
+                        u
+                    });
+                    if !any {
+                        alts.push(HoldsAlt::Initially(usize::MAX));
+                    }
+                }
+                for &ax in &axioms {
+                    alts.push(HoldsAlt::New(ax));
+                }
+                Alts::Holds(alts.into())
+            }
+            Goal::Static(StaticGoal::Atom(atom, true)) => {
+                let atom = self.b.resolve(atom);
+                let mut vars = Vec::new();
+                atom.for_each_var(&mut |v| {
+                    let t = Term::Var(v);
+                    if !vars.contains(&t) {
+                        vars.push(t);
+                    }
+                });
+                let mut sols = Vec::new();
+                let mut steps = 0;
+                let goal = [StaticGoal::Atom(atom, true)];
+                let r = self
+                    .theory
+                    .statics
+                    .solve(&goal, &mut self.b, StaticLimits::default(), &mut steps, &mut |b| {
+                        sols.push(vars.iter().map(|v| b.resolve(v)).collect());
+                        Flow::Continue
+                    });
+                self.stats.resolution_steps += steps;
+                if r.is_err() {
+                    sols.clear();
+                }
+                Alts::Solutions(Rc::new((vars, sols)))
+            }
+            Goal::Preconditions(e) => {
+                let action = self.r.events[*e as usize].action.clone();
+                let ids: Vec<usize> = self
+                    .theory
+                    .effects_of(&action)
+                    .iter()
+                    .copied()
+                    .filter(|&i| self.theory.effects[i].kind == EffectKind::Initiates)
+                    .collect();
+                if ids.is_empty() { Alts::One } else { Alts::Axioms(ids.into()) }
+            }
+            Goal::Refine(e) => {
+                let action = self.r.events[*e as usize].action.clone();
+                Alts::Axioms(self.theory.decompositions_of(&action).to_vec().into())
+            }
+            Goal::Resolve(e, l) => {
+                if self.threat(*e, *l) == Threat::No {
+                    Alts::One
+                } else {
+                    Alts::Two
+                }
+            }
+            _ => Alts::One,
+        }
+    }
+
+    /// Tries alternative `i` of the goal in `cell`; the new goal list on success.
+    fn apply(&mut self, cell: &Rc<Cell>, alts: &Alts, i: usize) -> Option<Goals> {
+        let rest = cell.next.clone();
+        match (&cell.goal, alts) {
+            (Goal::HoldsAt { fluent, time, positive }, Alts::Holds(list)) => {
+                let t = self.time(time)?;
+                self.holds_alt(fluent, t, *positive, &list[i], rest)
+            }
+            (Goal::Happens { action, start, end, parent }, _) => {
+                let s = self.time(start)?;
+                let e = self.time(end)?;
+                let kind = self.theory.action_kind(self.b.deref(action))?;
+                if kind == ActionKind::Primitive {
+                    if let Some(existing) = self.r.primitive_at(s) {
+                        let other = self.r.events[existing as usize].action.clone();
+                        return self.b.unify(&other, action).then_some(rest);
+                    }
+                    let id = self.add_event(action.clone(), s, s, kind, Some(*parent), false)?;
+                    Some(prepend(vec![Goal::Preconditions(id), Goal::CheckEvent(id)], rest))
+                } else {
+                    if !self.r.add_before(s, e) {
+                        return None;
+                    }
+                    let id = self.add_event(action.clone(), s, e, kind, Some(*parent), false)?;
+                    Some(prepend(vec![Goal::CheckEvent(id), Goal::Refine(id)], rest))
+                }
+            }
+            (Goal::Before(a, b), _) => {
+                let (a, b) = (self.time(a)?, self.time(b)?);
+                self.r.add_before(a, b).then_some(rest)
+            }
+            (Goal::Protect { from, fluent, to, positive }, _) => {
+                let (from, to) = (self.time(from)?, self.time(to)?);
+                let l = self.r.add_link(Link {
+                    from,
+                    fluent: fluent.clone(),
+                    to,
+                    positive: *positive,
+                    ground: false,
+                });
+                Some(cons(Goal::CheckLink(l), rest))
+            }
+            (Goal::Static(StaticGoal::Atom(_, true)), Alts::Solutions(s)) => {
+                let (vars, sols) = &**s;
+                for (v, val) in vars.iter().zip(&sols[i]) {
+                    if !self.b.unify(v, val) {
+                        return None;
+                    }
+                }
+                Some(rest)
+            }
+            (Goal::Static(StaticGoal::Atom(atom, false)), _) => {
+                let mut steps = 0;
+                let goal = [StaticGoal::Atom(atom.clone(), true)];
+                let provable = self
+                    .theory
+                    .statics
+                    .provable(&goal, &mut self.b, StaticLimits::default(), &mut steps);
+                self.stats.resolution_steps += steps;
+                (provable == Ok(false)).then_some(rest)
+            }
+            (Goal::Static(StaticGoal::Compare(op, l, r, positive)), _) => {
+                let mark = self.b.mark();
+                let holds = ec_logic::statics::compare(*op, l, r, &mut self.b).ok()?;
+                if !*positive {
+                    // `not X = Y` keeps no binding.
+                    self.b.undo(mark);
+                }
+                (holds == *positive).then_some(rest)
+            }
+            (Goal::Preconditions(e), Alts::Axioms(ids)) => {
+                let ev = self.r.events[*e as usize].clone();
+                let ax = &self.theory.effects[ids[i]];
+                self.env.reset(ax.nvars);
+                let mut env = std::mem::take(&mut self.env);
+                env.set(ax.time, Term::Time(ev.start));
+                let ok = self.b.unify_pattern(&ax.action, &mut env, &ev.action);
+                let goals = ok.then(|| self.body_goals(&ax.body, &mut env, None));
+                self.env = env;
+                self.r.set_support(*e, ids[i]);
+                Some(prepend(goals?, rest))
+            }
+            (Goal::Preconditions(_), Alts::One) => Some(rest),
+            (Goal::CheckEvent(e), _) => {
+                let mut goals = Vec::new();
+                for l in 0..self.r.links.len() as LinkId {
+                    if self.threat(*e, l) == Threat::Yes {
+                        goals.push(Goal::Resolve(*e, l));
+                    }
+                }
+                Some(prepend(goals, rest))
+            }
+            (Goal::CheckLink(l), _) => {
+                let mut goals = Vec::new();
+                for e in 0..self.r.events.len() as EventId {
+                    if self.threat(e, *l) == Threat::Yes {
+                        goals.push(Goal::Resolve(e, *l));
+                    }
+                }
+                Some(prepend(goals, rest))
+            }
+            (Goal::Resolve(..), Alts::One) => Some(rest),
+            (Goal::Resolve(e, l), Alts::Two) => {
+                let at = self.r.events[*e as usize].end;
+                let link = &self.r.links[*l as usize];
+                let (from, to) = (link.from, link.to);
+                let ok = if i == 0 {
+                    self.r.add_before(at, from)
+                } else {
+                    self.r.add_before(to, at)
+                };
+                ok.then_some(rest)
+            }
+            (Goal::Refine(e), Alts::Axioms(ids)) => self.refine(*e, ids[i], rest),
+            (Goal::LoopCheck(e, guards), _) => {
+                let action = self.b.resolve(&self.r.events[*e as usize].action);
+                let guards: Vec<Term> = guards.iter().map(|g| self.b.resolve(g)).collect();
+                let key = (action, guards);
+                let mut up = self.r.events[*e as usize].parent;
+                while let Some(p) = up {
+                    if self.r.loop_key(p) == Some(&key) {
+                        self.stats.loop_cuts += 1;
+                        return None;
+                    }
+                    up = self.r.events[p as usize].parent;
+                }
+                self.r.set_loop_key(*e, key);
+                Some(rest)
+            }
+            _ => None,
+        }
+    }
+
+    fn add_event(
+        &mut self,
+        action: Term,
+        start: TimePoint,
+        end: TimePoint,
+        kind: ActionKind,
+        parent: Option<EventId>,
+        abduced: bool,
+    ) -> Option<EventId> {
+        if self.r.events.len() >= self.config.max_events {
+            self.hit_events = true;
+            return None;
+        }
+        self.r.add_event(Event {
+            action,
+            start,
+            end,
+            kind,
+            parent,
+            abduced,
+            ground: false,
+            effects: None,
+        })
+    }
+
+    fn holds_alt(&mut self, fluent: &Term, t: TimePoint, positive: bool, alt: &HoldsAlt, rest: Goals) -> Option<Goals> {
+        match *alt {
+            HoldsAlt::Initially(i) => {
+                if positive {
+                    let f = self.initially[i].clone();
+                    if !self.b.unify(fluent, &f) {
+                        return None;
+                    }
+                }
+                if t == TimePoint::START {
+                    return Some(rest);
+                }
+                let l = self.r.add_link(Link {
+                    from: TimePoint::START,
+                    fluent: fluent.clone(),
+                    to: t,
+                    positive,
+                    ground: false,
+                });
+                Some(cons(Goal::CheckLink(l), rest))
+            }
+            HoldsAlt::Reuse(e, ax_id) => {
+                let ev = self.r.events[e as usize].clone();
+                let ax = &self.theory.effects[ax_id];
+                let mut env = Env::new(ax.nvars);
+                env.set(ax.time, Term::Time(ev.start));
+                if !self.b.unify_pattern(&ax.action, &mut env, &ev.action)
+                    || !self.b.unify_pattern(&ax.fluent, &mut env, fluent)
+                {
+                    return None;
+                }
+                if !self.r.add_before(ev.end, t) {
+                    return None;
+                }
+                // The event's preconditions for this axiom are proved (and protected)
+                // already: do not prove them again.
+                let proved = self.r.support(e) == Some(ax_id) && self.determined[ax_id];
+                let mut goals = if proved {
+                    Vec::new()
+                } else {
+                    self.body_goals(&ax.body, &mut env, None)
+                };
+                let l = self.r.add_link(Link {
+                    from: ev.end,
+                    fluent: fluent.clone(),
+                    to: t,
+                    positive,
+                    ground: false,
+                });
+                goals.push(Goal::CheckLink(l));
+                Some(prepend(goals, rest))
+            }
+            HoldsAlt::New(ax_id) => {
+                if self.r.abduced() >= self.bound {
+                    self.hit_depth = true;
+                    return None;
+                }
+                let ax = &self.theory.effects[ax_id];
+                let mut env = Env::new(ax.nvars);
+                let action = self.b.instantiate(&ax.action, &mut env);
+                if !self.b.unify_pattern(&ax.fluent, &mut env, fluent) {
+                    return None;
+                }
+                let kind = self.theory.action_kind(&action)?;
+                let start = self.r.new_time();
+                let end = match kind {
+                    ActionKind::Primitive => start,
+                    ActionKind::Compound => self.r.new_time(),
+                };
+                if (kind == ActionKind::Compound && !self.r.add_before(start, end)) || !self.r.add_before(end, t) {
+                    return None;
+                }
+                // The event keeps the instantiated action, whose variables the body binds.
+                let e = self.add_event(action, start, end, kind, None, true)?;
+                self.r.set_support(e, ax_id);
+                env.set(ax.time, Term::Time(start));
+                let mut goals = self.body_goals(&ax.body, &mut env, None);
+                let l = self.r.add_link(Link {
+                    from: end,
+                    fluent: fluent.clone(),
+                    to: t,
+                    positive,
+                    ground: false,
+                });
+                goals.push(Goal::CheckEvent(e));
+                goals.push(Goal::CheckLink(l));
+                self.stats.abduced_events += 1;
+                Some(prepend(goals, rest))
+            }
+        }
+    }
+
+    fn refine(&mut self, e: EventId, decomposition: usize, rest: Goals) -> Option<Goals> {
+        let ev = self.r.events[e as usize].clone();
+        let d = &self.theory.decompositions[decomposition];
+        let mut env = Env::new(d.nvars);
+        env.set(d.start, Term::Time(ev.start));
+        env.set(d.end, Term::Time(ev.end));
+        if !self.b.unify_pattern(&d.action, &mut env, &ev.action) {
+            return None;
+        }
+        self.r.set_refined(e);
+        self.stats.refinements += 1;
+        let mut goals = self.body_goals(&d.body, &mut env, Some(e));
+        if self.config.loop_check {
+            // The key is the action and its guards (HoldsAt at the start); check it as
+            // soon as the guards are proved, before any sub-action is decomposed.
+            let guards: Vec<Term> = goals
+                .iter()
+                .filter_map(|g| match g {
+                    Goal::HoldsAt { fluent, time, .. } if *time == Term::Time(ev.start) => Some(fluent.clone()),
+                    _ => None,
+                })
+                .collect();
+            let at = goals
+                .iter()
+                .position(|g| matches!(g, Goal::Happens { .. }))
+                .unwrap_or(goals.len());
+            goals.insert(at, Goal::LoopCheck(e, guards));
+        }
+        Some(prepend(goals, rest))
+    }
+
+    /// Run-time goals for a clause body; `parent` is the compound event being decomposed.
+    fn body_goals(&mut self, body: &[Literal], env: &mut Env, parent: Option<EventId>) -> Vec<Goal> {
+        let mut goals = Vec::with_capacity(body.len());
+        for lit in body {
+            let g = match lit {
+                Literal::HoldsAt { fluent, time, positive } => Goal::HoldsAt {
+                    fluent: self.b.instantiate(fluent, env),
+                    time: self.b.instantiate(time, env),
+                    positive: *positive,
+                },
+                Literal::Happens { action, start, end } => Goal::Happens {
+                    action: self.b.instantiate(action, env),
+                    start: self.b.instantiate(start, env),
+                    end: self.b.instantiate(end, env),
+                    parent: parent.expect("Happens only in decomposition bodies"),
+                },
+                Literal::Before { earlier, later } => {
+                    Goal::Before(self.b.instantiate(earlier, env), self.b.instantiate(later, env))
+                }
+                Literal::NotClipped { from, fluent, to } => Goal::Protect {
+                    from: self.b.instantiate(from, env),
+                    fluent: self.b.instantiate(fluent, env),
+                    to: self.b.instantiate(to, env),
+                    positive: true,
+                },
+                Literal::Static { .. } | Literal::Compare { .. } => Goal::Static(lit.to_static_goal(&mut self.b, env)),
+            };
+            goals.push(g);
+        }
+        goals
+    }
+
+    /// Caches event `e`'s action in resolved form once it is ground.
+    fn ground_event(&mut self, e: EventId) -> bool {
+        let ev = &self.r.events[e as usize];
+        if ev.ground {
+            return true;
+        }
+        let a = self.b.resolve(&ev.action);
+        if a.is_ground() {
+            let effects = self.ground_effects(&a);
+            self.r.set_ground_action(e, a, Rc::new(effects));
+            return true;
+        }
+        false
+    }
+
+    /// The fluents a ground action terminates and initiates, whatever the state: effect
+    /// axioms whose static conditions hold (fluent conditions are assumed to hold, which
+    /// errs on the side of seeing a threat).
+    fn ground_effects(&mut self, action: &Term) -> GroundEffects {
+        let mut out = GroundEffects::default();
+        let mut env = std::mem::take(&mut self.env);
+        for &ax_id in self.theory.effects_of(action) {
+            let ax = &self.theory.effects[ax_id];
+            if !self.determined[ax_id] {
+                out.open = true;
+                continue;
+            }
+            env.reset(ax.nvars);
+            if !ec_logic::bindings::match_ground(&ax.action, &mut env, action) {
+                continue;
+            }
+            let mark = self.b.mark();
+            let statics: Vec<StaticGoal> = ax
+                .body
+                .iter()
+                .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
+                .map(|lit| lit.to_static_goal(&mut self.b, &mut env))
+                .collect();
+            let mut steps = 0;
+            let holds = statics.is_empty()
+                || self
+                    .theory
+                    .statics
+                    .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
+                    .unwrap_or(true);
+            self.stats.resolution_steps += steps;
+            if holds {
+                let f = self.b.instantiate(&ax.fluent, &mut env);
+                let f = self.b.resolve(&f);
+                match ax.kind {
+                    EffectKind::Terminates => out.terminates.push(f),
+                    EffectKind::Initiates => out.initiates.push(f),
+                }
+            }
+            self.b.undo(mark);
+        }
+        self.env = env;
+        out
+    }
+
+    /// Caches link `l`'s fluent in resolved form once it is ground.
+    fn ground_link(&mut self, l: LinkId) -> bool {
+        let link = &self.r.links[l as usize];
+        if link.ground {
+            return true;
+        }
+        let f = self.b.resolve(&link.fluent);
+        if f.is_ground() {
+            self.r.set_ground_fluent(l, f);
+            return true;
+        }
+        false
+    }
+
+    /// Whether event `e` may clip (or declip) link `l` inside its interval.
+    fn threat(&mut self, e: EventId, l: LinkId) -> Threat {
+        let ev = &self.r.events[e as usize];
+        if ev.kind == ActionKind::Compound && self.r.is_refined(e) {
+            return Threat::No;
+        }
+        let (at, from, to) = (ev.end, self.r.links[l as usize].from, self.r.links[l as usize].to);
+        if at == from || at == to {
+            return Threat::No;
+        }
+        if self.ground_event(e) && self.ground_link(l) {
+            return self.ground_threat(e, l);
+        }
+        self.general_threat(e, l)
+    }
+
+    /// [`Self::threat`] when both the action and the fluent are ground: one-sided matching,
+    /// no allocation.
+    fn ground_threat(&mut self, e: EventId, l: LinkId) -> Threat {
+        let ev = &self.r.events[e as usize];
+        let link = &self.r.links[l as usize];
+        if let Some(effects) = ev.effects.as_ref().filter(|fx| !fx.open) {
+            let list = if link.positive { &effects.terminates } else { &effects.initiates };
+            if !list.contains(&link.fluent) {
+                return Threat::No;
+            }
+            let (at, from, to) = (ev.end, link.from, link.to);
+            if self.r.precedes(at, from) || self.r.precedes(to, at) {
+                return Threat::No;
+            }
+            return Threat::Yes;
+        }
+        let wanted = if link.positive {
+            EffectKind::Terminates
+        } else {
+            EffectKind::Initiates
+        };
+        let mut env = std::mem::take(&mut self.env);
+        let mut result = Threat::No;
+        for &ax_id in self.theory.effects_of(&ev.action) {
+            let ax = &self.theory.effects[ax_id];
+            if ax.kind != wanted || ax.fluent.functor().is_some_and(|f| Some(f) != link.fluent.functor()) {
+                continue;
+            }
+            env.reset(ax.nvars);
+            if !(ec_logic::bindings::match_ground(&ax.action, &mut env, &ev.action)
+                && ec_logic::bindings::match_ground(&ax.fluent, &mut env, &link.fluent))
+            {
+                continue;
+            }
+            if ax.body.iter().all(|lit| !matches!(lit, Literal::Static { .. } | Literal::Compare { .. })) {
+                result = Threat::Yes;
+                break;
+            }
+            let mark = self.b.mark();
+            let statics: Vec<StaticGoal> = ax
+                .body
+                .iter()
+                .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
+                .map(|lit| lit.to_static_goal(&mut self.b, &mut env))
+                .collect();
+            let mut steps = 0;
+            let ok = self
+                .theory
+                .statics
+                .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
+                .unwrap_or(true);
+            self.stats.resolution_steps += steps;
+            self.b.undo(mark);
+            if ok {
+                result = Threat::Yes;
+                break;
+            }
+        }
+        self.env = env;
+        if result == Threat::Yes {
+            let (at, from, to) = (ev.end, link.from, link.to);
+            if self.r.precedes(at, from) || self.r.precedes(to, at) {
+                return Threat::No;
+            }
+        }
+        result
+    }
+
+    /// [`Self::threat`] with variables still unbound: a match that needs a binding is a
+    /// possible threat (`Maybe`), decided later.
+    fn general_threat(&mut self, e: EventId, l: LinkId) -> Threat {
+        let ev = &self.r.events[e as usize];
+        let at = ev.end;
+        let action = ev.action.clone();
+        let link = self.r.links[l as usize].clone();
+        if at == link.from || at == link.to {
+            return Threat::No;
+        }
+        let wanted = if link.positive {
+            EffectKind::Terminates
+        } else {
+            EffectKind::Initiates
+        };
+        let mut result = Threat::No;
+        for &ax_id in self.theory.effects_of(&action) {
+            let ax = &self.theory.effects[ax_id];
+            if ax.kind != wanted {
+                continue;
+            }
+            let mark = self.b.mark();
+            self.env.reset(ax.nvars);
+            let mut env = std::mem::take(&mut self.env);
+            let matched = self.b.unify_pattern(&ax.action, &mut env, &action)
+                && self.b.unify_pattern(&ax.fluent, &mut env, &link.fluent);
+            let bound_runtime = self.b.mark() != mark;
+            let verdict = if !matched {
+                Threat::No
+            } else {
+                // Static conditions decide; fluent conditions are assumed to hold.
+                let statics: Vec<StaticGoal> = ax
+                    .body
+                    .iter()
+                    .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
+                    .map(|lit| lit.to_static_goal(&mut self.b, &mut env))
+                    .collect();
+                let mut steps = 0;
+                let ok = statics.is_empty()
+                    || self
+                        .theory
+                        .statics
+                        .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
+                        .unwrap_or(true);
+                self.stats.resolution_steps += steps;
+                match (ok, bound_runtime) {
+                    (false, _) => Threat::No,
+                    (true, true) => Threat::Maybe,
+                    (true, false) => Threat::Yes,
+                }
+            };
+            self.b.undo(mark);
+            self.env = env;
+            if verdict == Threat::Yes {
+                result = Threat::Yes;
+                break;
+            }
+            if verdict == Threat::Maybe {
+                result = Threat::Maybe;
+            }
+        }
+        // Only an event that could affect the fluent needs the (costlier) ordering test.
+        if result != Threat::No && (self.r.precedes(at, link.from) || self.r.precedes(link.to, at)) {
+            return Threat::No;
+        }
+        result
+    }
+
+    /// The plan, if its primitives replay from the initial state to the goal.
+    fn finish(&mut self) -> Option<Plan> {
+        let order = self.r.linearize();
+        let mut rank = vec![0usize; order.len()];
+        for (i, t) in order.iter().enumerate() {
+            rank[t.0 as usize] = i;
+        }
+        let events: Vec<PlanEvent> = self
+            .r
+            .events
+            .iter()
+            .map(|e| PlanEvent {
+                action: self.b.resolve(&e.action),
+                start: e.start,
+                end: e.end,
+                kind: e.kind,
+                parent: e.parent,
+                abduced: e.abduced,
+            })
+            .collect();
+        let mut primitives: Vec<usize> = (0..events.len())
+            .filter(|&i| events[i].kind == ActionKind::Primitive)
+            .collect();
+        primitives.sort_by_key(|&i| rank[events[i].start.0 as usize]);
+        let actions: Vec<Term> = primitives.iter().map(|&i| events[i].action.clone()).collect();
+        let goal: Vec<GoalLiteral> = self
+            .goal
+            .iter()
+            .map(|g| GoalLiteral {
+                fluent: self.b.resolve(&g.fluent),
+                positive: g.positive,
+            })
+            .collect();
+        ec_logic::narrative::replay(self.theory, &self.initially, &actions, &goal).ok()?;
+        Some(Plan {
+            events,
+            orderings: self.r.orderings(),
+            order: primitives,
+            time_rank: rank,
+            goal,
+        })
+    }
+}

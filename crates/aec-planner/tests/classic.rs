@@ -1,0 +1,169 @@
+//! Textbook event-calculus planning problems, solved and validated.
+
+use aec_planner::{Config, Outcome, Plan, Planner, Stats};
+use ec_logic::domain_file::{DomainFile, load_file, load_str};
+use ec_logic::narrative::replay;
+use std::path::{Path, PathBuf};
+
+fn domain(name: &str) -> DomainFile {
+    let path: PathBuf = [env!("CARGO_MANIFEST_DIR"), "..", "..", "domains", "aec", name].iter().collect();
+    load_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn solve(d: &DomainFile) -> (Plan, Stats) {
+    let (outcome, stats) = Planner::new(&d.theory, Config::default()).plan(&d.problem);
+    match outcome {
+        Outcome::Found(p) => {
+            replay(&d.theory, &d.problem.initially, &p.primitives(), &d.problem.goal)
+                .expect("a plan found must replay valid");
+            assert_eq!(stats.validation_failures, 0, "every complete candidate should already be valid");
+            (p, stats)
+        }
+        other => panic!("expected a plan, got {}", other.status()),
+    }
+}
+
+fn texts(p: &Plan) -> Vec<String> {
+    p.primitives().iter().map(|a| a.to_string()).collect()
+}
+
+#[test]
+fn chain_of_rooms_flat() {
+    let d = domain("rooms-chain.ron");
+    let (p, stats) = solve(&d);
+    let expected: Vec<String> = (1..10).map(|i| format!("Go(n{i}, n{})", i + 1)).collect();
+    assert_eq!(texts(&p), expected);
+    // Iterative deepening: the bound rises from 0 to the plan length.
+    assert_eq!(stats.final_bound, 9);
+    assert_eq!(stats.deepening_rounds, 10);
+}
+
+#[test]
+fn chain_of_rooms_compound() {
+    let d = domain("rooms-chain-compound.ron");
+    let (p, stats) = solve(&d);
+    let expected: Vec<String> = (1..10).map(|i| format!("Go(n{i}, n{})", i + 1)).collect();
+    assert_eq!(texts(&p), expected);
+    // One abduced GoTo(n10), decomposed recursively: the bound stays at 1.
+    assert_eq!(stats.final_bound, 1);
+    assert!(stats.loop_cuts > 0, "stepping back towards n1 is refused by the loop check");
+    // The tree: GoTo(n10) holds Go(n1, n2) and GoTo(n10) again, nine levels deep.
+    let tree = p.tree_text();
+    assert!(tree.starts_with("GoTo(n10)\n  Go(n1, n2)\n  GoTo(n10)\n    Go(n2, n3)\n"), "{tree}");
+    // The compound action guides the search: at ten rooms it already takes over three
+    // times fewer steps than the flat planner (the gap grows with the chain, see
+    // docs/performance.md).
+    let (_, flat) = solve(&domain("rooms-chain.ron"));
+    assert!(
+        stats.resolution_steps * 3 < flat.resolution_steps,
+        "{} vs {}",
+        stats.resolution_steps,
+        flat.resolution_steps
+    );
+}
+
+/// A 3 × 3 grid of rooms r<row><col>, doors between 4-neighbours.
+fn grid(goal: &str) -> DomainFile {
+    let mut facts = Vec::new();
+    for r in 0..3 {
+        for c in 0..3 {
+            for (dr, dc) in [(0, 1), (1, 0), (0, -1), (-1, 0)] {
+                let (r2, c2) = (r + dr, c + dc);
+                if (0..3).contains(&r2) && (0..3).contains(&c2) {
+                    facts.push(format!("\"Door(r{r}{c}, r{r2}{c2})\""));
+                }
+            }
+        }
+    }
+    let text = format!(
+        r#"(
+    fluents: ["In(room)"],
+    primitives: ["Pass(from, to)"],
+    statics: ["Door(from, to)"],
+    axioms: [
+        "Initiates(Pass(X, Y), In(Y), T) <- HoldsAt(In(X), T), Door(X, Y)",
+        "Terminates(Pass(X, Y), In(X), T)",
+    ],
+    facts: [{}],
+    initially: ["In(r00)"],
+    goal: ["{goal}"],
+)"#,
+        facts.join(", ")
+    );
+    load_str(&text, Path::new("grid.ron"), "grid").unwrap()
+}
+
+#[test]
+fn grid_of_rooms() {
+    let d = grid("In(r22)");
+    let (p, stats) = solve(&d);
+    // Four passes is the Manhattan distance; iterative deepening finds a shortest plan.
+    assert_eq!(p.primitives().len(), 4);
+    assert_eq!(stats.final_bound, 4);
+    let d = grid("In(r11)");
+    let (p, _) = solve(&d);
+    assert_eq!(p.primitives().len(), 2);
+}
+
+#[test]
+fn shopping_with_independent_goals() {
+    let d = domain("shopping.ron");
+    let (p, _) = solve(&d);
+    let plan = texts(&p);
+    // Go to the supermarket once for both milk and bread, then the hardware shop.
+    assert_eq!(plan.len(), 5, "{plan:?}");
+    for a in ["Buy(milk, supermarket)", "Buy(bread, supermarket)", "Buy(drill, hardware)"] {
+        assert!(plan.contains(&a.to_string()), "{plan:?} lacks {a}");
+    }
+}
+
+#[test]
+fn ladder_fluent_must_not_be_clipped() {
+    let d = domain("ladder.ron");
+    let (p, _) = solve(&d);
+    assert_eq!(texts(&p), ["Climb()", "PaintCeiling()", "Descend()", "PaintLadder()"]);
+    // Painting the ladder first would clip Dry(ladder) before the climb: not executable.
+    let bad: Vec<_> = ["PaintLadder()", "Climb()", "PaintCeiling()"]
+        .iter()
+        .map(|a| d.theory.parse_ground_term(a).unwrap())
+        .collect();
+    assert!(replay(&d.theory, &d.problem.initially, &bad, &d.problem.goal).is_err());
+}
+
+#[test]
+fn goal_already_true_needs_no_action() {
+    let mut d = domain("rooms-chain.ron");
+    d.problem.goal = vec![d.theory.parse_goal("At(n1)").unwrap().0];
+    let (p, stats) = solve(&d);
+    assert!(p.primitives().is_empty());
+    assert_eq!(stats.deepening_rounds, 1);
+}
+
+#[test]
+fn unreachable_goal_is_no_plan_or_depth_budget() {
+    let mut d = domain("rooms-chain.ron");
+    d.problem.goal = vec![d.theory.parse_goal("At(nowhere)").unwrap().0];
+    let config = Config {
+        max_depth: 6,
+        ..Config::default()
+    };
+    let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+    // Go(X, nowhere) is abducible but its precondition Next(X, nowhere) never holds;
+    // regression through At(X) only ends at the depth cap.
+    assert!(matches!(outcome, Outcome::BudgetExhausted(aec_planner::Budget::Depth)));
+    // With no action that can initiate the fluent at all, the search proves there is none.
+    let mut d = domain("ladder.ron");
+    d.problem.goal = vec![d.theory.parse_goal("Dry(ceiling)").unwrap().0];
+    let (outcome, _) = Planner::new(&d.theory, Config::default()).plan(&d.problem);
+    assert!(matches!(outcome, Outcome::NoPlan), "{}", outcome.status());
+}
+
+#[test]
+fn expansions_are_deterministic() {
+    let d = domain("shopping.ron");
+    let (a, sa) = solve(&d);
+    let (b, sb) = solve(&d);
+    assert_eq!(texts(&a), texts(&b));
+    assert_eq!(sa.resolution_steps, sb.resolution_steps);
+    assert_eq!(sa.backtracks, sb.backtracks);
+}

@@ -98,7 +98,7 @@ pub struct Residue {
     primitive_at: Vec<Option<EventId>>,
     refined: Vec<bool>,
     loop_keys: Vec<Option<(Term, Vec<Term>)>>,
-    support: Vec<Option<usize>>,
+    support: Vec<bool>,
     log: Vec<Change>,
     abduced: usize,
     stamp: Vec<u32>,
@@ -150,7 +150,7 @@ impl Residue {
                 Change::Refined(e) => self.refined[e as usize] = false,
                 Change::Primitive(t) => self.primitive_at[t.0 as usize] = None,
                 Change::LoopKey(e) => self.loop_keys[e as usize] = None,
-                Change::Support(e) => self.support[e as usize] = None,
+                Change::Support(e) => self.support[e as usize] = false,
                 Change::Action(e, old) => {
                     if let Some(ev) = self.events.get_mut(e as usize) {
                         ev.action = old;
@@ -212,7 +212,7 @@ impl Residue {
         self.events.push(event);
         self.refined.push(false);
         self.loop_keys.push(None);
-        self.support.push(None);
+        self.support.push(false);
         Some(id)
     }
 
@@ -243,14 +243,15 @@ impl Residue {
         self.loop_keys[e as usize].as_ref()
     }
 
-    /// The effect axiom whose preconditions were proved for event `e`, if any.
-    pub fn support(&self, e: EventId) -> Option<usize> {
+    /// Whether event `e`'s preconditions are proved (or queued to be, before the plan
+    /// can be complete).
+    pub fn supported(&self, e: EventId) -> bool {
         self.support[e as usize]
     }
 
-    /// Records that the preconditions of effect axiom `axiom` were proved for event `e`.
-    pub fn set_support(&mut self, e: EventId, axiom: usize) {
-        self.support[e as usize] = Some(axiom);
+    /// Records that event `e`'s preconditions are proved or queued.
+    pub fn set_supported(&mut self, e: EventId) {
+        self.support[e as usize] = true;
         self.log.push(Change::Support(e));
     }
 

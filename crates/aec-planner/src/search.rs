@@ -139,7 +139,9 @@ enum Goal {
         positive: bool,
     },
     Static(StaticGoal),
-    Preconditions(EventId),
+    /// Prove the bodies of every Initiates axiom of the event's action, but the one
+    /// already being proved.
+    Preconditions(EventId, Option<usize>),
     CheckEvent(EventId),
     CheckLink(LinkId),
     Resolve(EventId, LinkId),
@@ -455,17 +457,6 @@ impl<'a> Search<'a> {
                 }
                 Alts::Solutions(Rc::new((vars, sols)))
             }
-            Goal::Preconditions(e) => {
-                let action = self.r.events[*e as usize].action.clone();
-                let ids: Vec<usize> = self
-                    .theory
-                    .effects_of(&action)
-                    .iter()
-                    .copied()
-                    .filter(|&i| self.theory.effects[i].kind == EffectKind::Initiates)
-                    .collect();
-                if ids.is_empty() { Alts::One } else { Alts::Axioms(ids.into()) }
-            }
             Goal::Refine(e) => {
                 let action = self.r.events[*e as usize].action.clone();
                 Alts::Axioms(self.theory.decompositions_of(&action).to_vec().into())
@@ -499,7 +490,7 @@ impl<'a> Search<'a> {
                         return self.b.unify(&other, action).then_some(rest);
                     }
                     let id = self.add_event(action.clone(), s, s, kind, Some(*parent), false)?;
-                    Some(prepend(vec![Goal::Preconditions(id), Goal::CheckEvent(id)], rest))
+                    Some(prepend(vec![Goal::Preconditions(id, None), Goal::CheckEvent(id)], rest))
                 } else {
                     if !self.r.add_before(s, e) {
                         return None;
@@ -551,19 +542,27 @@ impl<'a> Search<'a> {
                 }
                 (holds == *positive).then_some(rest)
             }
-            (Goal::Preconditions(e), Alts::Axioms(ids)) => {
+            (Goal::Preconditions(e, skip), _) => {
                 let ev = self.r.events[*e as usize].clone();
-                let ax = &self.theory.effects[ids[i]];
-                self.env.reset(ax.nvars);
-                let mut env = std::mem::take(&mut self.env);
-                env.set(ax.time, Term::Time(ev.start));
-                let ok = self.b.unify_pattern(&ax.action, &mut env, &ev.action);
-                let goals = ok.then(|| self.body_goals(&ax.body, &mut env, None));
-                self.env = env;
-                self.r.set_support(*e, ids[i]);
-                Some(prepend(goals?, rest))
+                let mut goals = Vec::new();
+                for &ax_id in self.theory.effects_of(&ev.action) {
+                    let ax = &self.theory.effects[ax_id];
+                    if ax.kind != EffectKind::Initiates || Some(ax_id) == *skip {
+                        continue;
+                    }
+                    let mut env = Env::new(ax.nvars);
+                    env.set(ax.time, Term::Time(ev.start));
+                    let mark = self.b.mark();
+                    if !self.b.unify_pattern(&ax.action, &mut env, &ev.action) {
+                        // The axiom is about other instances of the action.
+                        self.b.undo(mark);
+                        continue;
+                    }
+                    goals.extend(self.body_goals(&ax.body, &mut env, None));
+                }
+                self.r.set_supported(*e);
+                Some(prepend(goals, rest))
             }
-            (Goal::Preconditions(_), Alts::One) => Some(rest),
             (Goal::CheckEvent(e), _) => {
                 let mut goals = Vec::new();
                 for l in 0..self.r.links.len() as LinkId {
@@ -675,7 +674,7 @@ impl<'a> Search<'a> {
                 }
                 // The event's preconditions for this axiom are proved (and protected)
                 // already: do not prove them again.
-                let proved = self.r.support(e) == Some(ax_id) && self.determined[ax_id];
+                let proved = self.r.supported(e) && self.determined[ax_id];
                 let mut goals = if proved {
                     Vec::new()
                 } else {
@@ -713,7 +712,7 @@ impl<'a> Search<'a> {
                 }
                 // The event keeps the instantiated action, whose variables the body binds.
                 let e = self.add_event(action, start, end, kind, None, true)?;
-                self.r.set_support(e, ax_id);
+                self.r.set_supported(e);
                 env.set(ax.time, Term::Time(start));
                 let mut goals = self.body_goals(&ax.body, &mut env, None);
                 let l = self.r.add_link(Link {
@@ -723,6 +722,7 @@ impl<'a> Search<'a> {
                     positive,
                     ground: false,
                 });
+                goals.push(Goal::Preconditions(e, Some(ax_id)));
                 goals.push(Goal::CheckEvent(e));
                 goals.push(Goal::CheckLink(l));
                 self.stats.abduced_events += 1;
@@ -1053,7 +1053,12 @@ impl<'a> Search<'a> {
                 positive: g.positive,
             })
             .collect();
-        ec_logic::narrative::replay(self.theory, &self.initially, &actions, &goal).ok()?;
+        if let Err(e) = ec_logic::narrative::replay(self.theory, &self.initially, &actions, &goal) {
+            if std::env::var_os("AEC_DEBUG").is_some() {
+                eprintln!("replay failed: {e}\n{actions:?}");
+            }
+            return None;
+        }
         Some(Plan {
             events,
             orderings: self.r.orderings(),

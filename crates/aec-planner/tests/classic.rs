@@ -167,3 +167,40 @@ fn expansions_are_deterministic() {
     assert_eq!(sa.resolution_steps, sb.resolution_steps);
     assert_eq!(sa.backtracks, sb.backtracks);
 }
+
+#[test]
+fn paper_compound_actions_four_to_six() {
+    let d = domain("paper-navigation.ron");
+    let (p, stats) = solve(&d);
+    assert_eq!(
+        texts(&p),
+        [
+            "Turn(n2, left, 0)",
+            "Goto(n2, 100)",
+            "Turn(n3, left, 90)",
+            "Goto(n3, 100)",
+            "Turn(n4, right, 90)",
+            "Goto(n4, 100)",
+        ]
+    );
+    // One abduced abstract action; everything else comes from decomposition.
+    assert_eq!(stats.final_bound, 1);
+    let expected = "\
+GotoSpace(s1, s2)
+  GoNearestNode(n1)
+  GotoEntryNode(s1, n4, s2)
+    GoToNode(n1, n2)
+      Turn(n2, left, 0)
+      Goto(n2, 100)
+    GotoEntryNode(s1, n4, s2)
+      GoToNode(n2, n3)
+        Turn(n3, left, 90)
+        Goto(n3, 100)
+      GotoEntryNode(s1, n4, s2)
+        GoToNode(n3, n4)
+          Turn(n4, right, 90)
+          Goto(n4, 100)
+        GotoEntryNode(s1, n4, s2)
+";
+    assert_eq!(p.tree_text(), expected);
+}

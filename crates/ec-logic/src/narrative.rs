@@ -3,10 +3,10 @@
 //! Semantics (the event calculus with a closed-world initial state, for a totally ordered
 //! narrative):
 //! - the state before the first action is the initial fluents;
-//! - an action is **executable** in a state when the body of at least one of its
-//!   `Initiates` axioms holds there (its preconditions, Definition 2 of the paper); an
-//!   action with no `Initiates` axiom is executable when one of its `Terminates` axioms'
-//!   bodies holds, or when it has no effect axiom at all;
+//! - an action is **executable** in a state when the body of every one of its
+//!   `Initiates` axioms (those whose action pattern matches it) holds there: the bodies
+//!   are its preconditions (Definition 2 of the paper). An action with no `Initiates`
+//!   axiom is always executable; its `Terminates` axioms are conditional effects;
 //! - all effect axioms whose bodies hold in the state before the action fire together:
 //!   terminated fluents are removed, then initiated ones added;
 //! - the goal holds when every positive goal fluent is in the final state and no negative
@@ -68,53 +68,45 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<(
     let mut b = Bindings::new();
     let mut adds = Vec::new();
     let mut dels = Vec::new();
-    let mut any_initiates = false;
-    let mut enabled_initiates = false;
-    let mut enabled_terminates = false;
+    let mut executable = true;
     for &id in theory.effects_of(action) {
         let ax = &theory.effects[id];
         let mut env = Env::new(ax.nvars);
         let mark = b.mark();
-        if ax.kind == EffectKind::Initiates {
-            any_initiates = true;
-        }
         if b.unify_pattern(&ax.action, &mut env, action) {
             let mut results = Vec::new();
             let mut err = None;
+            let kind = ax.kind;
             eval_body(theory, state, &ax.body, &mut b, &mut env, &mut |b, env| {
                 let f = b.instantiate(&ax.fluent, &mut env.clone());
                 let f = b.resolve(&f);
-                if !f.is_ground() {
+                if f.is_ground() {
+                    results.push(f);
+                } else if kind == EffectKind::Terminates {
+                    // A variable left free terminates every instance: `Heading(H)`.
+                    results.extend(state.sorted().into_iter().filter(|s| {
+                        let m = b.mark();
+                        let u = b.unify(&f, s);
+                        b.undo(m);
+                        u
+                    }));
+                } else {
                     err = Some(format!("effect `{f}` of `{action}` is not ground"));
                     return Flow::Stop;
                 }
-                results.push(f);
                 Flow::Continue
             })?;
             if let Some(e) = err {
                 return Err(e);
             }
-            if !results.is_empty() {
-                match ax.kind {
-                    EffectKind::Initiates => {
-                        enabled_initiates = true;
-                        adds.extend(results);
-                    }
-                    EffectKind::Terminates => {
-                        enabled_terminates = true;
-                        dels.extend(results);
-                    }
-                }
+            match ax.kind {
+                EffectKind::Initiates if results.is_empty() => executable = false,
+                EffectKind::Initiates => adds.extend(results),
+                EffectKind::Terminates => dels.extend(results),
             }
         }
         b.undo(mark);
     }
-    let has_any = !theory.effects_of(action).is_empty();
-    let executable = if any_initiates {
-        enabled_initiates
-    } else {
-        !has_any || enabled_terminates
-    };
     Ok(executable.then_some((adds, dels)))
 }
 

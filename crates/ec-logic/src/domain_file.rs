@@ -154,19 +154,16 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
     })?;
     let literals = StringLiterals::scan(text);
     let mut cursor = literals.cursor();
-    let mut at = |s: &str, e: ClauseError| -> LoadError {
-        let offset = cursor.locate(s, e.offset);
-        let (line, column) = offset.map_or((0, 0), |o| line_col(text, o));
-        LoadError {
-            file: path.to_owned(),
-            line,
-            column,
-            message: e.message,
+    // Each string is taken from the file in turn, so that an error in the second of two
+    // equal strings points at the second.
+    let mut at = |s: &str| -> Located<'_> {
+        let idx = cursor.take(s);
+        Located {
+            literals: &literals,
+            idx,
+            text,
+            path,
         }
-    };
-    let origin_of = |s: &str, literals: &StringLiterals| -> Origin {
-        let (line, column) = literals.find(s).map_or((0, 0), |o| line_col(text, o));
-        Origin(format!("{}:{line}:{column}", path.display()))
     };
 
     let mut theory = Theory::new();
@@ -176,35 +173,44 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
         (&file.compounds, NameKind::Action(ActionKind::Compound)),
         (&file.statics, NameKind::Static),
     ];
+    let mut compound_at = Vec::new();
     for (list, kind) in groups {
         for sig in list {
-            theory.declare_signature(sig, kind).map_err(|e| at(sig, e))?;
+            let loc = at(sig);
+            if kind == NameKind::Action(ActionKind::Compound) {
+                compound_at.push((sig, loc.position(0)));
+            }
+            theory.declare_signature(sig, kind).map_err(|e| loc.error(e))?;
         }
     }
     for clause in &file.axioms {
-        let origin = origin_of(clause, &literals);
-        theory.add_clause(clause, origin).map_err(|e| at(clause, e))?;
+        let loc = at(clause);
+        let (line, column) = loc.position(0);
+        let origin = Origin(format!("{}:{line}:{column}", path.display()));
+        theory.add_clause(clause, origin).map_err(|e| loc.error(e))?;
     }
     for fact in &file.facts {
-        let t = theory.parse_ground_term(fact).map_err(|e| at(fact, e))?;
-        theory.add_fact(t).map_err(|message| at(fact, ClauseError { offset: 0, message }))?;
+        let loc = at(fact);
+        let t = theory.parse_ground_term(fact).map_err(|e| loc.error(e))?;
+        theory
+            .add_fact(t)
+            .map_err(|message| loc.error(ClauseError { offset: 0, message }))?;
     }
     let mut problem = Problem::default();
     for f in &file.initially {
-        problem.initially.push(theory.parse_fluent(f).map_err(|e| at(f, e))?);
+        let loc = at(f);
+        problem.initially.push(theory.parse_fluent(f).map_err(|e| loc.error(e))?);
     }
     for g in &file.goal {
-        problem.goal.push(theory.parse_goal(g).map_err(|e| at(g, e))?.0);
+        let loc = at(g);
+        problem.goal.push(theory.parse_goal(g).map_err(|e| loc.error(e))?.0);
     }
     if let Err(errors) = theory.check() {
         let first = &errors[0];
-        let sig = file
-            .compounds
+        let (line, column) = compound_at
             .iter()
-            .find(|s| syntax::parse_signature(s).is_ok_and(|(n, a)| format!("{n}/{a}") == first.name));
-        let (line, column) = sig
-            .and_then(|s| literals.find(s))
-            .map_or((0, 0), |o| line_col(text, o));
+            .find(|(s, _)| syntax::parse_signature(s).is_ok_and(|(n, a)| format!("{n}/{a}") == first.name))
+            .map_or((0, 0), |(_, pos)| *pos);
         return Err(LoadError {
             file: path.to_owned(),
             line,
@@ -335,10 +341,6 @@ impl StringLiterals {
         StringLiterals { items }
     }
 
-    fn find(&self, s: &str) -> Option<usize> {
-        self.items.iter().find(|l| l.value == s).map(|l| l.offsets[0])
-    }
-
     fn cursor(&self) -> Cursor<'_> {
         Cursor {
             literals: self,
@@ -348,14 +350,41 @@ impl StringLiterals {
 }
 
 impl Cursor<'_> {
-    /// The file offset of byte `offset` of the first not-yet-reported literal equal to `s`.
-    fn locate(&mut self, s: &str, offset: usize) -> Option<usize> {
+    /// The first literal equal to `s` not taken yet (or, failing that, the first equal).
+    fn take(&mut self, s: &str) -> Option<usize> {
         let idx = (0..self.literals.items.len())
             .find(|&i| !self.used[i] && self.literals.items[i].value == s)
             .or_else(|| self.literals.items.iter().position(|l| l.value == s))?;
         self.used[idx] = true;
-        let l = &self.literals.items[idx];
-        Some(l.offsets[offset.min(l.offsets.len() - 1)])
+        Some(idx)
+    }
+}
+
+/// Where one string of the file is, to report errors inside it.
+struct Located<'a> {
+    literals: &'a StringLiterals,
+    idx: Option<usize>,
+    text: &'a str,
+    path: &'a Path,
+}
+
+impl Located<'_> {
+    /// Line and column of byte `offset` of the string's contents (0, 0 if not found).
+    fn position(&self, offset: usize) -> (usize, usize) {
+        self.idx.map_or((0, 0), |i| {
+            let l = &self.literals.items[i];
+            line_col(self.text, l.offsets[offset.min(l.offsets.len() - 1)])
+        })
+    }
+
+    fn error(&self, e: ClauseError) -> LoadError {
+        let (line, column) = self.position(e.offset);
+        LoadError {
+            file: self.path.to_owned(),
+            line,
+            column,
+            message: e.message,
+        }
     }
 }
 

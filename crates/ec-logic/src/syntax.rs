@@ -435,8 +435,12 @@ pub fn parse_clause(text: &str) -> Result<AstClause, SyntaxError> {
                 break;
             }
         }
+        if p.tok != Tok::End {
+            return Err(p.unexpected("`,` between literals, or the end of the clause"));
+        }
+    } else if p.tok != Tok::End {
+        return Err(p.unexpected("`<-` or the end of the clause"));
     }
-    p.expect_end()?;
     Ok(AstClause { head, body })
 }
 

@@ -341,8 +341,10 @@ impl Theory {
         let Some((f, n)) = atom.functor() else {
             return Err(format!("`{atom}` is not an atom"));
         };
-        if self.kind_of(f, n) != Some(NameKind::Static) {
-            return Err(format!("`{f}/{n}` is not a declared static predicate"));
+        match self.kind_of(f, n) {
+            Some(NameKind::Static) => {}
+            Some(k) => return Err(format!("a fact must be a static predicate, but `{f}/{n}` is a {k}")),
+            None => return Err(format!("unknown static predicate `{f}/{n}`: declare it under `statics`")),
         }
         if !atom.is_ground() {
             return Err(format!("fact `{atom}` is not ground"));

@@ -93,6 +93,7 @@ impl<'t> Planner<'t> {
             deadline: self.config.timeout.map(|t| started + t),
             env: Env::default(),
             determined: self.theory.effects.iter().map(fluent_determined_by_action).collect(),
+            establishers: Default::default(),
         };
         let outcome = search.iterate();
         search.stats.wall_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -211,6 +212,7 @@ struct Search<'a> {
     env: Env,
     /// Per effect axiom: whether its fluent's variables all occur in its action.
     determined: Vec<bool>,
+    establishers: rustc_hash::FxHashMap<(Option<(ec_logic::Sym, usize)>, bool), Rc<[usize]>>,
 }
 
 fn fluent_determined_by_action(ax: &ec_logic::EffectAxiom) -> bool {
@@ -392,18 +394,35 @@ impl<'a> Search<'a> {
                 let mut alts = Vec::new();
                 let at_start = matches!(self.b.deref(time), Term::Time(TimePoint::START));
                 let axioms = if at_start {
-                    Vec::new()
-                } else if *positive {
-                    self.theory.initiators_of(&fluent)
+                    Rc::from(Vec::new())
                 } else {
-                    self.theory.terminators_of(&fluent)
+                    self.establishers(&fluent, *positive)
                 };
+                let goal_time = self.b.deref(time).clone();
                 // Reuse first, the most recent event first: it is the likeliest not to
                 // be clipped before the goal's time. Reuse adds no event, so the order
                 // among these alternatives does not change a plan's length.
                 for e in (0..self.r.events.len() as EventId).rev() {
-                    let action = self.b.deref(&self.r.events[e as usize].action).functor();
-                    for &ax in &axioms {
+                    let ev = &self.r.events[e as usize];
+                    if goal_time == Term::Time(ev.end) || goal_time == Term::Time(ev.start) {
+                        continue;
+                    }
+                    // A ground event's effects are known: skip it unless one may match.
+                    if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open) {
+                        let list = if *positive { &fx.initiates } else { &fx.terminates };
+                        let ground = fluent.is_ground() && self.b.is_ground(&fluent);
+                        if !list.iter().any(|f| {
+                            if ground {
+                                *f == fluent
+                            } else {
+                                f.functor() == fluent.functor()
+                            }
+                        }) {
+                            continue;
+                        }
+                    }
+                    let action = self.b.deref(&ev.action).functor();
+                    for &ax in axioms.iter() {
                         if self.theory.effects[ax].action.functor() == action {
                             alts.push(HoldsAlt::Reuse(e, ax));
                         }
@@ -427,7 +446,7 @@ impl<'a> Search<'a> {
                         alts.push(HoldsAlt::Initially(usize::MAX));
                     }
                 }
-                for &ax in &axioms {
+                for &ax in axioms.iter() {
                     alts.push(HoldsAlt::New(ax));
                 }
                 Alts::Holds(alts.into())
@@ -792,6 +811,22 @@ impl<'a> Search<'a> {
             goals.push(g);
         }
         goals
+    }
+
+    /// The effect axioms that may initiate (`positive`) or terminate a fluent like
+    /// `fluent`, in clause order; computed once per fluent functor.
+    fn establishers(&mut self, fluent: &Term, positive: bool) -> Rc<[usize]> {
+        let key = (fluent.functor(), positive);
+        if let Some(list) = self.establishers.get(&key) {
+            return list.clone();
+        }
+        let list: Rc<[usize]> = if positive {
+            self.theory.initiators_of(fluent).into()
+        } else {
+            self.theory.terminators_of(fluent).into()
+        };
+        self.establishers.insert(key, list.clone());
+        list
     }
 
     /// Caches event `e`'s action in resolved form once it is ground.

@@ -1,1 +1,199 @@
-fn main() {}
+//! The `hipawo` command. Thin: argument parsing and wiring of the library crates.
+//!
+//! `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain
+//! with the abductive planner (default: the shipped paper-navigation domain). The
+//! hierarchical commands of `docs/contract.md` (`plan`, `world`, `render`, `validate`)
+//! arrive with the world abstraction and the JAH domains.
+
+use aec_planner::{Config, Outcome, Plan, Planner, Stats};
+use clap::{Parser, Subcommand, ValueEnum};
+use ec_logic::domain_file::{self, DomainFile};
+use ec_logic::{GoalLiteral, Term};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Duration;
+
+/// The domain `hipawo aec` plans when given no file.
+const DEFAULT_DOMAIN: &str = include_str!("../../../domains/aec/paper-navigation.ron");
+
+#[derive(Parser)]
+#[command(name = "hipawo", version, about = "Hierarchical task planning for mobile robots (HiPAWO)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan the problem of a single-level event-calculus domain file with the abductive
+    /// planner (AEC).
+    Aec(AecArgs),
+}
+
+#[derive(clap::Args)]
+struct AecArgs {
+    /// The domain file (RON); default: the shipped paper-navigation domain.
+    domain: Option<PathBuf>,
+    /// Goal literal, replacing the file's goal; repeat for a conjunction.
+    #[arg(long)]
+    goal: Vec<String>,
+    /// Initial fluent, replacing the file's initial state; repeatable.
+    #[arg(long)]
+    initially: Vec<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+    /// Cap on the number of abduced actions (iterative deepening bound).
+    #[arg(long, default_value_t = 64)]
+    max_depth: usize,
+    /// Wall-clock budget in milliseconds.
+    #[arg(long)]
+    timeout_ms: Option<u64>,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Aec(args) => aec(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(message) => {
+            eprintln!("hipawo: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn aec(args: &AecArgs) -> Result<ExitCode, String> {
+    let mut d: DomainFile = match &args.domain {
+        Some(path) => domain_file::load_file(path).map_err(|e| e.to_string())?,
+        None => domain_file::load_str(DEFAULT_DOMAIN, Path::new("<shipped>/paper-navigation.ron"), "paper-navigation")
+            .map_err(|e| e.to_string())?,
+    };
+    if !args.initially.is_empty() {
+        d.problem.initially = args
+            .initially
+            .iter()
+            .map(|f| d.theory.parse_fluent(f).map_err(|e| format!("--initially `{f}`: column {}: {}", e.offset + 1, e.message)))
+            .collect::<Result<_, _>>()?;
+    }
+    if !args.goal.is_empty() {
+        d.problem.goal = args
+            .goal
+            .iter()
+            .map(|g| {
+                d.theory
+                    .parse_goal(g)
+                    .map(|(lit, _)| lit)
+                    .map_err(|e| format!("--goal `{g}`: column {}: {}", e.offset + 1, e.message))
+            })
+            .collect::<Result<_, _>>()?;
+    }
+    if d.problem.goal.is_empty() {
+        return Err(format!("domain `{}` states no goal: give one with --goal", d.name));
+    }
+    let config = Config {
+        max_depth: args.max_depth,
+        timeout: args.timeout_ms.map(Duration::from_millis),
+        ..Config::default()
+    };
+    let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
+    let goal_text = goal_text(&d.problem.goal);
+    match args.format {
+        Format::Json => {
+            let out = plan_json(&outcome, &stats, &goal_text);
+            println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+        }
+        Format::Text => print_text(&outcome, &stats, &goal_text, &d.name),
+    }
+    Ok(if outcome.plan().is_some() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn goal_text(goal: &[GoalLiteral]) -> String {
+    goal.iter().map(|g| g.to_string()).collect::<Vec<_>>().join(", ")
+}
+
+fn arg_json(t: &Term) -> Value {
+    match t {
+        Term::Int(i) => json!(i),
+        Term::Sym(s) => json!(s.as_str()),
+        other => json!(other.to_string()),
+    }
+}
+
+fn action_json(t: &Term) -> Value {
+    let name = t.functor().map_or_else(|| t.to_string(), |(f, _)| f.as_str().to_owned());
+    json!({"action": name, "args": t.args().iter().map(arg_json).collect::<Vec<_>>()})
+}
+
+fn tree_json(p: &Plan, e: usize) -> Value {
+    let children: Vec<Value> = p.children(e).into_iter().map(|c| tree_json(p, c)).collect();
+    json!({"action": p.events[e].action.to_string(), "level": 0, "children": children})
+}
+
+fn stats_json(s: &Stats) -> Value {
+    json!({
+        "wall_ms": s.wall_ms,
+        "expansions": s.resolution_steps,
+        "abduced_events": s.abduced_events,
+        "refinements": s.refinements,
+        "deepening_rounds": s.deepening_rounds,
+        "backtracks": s.backtracks,
+        "loop_cuts": s.loop_cuts,
+    })
+}
+
+fn plan_json(outcome: &Outcome, stats: &Stats, goal: &str) -> Value {
+    let (primitives, children) = match outcome.plan() {
+        Some(p) => (
+            p.primitives().iter().map(action_json).collect::<Vec<_>>(),
+            p.roots().into_iter().map(|r| tree_json(p, r)).collect::<Vec<_>>(),
+        ),
+        None => (Vec::new(), Vec::new()),
+    };
+    let mut out = json!({
+        "status": outcome.status(),
+        "planner": "aec",
+        "goal": goal,
+        "primitives": primitives,
+        "tree": {"action": goal, "level": 1, "children": children},
+        "stats": stats_json(stats),
+    });
+    if let Outcome::BudgetExhausted(b) = outcome {
+        out["budget"] = json!(b.to_string());
+    }
+    out
+}
+
+fn print_text(outcome: &Outcome, stats: &Stats, goal: &str, name: &str) {
+    match outcome {
+        Outcome::Found(p) => {
+            println!("plan for {goal} in domain {name}:");
+            for line in p.tree_text().lines() {
+                println!("  {line}");
+            }
+            println!("primitives:");
+            for (i, a) in p.primitives().iter().enumerate() {
+                println!("  {:>3}. {a}", i + 1);
+            }
+        }
+        Outcome::NoPlan => println!("no plan for {goal} in domain {name}: the search space is exhausted"),
+        Outcome::BudgetExhausted(b) => println!("no plan for {goal} in domain {name}: the {b} budget ran out"),
+    }
+    println!(
+        "{} resolution steps, {} refinements, {} deepening rounds, {:.3} ms",
+        stats.resolution_steps, stats.refinements, stats.deepening_rounds, stats.wall_ms
+    );
+}

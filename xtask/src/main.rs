@@ -51,12 +51,21 @@ fn measure(n: usize, compound: bool, reps: usize) -> (u64, usize, f64) {
 }
 
 fn aec_chain(reps: usize) {
-    for (compound, sizes) in [(false, vec![4, 6, 8, 10, 12, 14, 16]), (true, vec![4, 8, 10, 16, 24, 32, 40])] {
+    for (compound, sizes) in [
+        (false, vec![4, 6, 8, 10, 12, 14, 16]),
+        (true, vec![4, 8, 10, 16, 24, 32, 40]),
+    ] {
         println!(
             "\n### {} (median of {reps} runs)\n",
-            if compound { "With the recursive compound GoTo" } else { "Flat (primitive Go only)" }
+            if compound {
+                "With the recursive compound GoTo"
+            } else {
+                "Flat (primitive Go only)"
+            }
         );
-        println!("| N | plan length | resolution steps | steps ratio to previous row | median ms |");
+        println!(
+            "| N | plan length | resolution steps | steps ratio to previous row | median ms |"
+        );
         println!("|---:|---:|---:|---:|---:|");
         let mut prev: Option<(usize, u64)> = None;
         for n in sizes {

@@ -119,7 +119,10 @@ pub struct Plan {
 impl Plan {
     /// The primitive actions in execution order.
     pub fn primitives(&self) -> Vec<Term> {
-        self.order.iter().map(|&i| self.events[i].action.clone()).collect()
+        self.order
+            .iter()
+            .map(|&i| self.events[i].action.clone())
+            .collect()
     }
 
     /// Events with no parent, in execution order.
@@ -148,7 +151,13 @@ impl Plan {
     }
 
     fn write_tree(&self, e: usize, depth: usize, out: &mut String) {
-        let _ = writeln!(out, "{:indent$}{}", "", self.events[e].action, indent = depth * 2);
+        let _ = writeln!(
+            out,
+            "{:indent$}{}",
+            "",
+            self.events[e].action,
+            indent = depth * 2
+        );
         for c in self.children(e) {
             self.write_tree(c, depth + 1, out);
         }

@@ -281,13 +281,19 @@ impl Residue {
     /// The first compound event not yet decomposed, earliest in the ordering.
     pub fn first_unrefined(&mut self) -> Option<EventId> {
         let candidates: Vec<EventId> = (0..self.events.len() as EventId)
-            .filter(|&e| self.events[e as usize].kind == ActionKind::Compound && !self.refined[e as usize])
+            .filter(|&e| {
+                self.events[e as usize].kind == ActionKind::Compound && !self.refined[e as usize]
+            })
             .collect();
         let mut best = *candidates.first()?;
         for &c in &candidates[1..] {
-            if self.precedes(self.events[c as usize].end, self.events[best as usize].start)
-                || self.precedes(self.events[c as usize].start, self.events[best as usize].start)
-            {
+            if self.precedes(
+                self.events[c as usize].end,
+                self.events[best as usize].start,
+            ) || self.precedes(
+                self.events[c as usize].start,
+                self.events[best as usize].start,
+            ) {
                 best = c;
             }
         }

@@ -92,7 +92,12 @@ impl<'t> Planner<'t> {
             stats: Stats::default(),
             deadline: self.config.timeout.map(|t| started + t),
             env: Env::default(),
-            determined: self.theory.effects.iter().map(fluent_determined_by_action).collect(),
+            determined: self
+                .theory
+                .effects
+                .iter()
+                .map(fluent_determined_by_action)
+                .collect(),
             establishers: Default::default(),
         };
         let outcome = search.iterate();
@@ -212,14 +217,18 @@ struct Search<'a> {
     env: Env,
     /// Per effect axiom: whether its fluent's variables all occur in its action.
     determined: Vec<bool>,
-    establishers: rustc_hash::FxHashMap<(Option<(ec_logic::Sym, usize)>, bool), Rc<[usize]>>,
+    establishers: rustc_hash::FxHashMap<EstablisherKey, Rc<[usize]>>,
 }
+
+/// A fluent's functor, and whether it is to be initiated (else terminated).
+type EstablisherKey = (Option<(ec_logic::Sym, usize)>, bool);
 
 fn fluent_determined_by_action(ax: &ec_logic::EffectAxiom) -> bool {
     let mut in_action = Vec::new();
     ax.action.for_each_var(&mut |v| in_action.push(v));
     let mut ok = true;
-    ax.fluent.for_each_var(&mut |v| ok &= in_action.contains(&v));
+    ax.fluent
+        .for_each_var(&mut |v| ok &= in_action.contains(&v));
     ok
 }
 
@@ -263,17 +272,16 @@ impl<'a> Search<'a> {
 
     fn tick(&mut self) -> Result<(), Stop> {
         self.stats.resolution_steps += 1;
-        if let Some(max) = self.config.max_steps {
-            if self.stats.resolution_steps > max {
-                return Err(Stop::Budget(Budget::Steps));
-            }
+        if let Some(max) = self.config.max_steps
+            && self.stats.resolution_steps > max
+        {
+            return Err(Stop::Budget(Budget::Steps));
         }
-        if self.stats.resolution_steps % 256 == 0 {
-            if let Some(d) = self.deadline {
-                if Instant::now() >= d {
-                    return Err(Stop::Budget(Budget::Time));
-                }
-            }
+        if self.stats.resolution_steps.is_multiple_of(256)
+            && let Some(d) = self.deadline
+            && Instant::now() >= d
+        {
+            return Err(Stop::Budget(Budget::Time));
         }
         Ok(())
     }
@@ -298,7 +306,10 @@ impl<'a> Search<'a> {
             let cell = match goals {
                 Some(c) => c,
                 None => match self.next_stage_goal() {
-                    Some(g) => Rc::new(Cell { goal: g, next: None }),
+                    Some(g) => Rc::new(Cell {
+                        goal: g,
+                        next: None,
+                    }),
                     None => {
                         if let Some(plan) = self.finish() {
                             return Ok(Some(plan));
@@ -325,7 +336,12 @@ impl<'a> Search<'a> {
         }
     }
 
-    fn try_alts(&mut self, cell: Rc<Cell>, alts: Alts, start: usize) -> Result<Option<Goals>, Stop> {
+    fn try_alts(
+        &mut self,
+        cell: Rc<Cell>,
+        alts: Alts,
+        start: usize,
+    ) -> Result<Option<Goals>, Stop> {
         let n = alts.len();
         for i in start..n {
             self.tick()?;
@@ -389,7 +405,11 @@ impl<'a> Search<'a> {
 
     fn alternatives(&mut self, goal: &Goal) -> Alts {
         match goal {
-            Goal::HoldsAt { fluent, time, positive } => {
+            Goal::HoldsAt {
+                fluent,
+                time,
+                positive,
+            } => {
                 let fluent = self.b.deref(fluent).clone();
                 let mut alts = Vec::new();
                 let at_start = matches!(self.b.deref(time), Term::Time(TimePoint::START));
@@ -409,7 +429,11 @@ impl<'a> Search<'a> {
                     }
                     // A ground event's effects are known: skip it unless one may match.
                     if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open) {
-                        let list = if *positive { &fx.initiates } else { &fx.terminates };
+                        let list = if *positive {
+                            &fx.initiates
+                        } else {
+                            &fx.terminates
+                        };
                         let ground = fluent.is_ground() && self.b.is_ground(&fluent);
                         if !list.iter().any(|f| {
                             if ground {
@@ -463,13 +487,16 @@ impl<'a> Search<'a> {
                 let mut sols = Vec::new();
                 let mut steps = 0;
                 let goal = [StaticGoal::Atom(atom, true)];
-                let r = self
-                    .theory
-                    .statics
-                    .solve(&goal, &mut self.b, StaticLimits::default(), &mut steps, &mut |b| {
+                let r = self.theory.statics.solve(
+                    &goal,
+                    &mut self.b,
+                    StaticLimits::default(),
+                    &mut steps,
+                    &mut |b| {
                         sols.push(vars.iter().map(|v| b.resolve(v)).collect());
                         Flow::Continue
-                    });
+                    },
+                );
                 self.stats.resolution_steps += steps;
                 if r.is_err() {
                     sols.clear();
@@ -495,11 +522,26 @@ impl<'a> Search<'a> {
     fn apply(&mut self, cell: &Rc<Cell>, alts: &Alts, i: usize) -> Option<Goals> {
         let rest = cell.next.clone();
         match (&cell.goal, alts) {
-            (Goal::HoldsAt { fluent, time, positive }, Alts::Holds(list)) => {
+            (
+                Goal::HoldsAt {
+                    fluent,
+                    time,
+                    positive,
+                },
+                Alts::Holds(list),
+            ) => {
                 let t = self.time(time)?;
                 self.holds_alt(fluent, t, *positive, &list[i], rest)
             }
-            (Goal::Happens { action, start, end, parent }, _) => {
+            (
+                Goal::Happens {
+                    action,
+                    start,
+                    end,
+                    parent,
+                },
+                _,
+            ) => {
                 let s = self.time(start)?;
                 let e = self.time(end)?;
                 let kind = self.theory.action_kind(self.b.deref(action))?;
@@ -509,7 +551,10 @@ impl<'a> Search<'a> {
                         return self.b.unify(&other, action).then_some(rest);
                     }
                     let id = self.add_event(action.clone(), s, s, kind, Some(*parent), false)?;
-                    Some(prepend(vec![Goal::Preconditions(id, None), Goal::CheckEvent(id)], rest))
+                    Some(prepend(
+                        vec![Goal::Preconditions(id, None), Goal::CheckEvent(id)],
+                        rest,
+                    ))
                 } else {
                     if !self.r.add_before(s, e) {
                         return None;
@@ -522,7 +567,15 @@ impl<'a> Search<'a> {
                 let (a, b) = (self.time(a)?, self.time(b)?);
                 self.r.add_before(a, b).then_some(rest)
             }
-            (Goal::Protect { from, fluent, to, positive }, _) => {
+            (
+                Goal::Protect {
+                    from,
+                    fluent,
+                    to,
+                    positive,
+                },
+                _,
+            ) => {
                 let (from, to) = (self.time(from)?, self.time(to)?);
                 let l = self.r.add_link(Link {
                     from,
@@ -545,10 +598,12 @@ impl<'a> Search<'a> {
             (Goal::Static(StaticGoal::Atom(atom, false)), _) => {
                 let mut steps = 0;
                 let goal = [StaticGoal::Atom(atom.clone(), true)];
-                let provable = self
-                    .theory
-                    .statics
-                    .provable(&goal, &mut self.b, StaticLimits::default(), &mut steps);
+                let provable = self.theory.statics.provable(
+                    &goal,
+                    &mut self.b,
+                    StaticLimits::default(),
+                    &mut steps,
+                );
                 self.stats.resolution_steps += steps;
                 (provable == Ok(false)).then_some(rest)
             }
@@ -657,7 +712,14 @@ impl<'a> Search<'a> {
         })
     }
 
-    fn holds_alt(&mut self, fluent: &Term, t: TimePoint, positive: bool, alt: &HoldsAlt, rest: Goals) -> Option<Goals> {
+    fn holds_alt(
+        &mut self,
+        fluent: &Term,
+        t: TimePoint,
+        positive: bool,
+        alt: &HoldsAlt,
+        rest: Goals,
+    ) -> Option<Goals> {
         match *alt {
             HoldsAlt::Initially(i) => {
                 if positive {
@@ -726,7 +788,9 @@ impl<'a> Search<'a> {
                     ActionKind::Primitive => start,
                     ActionKind::Compound => self.r.new_time(),
                 };
-                if (kind == ActionKind::Compound && !self.r.add_before(start, end)) || !self.r.add_before(end, t) {
+                if (kind == ActionKind::Compound && !self.r.add_before(start, end))
+                    || !self.r.add_before(end, t)
+                {
                     return None;
                 }
                 // The event keeps the instantiated action, whose variables the body binds.
@@ -768,7 +832,9 @@ impl<'a> Search<'a> {
             let guards: Vec<Term> = goals
                 .iter()
                 .filter_map(|g| match g {
-                    Goal::HoldsAt { fluent, time, .. } if *time == Term::Time(ev.start) => Some(fluent.clone()),
+                    Goal::HoldsAt { fluent, time, .. } if *time == Term::Time(ev.start) => {
+                        Some(fluent.clone())
+                    }
                     _ => None,
                 })
                 .collect();
@@ -782,11 +848,20 @@ impl<'a> Search<'a> {
     }
 
     /// Run-time goals for a clause body; `parent` is the compound event being decomposed.
-    fn body_goals(&mut self, body: &[Literal], env: &mut Env, parent: Option<EventId>) -> Vec<Goal> {
+    fn body_goals(
+        &mut self,
+        body: &[Literal],
+        env: &mut Env,
+        parent: Option<EventId>,
+    ) -> Vec<Goal> {
         let mut goals = Vec::with_capacity(body.len());
         for lit in body {
             let g = match lit {
-                Literal::HoldsAt { fluent, time, positive } => Goal::HoldsAt {
+                Literal::HoldsAt {
+                    fluent,
+                    time,
+                    positive,
+                } => Goal::HoldsAt {
                     fluent: self.b.instantiate(fluent, env),
                     time: self.b.instantiate(time, env),
                     positive: *positive,
@@ -797,16 +872,19 @@ impl<'a> Search<'a> {
                     end: self.b.instantiate(end, env),
                     parent: parent.expect("Happens only in decomposition bodies"),
                 },
-                Literal::Before { earlier, later } => {
-                    Goal::Before(self.b.instantiate(earlier, env), self.b.instantiate(later, env))
-                }
+                Literal::Before { earlier, later } => Goal::Before(
+                    self.b.instantiate(earlier, env),
+                    self.b.instantiate(later, env),
+                ),
                 Literal::NotClipped { from, fluent, to } => Goal::Protect {
                     from: self.b.instantiate(from, env),
                     fluent: self.b.instantiate(fluent, env),
                     to: self.b.instantiate(to, env),
                     positive: true,
                 },
-                Literal::Static { .. } | Literal::Compare { .. } => Goal::Static(lit.to_static_goal(&mut self.b, env)),
+                Literal::Static { .. } | Literal::Compare { .. } => {
+                    Goal::Static(lit.to_static_goal(&mut self.b, env))
+                }
             };
             goals.push(g);
         }
@@ -909,7 +987,11 @@ impl<'a> Search<'a> {
         if ev.kind == ActionKind::Compound && self.r.is_refined(e) {
             return Threat::No;
         }
-        let (at, from, to) = (ev.end, self.r.links[l as usize].from, self.r.links[l as usize].to);
+        let (at, from, to) = (
+            ev.end,
+            self.r.links[l as usize].from,
+            self.r.links[l as usize].to,
+        );
         if at == from || at == to {
             return Threat::No;
         }
@@ -925,7 +1007,11 @@ impl<'a> Search<'a> {
         let ev = &self.r.events[e as usize];
         let link = &self.r.links[l as usize];
         if let Some(effects) = ev.effects.as_ref().filter(|fx| !fx.open) {
-            let list = if link.positive { &effects.terminates } else { &effects.initiates };
+            let list = if link.positive {
+                &effects.terminates
+            } else {
+                &effects.initiates
+            };
             if !list.contains(&link.fluent) {
                 return Threat::No;
             }
@@ -944,7 +1030,12 @@ impl<'a> Search<'a> {
         let mut result = Threat::No;
         for &ax_id in self.theory.effects_of(&ev.action) {
             let ax = &self.theory.effects[ax_id];
-            if ax.kind != wanted || ax.fluent.functor().is_some_and(|f| Some(f) != link.fluent.functor()) {
+            if ax.kind != wanted
+                || ax
+                    .fluent
+                    .functor()
+                    .is_some_and(|f| Some(f) != link.fluent.functor())
+            {
                 continue;
             }
             env.reset(ax.nvars);
@@ -953,7 +1044,11 @@ impl<'a> Search<'a> {
             {
                 continue;
             }
-            if ax.body.iter().all(|lit| !matches!(lit, Literal::Static { .. } | Literal::Compare { .. })) {
+            if ax
+                .body
+                .iter()
+                .all(|lit| !matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
+            {
                 result = Threat::Yes;
                 break;
             }
@@ -1049,7 +1144,8 @@ impl<'a> Search<'a> {
             }
         }
         // Only an event that could affect the fluent needs the (costlier) ordering test.
-        if result != Threat::No && (self.r.precedes(at, link.from) || self.r.precedes(link.to, at)) {
+        if result != Threat::No && (self.r.precedes(at, link.from) || self.r.precedes(link.to, at))
+        {
             return Threat::No;
         }
         result
@@ -1079,7 +1175,10 @@ impl<'a> Search<'a> {
             .filter(|&i| events[i].kind == ActionKind::Primitive)
             .collect();
         primitives.sort_by_key(|&i| rank[events[i].start.0 as usize]);
-        let actions: Vec<Term> = primitives.iter().map(|&i| events[i].action.clone()).collect();
+        let actions: Vec<Term> = primitives
+            .iter()
+            .map(|&i| events[i].action.clone())
+            .collect();
         let goal: Vec<GoalLiteral> = self
             .goal
             .iter()
@@ -1088,12 +1187,7 @@ impl<'a> Search<'a> {
                 positive: g.positive,
             })
             .collect();
-        if let Err(e) = ec_logic::narrative::replay(self.theory, &self.initially, &actions, &goal) {
-            if std::env::var_os("AEC_DEBUG").is_some() {
-                eprintln!("replay failed: {e}\n{actions:?}");
-            }
-            return None;
-        }
+        ec_logic::narrative::replay(self.theory, &self.initially, &actions, &goal).ok()?;
         Some(Plan {
             events,
             orderings: self.r.orderings(),

@@ -42,7 +42,11 @@ fn recursion_without_loop_check_hits_the_event_cap() {
         ..Config::default()
     };
     let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
-    assert!(matches!(outcome, Outcome::BudgetExhausted(Budget::Events)), "{}", outcome.status());
+    assert!(
+        matches!(outcome, Outcome::BudgetExhausted(Budget::Events)),
+        "{}",
+        outcome.status()
+    );
 }
 
 fn long_flat_chain() -> ec_logic::DomainFile {
@@ -67,7 +71,11 @@ fn step_budget_is_exact() {
     };
     let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
     assert!(matches!(outcome, Outcome::BudgetExhausted(Budget::Steps)));
-    assert!(stats.resolution_steps <= 10_001 + 64, "{}", stats.resolution_steps);
+    assert!(
+        stats.resolution_steps <= 10_001 + 64,
+        "{}",
+        stats.resolution_steps
+    );
 }
 
 #[test]
@@ -79,7 +87,11 @@ fn time_budget_stops_an_exponential_search() {
         ..Config::default()
     };
     let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
-    assert!(matches!(outcome, Outcome::BudgetExhausted(Budget::Time)), "{}", outcome.status());
+    assert!(
+        matches!(outcome, Outcome::BudgetExhausted(Budget::Time)),
+        "{}",
+        outcome.status()
+    );
 }
 
 #[test]

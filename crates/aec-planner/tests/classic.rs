@@ -6,7 +6,16 @@ use ec_logic::narrative::replay;
 use std::path::{Path, PathBuf};
 
 fn domain(name: &str) -> DomainFile {
-    let path: PathBuf = [env!("CARGO_MANIFEST_DIR"), "..", "..", "domains", "aec", name].iter().collect();
+    let path: PathBuf = [
+        env!("CARGO_MANIFEST_DIR"),
+        "..",
+        "..",
+        "domains",
+        "aec",
+        name,
+    ]
+    .iter()
+    .collect();
     load_file(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -14,9 +23,17 @@ fn solve(d: &DomainFile) -> (Plan, Stats) {
     let (outcome, stats) = Planner::new(&d.theory, Config::default()).plan(&d.problem);
     match outcome {
         Outcome::Found(p) => {
-            replay(&d.theory, &d.problem.initially, &p.primitives(), &d.problem.goal)
-                .expect("a plan found must replay valid");
-            assert_eq!(stats.validation_failures, 0, "every complete candidate should already be valid");
+            replay(
+                &d.theory,
+                &d.problem.initially,
+                &p.primitives(),
+                &d.problem.goal,
+            )
+            .expect("a plan found must replay valid");
+            assert_eq!(
+                stats.validation_failures, 0,
+                "every complete candidate should already be valid"
+            );
             (p, stats)
         }
         other => panic!("expected a plan, got {}", other.status()),
@@ -46,10 +63,16 @@ fn chain_of_rooms_compound() {
     assert_eq!(texts(&p), expected);
     // One abduced GoTo(n10), decomposed recursively: the bound stays at 1.
     assert_eq!(stats.final_bound, 1);
-    assert!(stats.loop_cuts > 0, "stepping back towards n1 is refused by the loop check");
+    assert!(
+        stats.loop_cuts > 0,
+        "stepping back towards n1 is refused by the loop check"
+    );
     // The tree: GoTo(n10) holds Go(n1, n2) and GoTo(n10) again, nine levels deep.
     let tree = p.tree_text();
-    assert!(tree.starts_with("GoTo(n10)\n  Go(n1, n2)\n  GoTo(n10)\n    Go(n2, n3)\n"), "{tree}");
+    assert!(
+        tree.starts_with("GoTo(n10)\n  Go(n1, n2)\n  GoTo(n10)\n    Go(n2, n3)\n"),
+        "{tree}"
+    );
     // The compound action guides the search: at ten rooms it already takes over three
     // times fewer steps than the flat planner (the gap grows with the chain, see
     // docs/performance.md).
@@ -112,7 +135,11 @@ fn shopping_with_independent_goals() {
     let plan = texts(&p);
     // Go to the supermarket once for both milk and bread, then the hardware shop.
     assert_eq!(plan.len(), 5, "{plan:?}");
-    for a in ["Buy(milk, supermarket)", "Buy(bread, supermarket)", "Buy(drill, hardware)"] {
+    for a in [
+        "Buy(milk, supermarket)",
+        "Buy(bread, supermarket)",
+        "Buy(drill, hardware)",
+    ] {
         assert!(plan.contains(&a.to_string()), "{plan:?} lacks {a}");
     }
 }
@@ -121,7 +148,10 @@ fn shopping_with_independent_goals() {
 fn ladder_fluent_must_not_be_clipped() {
     let d = domain("ladder.ron");
     let (p, _) = solve(&d);
-    assert_eq!(texts(&p), ["Climb()", "PaintCeiling()", "Descend()", "PaintLadder()"]);
+    assert_eq!(
+        texts(&p),
+        ["Climb()", "PaintCeiling()", "Descend()", "PaintLadder()"]
+    );
     // Painting the ladder first would clip Dry(ladder) before the climb: not executable.
     let bad: Vec<_> = ["PaintLadder()", "Climb()", "PaintCeiling()"]
         .iter()
@@ -150,7 +180,10 @@ fn unreachable_goal_is_no_plan_or_depth_budget() {
     let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
     // Go(X, nowhere) is abducible but its precondition Next(X, nowhere) never holds;
     // regression through At(X) only ends at the depth cap.
-    assert!(matches!(outcome, Outcome::BudgetExhausted(aec_planner::Budget::Depth)));
+    assert!(matches!(
+        outcome,
+        Outcome::BudgetExhausted(aec_planner::Budget::Depth)
+    ));
     // With no action that can initiate the fluent at all, the search proves there is none.
     let mut d = domain("ladder.ron");
     d.problem.goal = vec![d.theory.parse_goal("Dry(ceiling)").unwrap().0];

@@ -35,7 +35,10 @@ fn distance(n: usize, edges: &[(usize, usize)], from: usize, to: usize) -> Optio
 }
 
 fn domain(edges: &[(usize, usize)], goal: usize, compound: bool) -> DomainFile {
-    let facts: Vec<String> = edges.iter().map(|(a, b)| format!("\"Next(v{a}, v{b})\"")).collect();
+    let facts: Vec<String> = edges
+        .iter()
+        .map(|(a, b)| format!("\"Next(v{a}, v{b})\""))
+        .collect();
     let (decl, rules) = if compound {
         (
             r#""GoTo(node)""#,

@@ -31,7 +31,10 @@ pub fn match_ground(pat: &Term, env: &mut Env, t: &Term) -> bool {
             Term::App(g, targs) => {
                 f == g
                     && pargs.len() == targs.len()
-                    && pargs.iter().zip(targs.iter()).all(|(p, a)| match_ground(p, env, a))
+                    && pargs
+                        .iter()
+                        .zip(targs.iter())
+                        .all(|(p, a)| match_ground(p, env, a))
             }
             _ => false,
         },
@@ -243,7 +246,10 @@ impl Bindings {
     pub fn resolve(&self, t: &Term) -> Term {
         match self.deref(t) {
             Term::App(f, args) => {
-                if args.iter().all(|a| matches!(a, Term::Sym(_) | Term::Int(_) | Term::Time(_))) {
+                if args
+                    .iter()
+                    .all(|a| matches!(a, Term::Sym(_) | Term::Int(_) | Term::Time(_)))
+                {
                     return Term::App(*f, args.clone());
                 }
                 Term::App(*f, args.iter().map(|a| self.resolve(a)).collect())

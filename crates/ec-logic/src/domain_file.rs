@@ -146,12 +146,14 @@ pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
 
 /// Loads a domain file's text; `path` is used in messages only.
 pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFile, LoadError> {
-    let file: TheoryFile = ron::Options::default().from_str(text).map_err(|e| LoadError {
-        file: path.to_owned(),
-        line: e.span.start.line,
-        column: e.span.start.col,
-        message: e.code.to_string(),
-    })?;
+    let file: TheoryFile = ron::Options::default()
+        .from_str(text)
+        .map_err(|e| LoadError {
+            file: path.to_owned(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
     let literals = StringLiterals::scan(text);
     let mut cursor = literals.cursor();
     // Each string is taken from the file in turn, so that an error in the second of two
@@ -180,14 +182,18 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
             if kind == NameKind::Action(ActionKind::Compound) {
                 compound_at.push((sig, loc.position(0)));
             }
-            theory.declare_signature(sig, kind).map_err(|e| loc.error(e))?;
+            theory
+                .declare_signature(sig, kind)
+                .map_err(|e| loc.error(e))?;
         }
     }
     for clause in &file.axioms {
         let loc = at(clause);
         let (line, column) = loc.position(0);
         let origin = Origin(format!("{}:{line}:{column}", path.display()));
-        theory.add_clause(clause, origin).map_err(|e| loc.error(e))?;
+        theory
+            .add_clause(clause, origin)
+            .map_err(|e| loc.error(e))?;
     }
     for fact in &file.facts {
         let loc = at(fact);
@@ -199,17 +205,23 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
     let mut problem = Problem::default();
     for f in &file.initially {
         let loc = at(f);
-        problem.initially.push(theory.parse_fluent(f).map_err(|e| loc.error(e))?);
+        problem
+            .initially
+            .push(theory.parse_fluent(f).map_err(|e| loc.error(e))?);
     }
     for g in &file.goal {
         let loc = at(g);
-        problem.goal.push(theory.parse_goal(g).map_err(|e| loc.error(e))?.0);
+        problem
+            .goal
+            .push(theory.parse_goal(g).map_err(|e| loc.error(e))?.0);
     }
     if let Err(errors) = theory.check() {
         let first = &errors[0];
         let (line, column) = compound_at
             .iter()
-            .find(|(s, _)| syntax::parse_signature(s).is_ok_and(|(n, a)| format!("{n}/{a}") == first.name))
+            .find(|(s, _)| {
+                syntax::parse_signature(s).is_ok_and(|(n, a)| format!("{n}/{a}") == first.name)
+            })
             .map_or((0, 0), |(_, pos)| *pos);
         return Err(LoadError {
             file: path.to_owned(),
@@ -296,7 +308,9 @@ impl StringLiterals {
                         continue;
                     }
                     let start = j + 1;
-                    let close: String = std::iter::once('"').chain(std::iter::repeat_n('#', hashes)).collect();
+                    let close: String = std::iter::once('"')
+                        .chain(std::iter::repeat_n('#', hashes))
+                        .collect();
                     let end = text[start..].find(&close).map_or(b.len(), |k| start + k);
                     let value = text[start..end].to_owned();
                     let offsets = (start..=end).collect();
@@ -464,7 +478,10 @@ mod tests {
 
     #[test]
     fn escapes_keep_columns() {
-        let bad = OK.replace("\"Terminates(Go(X, Y), At(X), T)\"", "\"Term\\u{69}nates(Go(X, Y), At(X), T) <- Zz(X)\"");
+        let bad = OK.replace(
+            "\"Terminates(Go(X, Y), At(X), T)\"",
+            "\"Term\\u{69}nates(Go(X, Y), At(X), T) <- Zz(X)\"",
+        );
         let e = load(&bad).unwrap_err();
         assert!(e.message.contains("unknown static predicate `Zz/1`"), "{e}");
         assert_eq!((e.line, e.column), (7, 49), "{e}");

@@ -63,8 +63,17 @@ impl State {
     }
 }
 
+/// What an executable action does: the fluents it initiates and terminates.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Effects {
+    /// Fluents that hold afterwards.
+    pub initiated: Vec<Term>,
+    /// Fluents that no longer hold afterwards.
+    pub terminated: Vec<Term>,
+}
+
 /// The effects of executing `action` in `state`: `None` if it is not executable.
-pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<(Vec<Term>, Vec<Term>)>, String> {
+pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<Effects>, String> {
     let mut b = Bindings::new();
     let mut adds = Vec::new();
     let mut dels = Vec::new();
@@ -107,7 +116,10 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<(
         }
         b.undo(mark);
     }
-    Ok(executable.then_some((adds, dels)))
+    Ok(executable.then_some(Effects {
+        initiated: adds,
+        terminated: dels,
+    }))
 }
 
 fn eval_body(
@@ -122,20 +134,25 @@ fn eval_body(
         return Ok(on_solution(b, env));
     };
     match lit {
-        Literal::HoldsAt { fluent, positive, .. } => {
+        Literal::HoldsAt {
+            fluent, positive, ..
+        } => {
             let f = b.instantiate(fluent, env);
             if *positive {
                 let mut candidates: Vec<&Term> = state
                     .fluents
                     .iter()
-                    .filter(|s| s.functor() == b.deref(&f).functor() || matches!(b.deref(&f), Term::Var(_)))
+                    .filter(|s| {
+                        s.functor() == b.deref(&f).functor() || matches!(b.deref(&f), Term::Var(_))
+                    })
                     .collect();
                 candidates.sort_by_cached_key(|t| t.to_string());
                 for s in candidates {
                     let mark = b.mark();
                     if b.unify(&f, s) {
                         let mut env2 = env.clone();
-                        if eval_body(theory, state, rest, b, &mut env2, on_solution)? == Flow::Stop {
+                        if eval_body(theory, state, rest, b, &mut env2, on_solution)? == Flow::Stop
+                        {
                             b.undo(mark);
                             return Ok(Flow::Stop);
                         }
@@ -211,18 +228,18 @@ pub fn replay(
             }
             None => return Err(fail(format!("`{a}` is not a declared action"))),
         }
-        let Some((adds, dels)) = effects(theory, &state, a).map_err(fail)? else {
-            return Err(fail(format!("`{a}` is not executable: its preconditions do not hold")));
+        let Some(fx) = effects(theory, &state, a).map_err(fail)? else {
+            return Err(fail(format!(
+                "`{a}` is not executable: its preconditions do not hold"
+            )));
         };
-        for d in dels {
+        for d in fx.terminated {
             state.fluents.remove(&d);
         }
-        state.fluents.extend(adds);
+        state.fluents.extend(fx.initiated);
     }
     let mut b = Bindings::new();
     for g in goal {
-        let mut env = Env::default();
-        let _ = &mut env;
         let holds = state.fluents.iter().any(|s| {
             let m = b.mark();
             let u = b.unify(&g.fluent, s);

@@ -126,7 +126,9 @@ impl StaticDb {
         let pred = self.preds.entry((f, n)).or_default();
         let id = pred.clauses.len() as u32;
         match clause.head.args().first().and_then(key_of) {
-            Some(k) if !matches!(k, Key::Functor(..)) => pred.by_first.entry(k).or_default().push(id),
+            Some(k) if !matches!(k, Key::Functor(..)) => {
+                pred.by_first.entry(k).or_default().push(id)
+            }
             _ => pred.open_first.push(id),
         }
         pred.clauses.push(clause);
@@ -143,7 +145,9 @@ impl StaticDb {
 
     /// Number of clauses of `name/arity`.
     pub fn count(&self, name: Sym, arity: usize) -> usize {
-        self.preds.get(&(name, arity)).map_or(0, |p| p.clauses.len())
+        self.preds
+            .get(&(name, arity))
+            .map_or(0, |p| p.clauses.len())
     }
 
     /// Every ground fact of `name/arity` (rules are not run).
@@ -261,8 +265,11 @@ impl StaticDb {
                     let flow = if clause.body.is_empty() {
                         self.solve_cont(&rest, b, depth, limits, steps, on_solution)
                     } else {
-                        let body: Vec<StaticGoal> =
-                            clause.body.iter().map(|l| l.to_static_goal(b, &mut env)).collect();
+                        let body: Vec<StaticGoal> = clause
+                            .body
+                            .iter()
+                            .map(|l| l.to_static_goal(b, &mut env))
+                            .collect();
                         let inner = Cont {
                             goals: &body,
                             next: Some(&rest),
@@ -272,7 +279,10 @@ impl StaticDb {
                     b.undo(mark);
                     flow
                 };
-                let indexed = first.as_ref().and_then(key_of).filter(|k| !matches!(k, Key::Functor(..)));
+                let indexed = first
+                    .as_ref()
+                    .and_then(key_of)
+                    .filter(|k| !matches!(k, Key::Functor(..)));
                 match indexed {
                     Some(k) => {
                         let hits = pred.by_first.get(&k).map_or(&[][..], |v| &v[..]);

@@ -523,13 +523,18 @@ mod tests {
         )
         .unwrap();
         assert_eq!(c.body.len(), 5);
-        assert!(matches!(c.body[2].kind, AstLiteralKind::Compare(CmpOp::Lt, _, _)));
+        assert!(matches!(
+            c.body[2].kind,
+            AstLiteralKind::Compare(CmpOp::Lt, _, _)
+        ));
     }
 
     #[test]
     fn variables_constants_and_functors() {
         let t = parse_term("F(X, n1, Found(), 'Big Room', -3, _)").unwrap();
-        let AstTermKind::App(name, args) = t.kind else { panic!() };
+        let AstTermKind::App(name, args) = t.kind else {
+            panic!()
+        };
         assert_eq!(name, "F");
         let kinds: Vec<_> = args.into_iter().map(|a| a.kind).collect();
         assert_eq!(
@@ -553,7 +558,12 @@ mod tests {
         let e = parse_clause("At(x) <-").unwrap_err();
         assert_eq!(e.offset, 8);
         let deep = format!("{}x{}", "f(".repeat(100), ")".repeat(100));
-        assert!(parse_term(&deep).unwrap_err().message.contains("nested deeper"));
+        assert!(
+            parse_term(&deep)
+                .unwrap_err()
+                .message
+                .contains("nested deeper")
+        );
     }
 
     #[test]

@@ -108,7 +108,9 @@ impl Literal {
     /// On an event-calculus literal; static rule bodies hold none (checked at load).
     pub fn to_static_goal(&self, b: &mut Bindings, env: &mut Env) -> StaticGoal {
         match self {
-            Literal::Static { atom, positive } => StaticGoal::Atom(b.instantiate(atom, env), *positive),
+            Literal::Static { atom, positive } => {
+                StaticGoal::Atom(b.instantiate(atom, env), *positive)
+            }
             Literal::Compare {
                 op,
                 left,
@@ -301,12 +303,14 @@ impl Theory {
     }
 
     /// Declares from a signature string such as `At(room)` or `Go/2`.
-    pub fn declare_signature(&mut self, signature: &str, kind: NameKind) -> Result<(), ClauseError> {
+    pub fn declare_signature(
+        &mut self,
+        signature: &str,
+        kind: NameKind,
+    ) -> Result<(), ClauseError> {
         let (name, arity) = syntax::parse_signature(signature)?;
-        self.declare(&name, arity, kind).map_err(|message| ClauseError {
-            offset: 0,
-            message,
-        })
+        self.declare(&name, arity, kind)
+            .map_err(|message| ClauseError { offset: 0, message })
     }
 
     /// What `name/arity` is declared as.
@@ -343,8 +347,16 @@ impl Theory {
         };
         match self.kind_of(f, n) {
             Some(NameKind::Static) => {}
-            Some(k) => return Err(format!("a fact must be a static predicate, but `{f}/{n}` is a {k}")),
-            None => return Err(format!("unknown static predicate `{f}/{n}`: declare it under `statics`")),
+            Some(k) => {
+                return Err(format!(
+                    "a fact must be a static predicate, but `{f}/{n}` is a {k}"
+                ));
+            }
+            None => {
+                return Err(format!(
+                    "unknown static predicate `{f}/{n}`: declare it under `statics`"
+                ));
+            }
         }
         if !atom.is_ground() {
             return Err(format!("fact `{atom}` is not ground"));
@@ -380,7 +392,10 @@ impl Theory {
     pub fn parse_goal(&self, text: &str) -> Result<(GoalLiteral, usize), ClauseError> {
         let ast = syntax::parse_literal(text)?;
         let AstLiteralKind::Atom(t) = &ast.kind else {
-            return err(ast.span, "a goal is a fluent such as `At(n4)` or `not DoorOpen(d1)`");
+            return err(
+                ast.span,
+                "a goal is a fluent such as `At(n4)` or `not DoorOpen(d1)`",
+            );
         };
         // Accept `HoldsAt(F, T)` too.
         let fluent_ast = match &t.kind {
@@ -437,7 +452,10 @@ impl Theory {
             return err(head.span, "a clause head must be an atom, not a comparison");
         };
         let AstTermKind::App(name, args) = &h.kind else {
-            return err(h.span, "a clause head must be an atom such as `Initiates(A, F, T)`");
+            return err(
+                h.span,
+                "a clause head must be an atom such as `Initiates(A, F, T)`",
+            );
         };
         match (name.as_str(), args.len()) {
             ("Initiates" | "Terminates", 3) => {
@@ -490,14 +508,19 @@ impl Theory {
                         args[0].span,
                         format!(
                             "only a compound action is defined by `Happens(A, T1, T2) <- …`; `{}` is primitive",
-                            action.functor().map_or(String::new(), |(f, n)| format!("{f}/{n}"))
+                            action
+                                .functor()
+                                .map_or(String::new(), |(f, n)| format!("{f}/{n}"))
                         ),
                     );
                 }
                 let start = c.time_var(&args[1])?;
                 let end = c.time_var(&args[2])?;
                 if start == end {
-                    return err(args[2].span, "a compound action's start and end must be different variables");
+                    return err(
+                        args[2].span,
+                        "a compound action's start and end must be different variables",
+                    );
                 }
                 let body = ast
                     .body
@@ -524,16 +547,20 @@ impl Theory {
                 }
                 Ok(Compiled::Initially(f))
             }
-            (n, _) if RESERVED.contains(&n) => {
-                err(h.span, format!("`{n}` cannot head a clause with {} arguments", args.len()))
-            }
+            (n, _) if RESERVED.contains(&n) => err(
+                h.span,
+                format!("`{n}` cannot head a clause with {} arguments", args.len()),
+            ),
             _ => {
                 let atom = c.static_atom(h)?;
                 let mut body = Vec::new();
                 for lit in &ast.body {
                     let l = c.literal(lit)?;
                     if !matches!(l, Literal::Static { .. } | Literal::Compare { .. }) {
-                        return err(lit.span, "a static rule's body holds only static atoms and comparisons");
+                        return err(
+                            lit.span,
+                            "a static rule's body holds only static atoms and comparisons",
+                        );
                     }
                     body.push(l);
                 }
@@ -644,7 +671,11 @@ impl Theory {
                 });
             }
         }
-        if errors.is_empty() { Ok(()) } else { Err(errors) }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(errors)
+        }
     }
 }
 
@@ -670,10 +701,10 @@ impl<'t> Compiler<'t> {
     }
 
     fn var(&mut self, name: &str) -> Var {
-        if name != "_" {
-            if let Some(v) = self.by_name.get(name) {
-                return *v;
-            }
+        if name != "_"
+            && let Some(v) = self.by_name.get(name)
+        {
+            return *v;
         }
         let v = Var(self.vars.len() as u32);
         self.vars.push(name.to_owned());
@@ -687,20 +718,20 @@ impl<'t> Compiler<'t> {
     fn collect_times(&mut self, ast: &AstClause) -> Result<(), ClauseError> {
         let mut names = HashSet::default();
         for lit in std::iter::once(&ast.head).chain(&ast.body) {
-            if let AstLiteralKind::Atom(t) = &lit.kind {
-                if let AstTermKind::App(name, args) = &t.kind {
-                    let positions: &[usize] = match (name.as_str(), args.len()) {
-                        ("HoldsAt", 2) => &[1],
-                        ("Happens", 2) => &[1],
-                        ("Happens", 3) => &[1, 2],
-                        ("Initiates" | "Terminates", 3) => &[2],
-                        ("Clipped" | "Declipped", 3) => &[0, 2],
-                        _ => &[],
-                    };
-                    for &p in positions {
-                        if let AstTermKind::Var(v) = &args[p].kind {
-                            names.insert(v.clone());
-                        }
+            if let AstLiteralKind::Atom(t) = &lit.kind
+                && let AstTermKind::App(name, args) = &t.kind
+            {
+                let positions: &[usize] = match (name.as_str(), args.len()) {
+                    ("HoldsAt", 2) => &[1],
+                    ("Happens", 2) => &[1],
+                    ("Happens", 3) => &[1, 2],
+                    ("Initiates" | "Terminates", 3) => &[2],
+                    ("Clipped" | "Declipped", 3) => &[0, 2],
+                    _ => &[],
+                };
+                for &p in positions {
+                    if let AstTermKind::Var(v) = &args[p].kind {
+                        names.insert(v.clone());
                     }
                 }
             }
@@ -723,7 +754,10 @@ impl<'t> Compiler<'t> {
         match &t.kind {
             AstTermKind::Int(0) => Ok(Term::Time(TimePoint::START)),
             AstTermKind::Var(name) if name != "_" => Ok(Term::Var(self.var(name))),
-            _ => err(t.span, "expected a time point: a variable, or `0` for the initial time"),
+            _ => err(
+                t.span,
+                "expected a time point: a variable, or `0` for the initial time",
+            ),
         }
     }
 
@@ -734,7 +768,9 @@ impl<'t> Compiler<'t> {
                 if self.time_vars.contains(&v) {
                     return err(
                         t.span,
-                        format!("`{name}` is a time point here and cannot also be used as an ordinary term"),
+                        format!(
+                            "`{name}` is a time point here and cannot also be used as an ordinary term"
+                        ),
                     );
                 }
                 self.term_vars.insert(v);
@@ -743,7 +779,10 @@ impl<'t> Compiler<'t> {
             AstTermKind::Const(c) => Term::Sym(Sym::new(c)),
             AstTermKind::Int(i) => Term::Int(*i),
             AstTermKind::App(f, args) => {
-                let args = args.iter().map(|a| self.term(a)).collect::<Result<Vec<_>, _>>()?;
+                let args = args
+                    .iter()
+                    .map(|a| self.term(a))
+                    .collect::<Result<Vec<_>, _>>()?;
                 Term::App(Sym::new(f), args.into())
             }
         })
@@ -754,18 +793,27 @@ impl<'t> Compiler<'t> {
             AstTermKind::App(f, a) => (f.as_str(), a.len()),
             AstTermKind::Const(c) => (c.as_str(), 0),
             AstTermKind::Var(_) => return self.term(t),
-            AstTermKind::Int(_) => return err(t.span, format!("expected {what}, found an integer")),
+            AstTermKind::Int(_) => {
+                return err(t.span, format!("expected {what}, found an integer"));
+            }
         };
         let sym = Sym::new(name);
         match self.theory.kind_of(sym, arity) {
             Some(k) if want.contains(&k) => self.term(t),
-            Some(k) => err(t.span, format!("expected {what}, but `{name}/{arity}` is a {k}")),
+            Some(k) => err(
+                t.span,
+                format!("expected {what}, but `{name}/{arity}` is a {k}"),
+            ),
             None => match self.theory.names_any_arity.get(&sym) {
                 Some(arities) => err(
                     t.span,
                     format!(
                         "`{name}` takes {} argument{}, not {arity}",
-                        arities.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(" or "),
+                        arities
+                            .iter()
+                            .map(|a| a.to_string())
+                            .collect::<Vec<_>>()
+                            .join(" or "),
                         if arities == &[1] { "" } else { "s" }
                     ),
                 ),
@@ -782,7 +830,10 @@ impl<'t> Compiler<'t> {
 
     fn action(&mut self, t: &AstTerm) -> Result<Term, ClauseError> {
         if matches!(t.kind, AstTermKind::Var(_)) {
-            return err(t.span, "the action of an axiom must be written out, not a variable");
+            return err(
+                t.span,
+                "the action of an axiom must be written out, not a variable",
+            );
         }
         self.named(
             t,
@@ -812,13 +863,19 @@ impl<'t> Compiler<'t> {
                 let rt = matches!(&r.kind, AstTermKind::Var(n) if self.by_name.get(n).is_some_and(|v| self.time_vars.contains(v)));
                 if lt || rt {
                     if !(lt && rt) {
-                        return err(lit.span, "a time point can only be compared with another time point");
+                        return err(
+                            lit.span,
+                            "a time point can only be compared with another time point",
+                        );
                     }
                     if *op != CmpOp::Lt && *op != CmpOp::Gt {
                         return err(lit.span, "time points are ordered with `<` only");
                     }
                     if lit.negated {
-                        return err(lit.span, "an ordering cannot be negated; write the opposite ordering");
+                        return err(
+                            lit.span,
+                            "an ordering cannot be negated; write the opposite ordering",
+                        );
                     }
                     let (a, b) = (self.time(l)?, self.time(r)?);
                     let (earlier, later) = if *op == CmpOp::Lt { (a, b) } else { (b, a) };
@@ -848,13 +905,23 @@ impl<'t> Compiler<'t> {
                             let action = self.action(&args[0])?;
                             let kind = self.theory.action_kind(&action);
                             let start = self.time(&args[1])?;
-                            let end = if args.len() == 3 { self.time(&args[2])? } else { start.clone() };
+                            let end = if args.len() == 3 {
+                                self.time(&args[2])?
+                            } else {
+                                start.clone()
+                            };
                             match (kind, args.len()) {
                                 (Some(ActionKind::Primitive), 3) => {
-                                    return err(lit.span, "a primitive action happens at one instant: write `Happens(A, T)`");
+                                    return err(
+                                        lit.span,
+                                        "a primitive action happens at one instant: write `Happens(A, T)`",
+                                    );
                                 }
                                 (Some(ActionKind::Compound), 2) => {
-                                    return err(lit.span, "a compound action happens over an interval: write `Happens(A, T1, T2)`");
+                                    return err(
+                                        lit.span,
+                                        "a compound action happens over an interval: write `Happens(A, T1, T2)`",
+                                    );
                                 }
                                 _ => {}
                             }
@@ -862,7 +929,10 @@ impl<'t> Compiler<'t> {
                         }
                         ("Clipped", 3) => {
                             if !lit.negated {
-                                return err(lit.span, "only `not Clipped(T1, F, T2)` may appear in a body");
+                                return err(
+                                    lit.span,
+                                    "only `not Clipped(T1, F, T2)` may appear in a body",
+                                );
                             }
                             return Ok(Literal::NotClipped {
                                 from: self.time(&args[0])?,
@@ -871,7 +941,10 @@ impl<'t> Compiler<'t> {
                             });
                         }
                         (n, k) if RESERVED.contains(&n) => {
-                            return err(t.span, format!("`{n}` with {k} arguments cannot appear in a body"));
+                            return err(
+                                t.span,
+                                format!("`{n}` with {k} arguments cannot appear in a body"),
+                            );
                         }
                         _ => {}
                     }

@@ -31,8 +31,16 @@ fn expect(from: &str, to: &str, line: usize, column: usize, message: &str) {
     assert!(GOOD.contains(from), "{from}");
     let e = load(&GOOD.replacen(from, to, 1)).expect_err("should not load");
     assert_eq!((e.line, e.column), (line, column), "{e}");
-    assert!(e.message.contains(message), "message `{}` lacks `{message}`", e.message);
-    assert!(e.to_string().starts_with(&format!("domain.ron:{line}:{column}: ")), "{e}");
+    assert!(
+        e.message.contains(message),
+        "message `{}` lacks `{message}`",
+        e.message
+    );
+    assert!(
+        e.to_string()
+            .starts_with(&format!("domain.ron:{line}:{column}: ")),
+        "{e}"
+    );
 }
 
 #[test]
@@ -42,7 +50,13 @@ fn good_file_loads() {
 
 #[test]
 fn ron_syntax_error() {
-    expect("goal: [\"At(r2)\"],", "goal: [\"At(r2)\"", 15, 1, "Expected comma");
+    expect(
+        "goal: [\"At(r2)\"],",
+        "goal: [\"At(r2)\"",
+        15,
+        1,
+        "Expected comma",
+    );
     expect("facts:", "facts", 12, 10, "Expected colon");
 }
 
@@ -53,27 +67,75 @@ fn unknown_field() {
 
 #[test]
 fn clause_syntax_error() {
-    expect("HoldsAt(At(X), T), Next", "HoldsAt(At(X), T) Next", 7, 61, "expected `,` between literals");
-    expect("\"Terminates(Go(X, Y), At(X), T)\"", "\"Terminates(Go(X, Y), At(X), T) <-\"", 8, 43, "expected a term");
+    expect(
+        "HoldsAt(At(X), T), Next",
+        "HoldsAt(At(X), T) Next",
+        7,
+        61,
+        "expected `,` between literals",
+    );
+    expect(
+        "\"Terminates(Go(X, Y), At(X), T)\"",
+        "\"Terminates(Go(X, Y), At(X), T) <-\"",
+        8,
+        43,
+        "expected a term",
+    );
     expect("Next(r1, r2)", "Next(r1, r2", 12, 25, "expected `,` or `)`");
 }
 
 #[test]
 fn wrong_arity() {
-    expect("Next(X, Y)\",", "Next(X)\",", 7, 62, "`Next` takes 2 arguments, not 1");
-    expect("HoldsAt(At(X), T),", "HoldsAt(At(X, X), T),", 7, 51, "`At` takes 1 argument, not 2");
-    expect("Initiates(Go(X, Y)", "Initiates(Go(X)", 7, 20, "`Go` takes 2 arguments, not 1");
+    expect(
+        "Next(X, Y)\",",
+        "Next(X)\",",
+        7,
+        62,
+        "`Next` takes 2 arguments, not 1",
+    );
+    expect(
+        "HoldsAt(At(X), T),",
+        "HoldsAt(At(X, X), T),",
+        7,
+        51,
+        "`At` takes 1 argument, not 2",
+    );
+    expect(
+        "Initiates(Go(X, Y)",
+        "Initiates(Go(X)",
+        7,
+        20,
+        "`Go` takes 2 arguments, not 1",
+    );
 }
 
 #[test]
 fn undefined_action_in_compound_body() {
-    expect("Happens(Go(X, Z), T1)", "Happens(Walk(X, Z), T1)", 10, 78, "unknown action `Walk/2`");
+    expect(
+        "Happens(Go(X, Z), T1)",
+        "Happens(Walk(X, Z), T1)",
+        10,
+        78,
+        "unknown action `Walk/2`",
+    );
 }
 
 #[test]
 fn undeclared_fluent_and_static() {
-    expect("HoldsAt(At(X), T), Next", "HoldsAt(Inside(X), T), Next", 7, 51, "unknown fluent `Inside/1`");
-    expect("Next(r1, r2)", "Nxt(r1, r2)", 12, 14, "unknown static predicate `Nxt/2`");
+    expect(
+        "HoldsAt(At(X), T), Next",
+        "HoldsAt(Inside(X), T), Next",
+        7,
+        51,
+        "unknown fluent `Inside/1`",
+    );
+    expect(
+        "Next(r1, r2)",
+        "Nxt(r1, r2)",
+        12,
+        14,
+        "unknown static predicate `Nxt/2`",
+    );
 }
 
 #[test]
@@ -89,7 +151,10 @@ fn compound_without_base_case() {
 
 #[test]
 fn compound_without_definition() {
-    let text = GOOD.replace("compounds: [\"GoTo(room)\"]", "compounds: [\"GoTo(room)\", \"Fly(room)\"]");
+    let text = GOOD.replace(
+        "compounds: [\"GoTo(room)\"]",
+        "compounds: [\"GoTo(room)\", \"Fly(room)\"]",
+    );
     let e = load(&text).unwrap_err();
     assert!(e.message.contains("`Fly/1` has no definition"), "{e}");
     assert_eq!((e.line, e.column), (4, 32));
@@ -97,9 +162,27 @@ fn compound_without_definition() {
 
 #[test]
 fn misused_time_points() {
-    expect("HoldsAt(At(X), T), Next(X, Y)", "HoldsAt(At(X), T), Next(X, T)", 7, 70, "`T` is a time point");
-    expect("T1 < T2, Happens(GoTo", "T1 < Z, Happens(GoTo", 10, 93, "time point can only be compared with another time point");
-    expect("HoldsAt(At(X), T), Next", "HoldsAt(At(X), T2), Next", 7, 43, "must hold at the event's time `T`");
+    expect(
+        "HoldsAt(At(X), T), Next(X, Y)",
+        "HoldsAt(At(X), T), Next(X, T)",
+        7,
+        70,
+        "`T` is a time point",
+    );
+    expect(
+        "T1 < T2, Happens(GoTo",
+        "T1 < Z, Happens(GoTo",
+        10,
+        93,
+        "time point can only be compared with another time point",
+    );
+    expect(
+        "HoldsAt(At(X), T), Next",
+        "HoldsAt(At(X), T2), Next",
+        7,
+        43,
+        "must hold at the event's time `T`",
+    );
 }
 
 #[test]
@@ -115,23 +198,53 @@ fn primitive_defined_as_compound() {
 
 #[test]
 fn wrong_happens_form() {
-    expect("Happens(Go(X, Z), T1)", "Happens(Go(X, Z), T1, T2)", 10, 70, "a primitive action happens at one instant");
+    expect(
+        "Happens(Go(X, Z), T1)",
+        "Happens(Go(X, Z), T1, T2)",
+        10,
+        70,
+        "a primitive action happens at one instant",
+    );
 }
 
 #[test]
 fn non_ground_initial_fluent_and_bad_goal() {
-    expect("initially: [\"At(r1)\"]", "initially: [\"At(R)\"]", 13, 18, "must be ground");
-    expect("goal: [\"At(r2)\"]", "goal: [\"r2 < r3\"]", 14, 13, "a goal is a fluent");
+    expect(
+        "initially: [\"At(r1)\"]",
+        "initially: [\"At(R)\"]",
+        13,
+        18,
+        "must be ground",
+    );
+    expect(
+        "goal: [\"At(r2)\"]",
+        "goal: [\"r2 < r3\"]",
+        14,
+        13,
+        "a goal is a fluent",
+    );
 }
 
 #[test]
 fn duplicate_declaration_of_another_kind() {
-    expect("statics: [\"Next(from, to)\"]", "statics: [\"Next(from, to)\", \"At(room)\"]", 5, 34, "already declared as a fluent");
+    expect(
+        "statics: [\"Next(from, to)\"]",
+        "statics: [\"Next(from, to)\", \"At(room)\"]",
+        5,
+        34,
+        "already declared as a fluent",
+    );
 }
 
 #[test]
 fn reserved_names_and_deep_nesting() {
-    expect("fluents: [\"At(room)\"]", "fluents: [\"At(room)\", \"HoldsAt(f, t)\"]", 2, 28, "built-in");
+    expect(
+        "fluents: [\"At(room)\"]",
+        "fluents: [\"At(room)\", \"HoldsAt(f, t)\"]",
+        2,
+        28,
+        "built-in",
+    );
     let deep = format!("\"At({}r1{})\"", "f(".repeat(200), ")".repeat(200));
     let e = load(&GOOD.replace("\"At(r1)\"", &deep)).unwrap_err();
     assert!(e.message.contains("nested deeper"), "{e}");

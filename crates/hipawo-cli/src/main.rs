@@ -18,7 +18,11 @@ use std::time::Duration;
 const DEFAULT_DOMAIN: &str = include_str!("../../../domains/aec/paper-navigation.ron");
 
 #[derive(Parser)]
-#[command(name = "hipawo", version, about = "Hierarchical task planning for mobile robots (HiPAWO)")]
+#[command(
+    name = "hipawo",
+    version,
+    about = "Hierarchical task planning for mobile robots (HiPAWO)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -75,30 +79,40 @@ fn main() -> ExitCode {
 fn aec(args: &AecArgs) -> Result<ExitCode, String> {
     let mut d: DomainFile = match &args.domain {
         Some(path) => domain_file::load_file(path).map_err(|e| e.to_string())?,
-        None => domain_file::load_str(DEFAULT_DOMAIN, Path::new("<shipped>/paper-navigation.ron"), "paper-navigation")
-            .map_err(|e| e.to_string())?,
+        None => domain_file::load_str(
+            DEFAULT_DOMAIN,
+            Path::new("<shipped>/paper-navigation.ron"),
+            "paper-navigation",
+        )
+        .map_err(|e| e.to_string())?,
     };
     if !args.initially.is_empty() {
         d.problem.initially = args
             .initially
             .iter()
-            .map(|f| d.theory.parse_fluent(f).map_err(|e| format!("--initially `{f}`: column {}: {}", e.offset + 1, e.message)))
-            .collect::<Result<_, _>>()?;
-    }
-    if !args.goal.is_empty() {
-        d.problem.goal = args
-            .goal
-            .iter()
-            .map(|g| {
-                d.theory
-                    .parse_goal(g)
-                    .map(|(lit, _)| lit)
-                    .map_err(|e| format!("--goal `{g}`: column {}: {}", e.offset + 1, e.message))
+            .map(|f| {
+                d.theory.parse_fluent(f).map_err(|e| {
+                    format!("--initially `{f}`: column {}: {}", e.offset + 1, e.message)
+                })
             })
             .collect::<Result<_, _>>()?;
     }
+    if !args.goal.is_empty() {
+        d.problem.goal =
+            args.goal
+                .iter()
+                .map(|g| {
+                    d.theory.parse_goal(g).map(|(lit, _)| lit).map_err(|e| {
+                        format!("--goal `{g}`: column {}: {}", e.offset + 1, e.message)
+                    })
+                })
+                .collect::<Result<_, _>>()?;
+    }
     if d.problem.goal.is_empty() {
-        return Err(format!("domain `{}` states no goal: give one with --goal", d.name));
+        return Err(format!(
+            "domain `{}` states no goal: give one with --goal",
+            d.name
+        ));
     }
     let config = Config {
         max_depth: args.max_depth,
@@ -110,7 +124,10 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
     match args.format {
         Format::Json => {
             let out = plan_json(&outcome, &stats, &goal_text);
-            println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
+            );
         }
         Format::Text => print_text(&outcome, &stats, &goal_text, &d.name),
     }
@@ -122,7 +139,10 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
 }
 
 fn goal_text(goal: &[GoalLiteral]) -> String {
-    goal.iter().map(|g| g.to_string()).collect::<Vec<_>>().join(", ")
+    goal.iter()
+        .map(|g| g.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn arg_json(t: &Term) -> Value {
@@ -134,7 +154,9 @@ fn arg_json(t: &Term) -> Value {
 }
 
 fn action_json(t: &Term) -> Value {
-    let name = t.functor().map_or_else(|| t.to_string(), |(f, _)| f.as_str().to_owned());
+    let name = t
+        .functor()
+        .map_or_else(|| t.to_string(), |(f, _)| f.as_str().to_owned());
     json!({"action": name, "args": t.args().iter().map(arg_json).collect::<Vec<_>>()})
 }
 
@@ -159,7 +181,10 @@ fn plan_json(outcome: &Outcome, stats: &Stats, goal: &str) -> Value {
     let (primitives, children) = match outcome.plan() {
         Some(p) => (
             p.primitives().iter().map(action_json).collect::<Vec<_>>(),
-            p.roots().into_iter().map(|r| tree_json(p, r)).collect::<Vec<_>>(),
+            p.roots()
+                .into_iter()
+                .map(|r| tree_json(p, r))
+                .collect::<Vec<_>>(),
         ),
         None => (Vec::new(), Vec::new()),
     };
@@ -189,8 +214,12 @@ fn print_text(outcome: &Outcome, stats: &Stats, goal: &str, name: &str) {
                 println!("  {:>3}. {a}", i + 1);
             }
         }
-        Outcome::NoPlan => println!("no plan for {goal} in domain {name}: the search space is exhausted"),
-        Outcome::BudgetExhausted(b) => println!("no plan for {goal} in domain {name}: the {b} budget ran out"),
+        Outcome::NoPlan => {
+            println!("no plan for {goal} in domain {name}: the search space is exhausted")
+        }
+        Outcome::BudgetExhausted(b) => {
+            println!("no plan for {goal} in domain {name}: the {b} budget ran out")
+        }
     }
     println!(
         "{} resolution steps, {} refinements, {} deepening rounds, {:.3} ms",

@@ -1,0 +1,128 @@
+//! `hipawo aec`: exit codes, JSON output, and error messages.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn hipawo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hipawo"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn domain(name: &str) -> String {
+    let p: PathBuf = [
+        env!("CARGO_MANIFEST_DIR"),
+        "..",
+        "..",
+        "domains",
+        "aec",
+        name,
+    ]
+    .iter()
+    .collect();
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn default_domain_plans_without_files() {
+    let out = hipawo(&["aec"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("GotoSpace(s1, s2)") && text.contains("Goto(n4, 100)"),
+        "{text}"
+    );
+}
+
+#[test]
+fn json_has_the_contract_fields_and_deterministic_expansions() {
+    let run = || {
+        let out = hipawo(&["aec", &domain("shopping.ron"), "--format", "json"]);
+        assert_eq!(out.status.code(), Some(0));
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let (a, b) = (run(), run());
+    assert_eq!(a["status"], "found");
+    assert_eq!(
+        a["primitives"][0],
+        serde_json::json!({"action": "Go", "args": ["home", "supermarket"]})
+    );
+    assert!(a["tree"]["children"].is_array());
+    assert_eq!(a["stats"]["expansions"], b["stats"]["expansions"]);
+    assert!(a["stats"]["expansions"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn budget_exhausted_exits_1_with_json() {
+    let out = hipawo(&[
+        "aec",
+        &domain("rooms-chain.ron"),
+        "--max-depth",
+        "3",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "budget_exhausted");
+    assert_eq!(v["budget"], "depth");
+}
+
+#[test]
+fn bad_inputs_exit_2_with_one_message() {
+    let dir = std::env::temp_dir().join(format!("hipawo-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.ron");
+    std::fs::write(
+        &bad,
+        "(\n  fluents: [\"At(room)\"],\n  axioms: [\"Initiates(Go(X), At(X), T)\"],\n)",
+    )
+    .unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["aec".into(), bad.to_string_lossy().into_owned()],
+            "bad.ron:3:23: unknown action `Go/1`",
+        ),
+        (
+            vec![
+                "aec".into(),
+                dir.join("none.ron").to_string_lossy().into_owned(),
+            ],
+            "none.ron: cannot read",
+        ),
+        (
+            vec![
+                "aec".into(),
+                domain("ladder.ron"),
+                "--goal".into(),
+                "Painted(".into(),
+            ],
+            "--goal `Painted(`: column 9",
+        ),
+        (
+            vec![
+                "aec".into(),
+                domain("ladder.ron"),
+                "--goal".into(),
+                "Wet(ladder)".into(),
+            ],
+            "unknown fluent `Wet/1`",
+        ),
+        (
+            vec!["aec".into(), "--max-depth".into(), "many".into()],
+            "invalid value 'many'",
+        ),
+        (vec!["frobnicate".into()], "unrecognized subcommand"),
+    ];
+    for (args, message) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = hipawo(&args);
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(message), "{args:?}: `{err}` lacks `{message}`");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -55,28 +55,66 @@ fn aec_chain(reps: usize) {
         (false, vec![4, 6, 8, 10, 12, 14, 16]),
         (true, vec![4, 8, 10, 16, 24, 32, 40]),
     ] {
-        println!(
-            "\n### {} (median of {reps} runs)\n",
-            if compound {
-                "With the recursive compound GoTo"
-            } else {
-                "Flat (primitive Go only)"
+        let rows: Vec<(usize, usize, u64, f64)> = sizes
+            .iter()
+            .map(|&n| {
+                let (steps, len, ms) = measure(n, compound, reps);
+                (n, len, steps, ms)
+            })
+            .collect();
+        let (first, last) = (rows[0], rows[rows.len() - 1]);
+        if compound {
+            println!("\n### With the recursive compound GoTo (median of {reps} runs)\n");
+            // Polynomial fit steps ≈ c·N^p from the first and last rows.
+            let p = (last.2 as f64 / first.2 as f64).ln() / (last.0 as f64 / first.0 as f64).ln();
+            println!("| N | plan length | resolution steps | growth per room | median ms |");
+            println!("|---:|---:|---:|---:|---:|");
+            for (i, r) in rows.iter().enumerate() {
+                println!(
+                    "| {} | {} | {} | {} | {:.3} |",
+                    r.0,
+                    r.1,
+                    r.2,
+                    per_room(&rows, i),
+                    r.3
+                );
             }
-        );
-        println!(
-            "| N | plan length | resolution steps | steps ratio to previous row | median ms |"
-        );
-        println!("|---:|---:|---:|---:|---:|");
-        let mut prev: Option<(usize, u64)> = None;
-        for n in sizes {
-            let (steps, len, ms) = measure(n, compound, reps);
-            let ratio = prev.map_or(String::from("–"), |(pn, ps)| {
-                // Per-room growth factor between the two rows.
-                let per_room = (steps as f64 / ps as f64).powf(1.0 / (n - pn) as f64);
-                format!("×{per_room:.2} per room")
-            });
-            println!("| {n} | {len} | {steps} | {ratio} | {ms:.3} |");
-            prev = Some((n, steps));
+            println!(
+                "\nSteps grow as N^{p:.2} (fitted between N = {} and N = {}): polynomial, not exponential.",
+                first.0, last.0
+            );
+        } else {
+            println!("\n### Flat, primitive Go only (median of {reps} runs)\n");
+            // Effective branching factor b from the first and last rows; depth k = N - 1.
+            let b = (last.2 as f64 / first.2 as f64).powf(1.0 / (last.0 - first.0) as f64);
+            let formula = |k: usize| b.powi(k as i32) * (b / (b - 1.0)).powi(2);
+            println!(
+                "| N | plan length | resolution steps | growth per room | formula (8), b = {b:.2}, k = N−1 | steps ÷ formula | median ms |"
+            );
+            println!("|---:|---:|---:|---:|---:|---:|---:|");
+            for (i, r) in rows.iter().enumerate() {
+                let f = formula(r.0 - 1);
+                println!(
+                    "| {} | {} | {} | {} | {:.0} | {:.2} | {:.3} |",
+                    r.0,
+                    r.1,
+                    r.2,
+                    per_room(&rows, i),
+                    f,
+                    r.2 as f64 / f,
+                    r.3
+                );
+            }
         }
     }
+}
+
+/// Growth factor per room between row `i - 1` and row `i`.
+fn per_room(rows: &[(usize, usize, u64, f64)], i: usize) -> String {
+    if i == 0 {
+        return "–".into();
+    }
+    let (pn, ps) = (rows[i - 1].0, rows[i - 1].2);
+    let (n, s) = (rows[i].0, rows[i].2);
+    format!("×{:.2}", (s as f64 / ps as f64).powf(1.0 / (n - pn) as f64))
 }

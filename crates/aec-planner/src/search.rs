@@ -913,13 +913,13 @@ impl<'a> Search<'a> {
         if ev.ground {
             return true;
         }
-        let a = self.b.resolve(&ev.action);
-        if a.is_ground() {
-            let effects = self.ground_effects(&a);
-            self.r.set_ground_action(e, a, Rc::new(effects));
-            return true;
+        if !self.b.is_ground(&ev.action) {
+            return false;
         }
-        false
+        let a = self.b.resolve(&ev.action);
+        let effects = self.ground_effects(&a);
+        self.r.set_ground_action(e, a, Rc::new(effects));
+        true
     }
 
     /// The fluents a ground action terminates and initiates, whatever the state: effect
@@ -973,12 +973,12 @@ impl<'a> Search<'a> {
         if link.ground {
             return true;
         }
-        let f = self.b.resolve(&link.fluent);
-        if f.is_ground() {
-            self.r.set_ground_fluent(l, f);
-            return true;
+        if !self.b.is_ground(&link.fluent) {
+            return false;
         }
-        false
+        let f = self.b.resolve(&link.fluent);
+        self.r.set_ground_fluent(l, f);
+        true
     }
 
     /// Whether event `e` may clip (or declip) link `l` inside its interval.

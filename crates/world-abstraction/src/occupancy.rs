@@ -181,10 +181,10 @@ fn whole(file: &Path, message: impl Into<String>) -> MapError {
 fn key_position(text: &str, key: &str) -> (usize, usize) {
     for (i, line) in text.lines().enumerate() {
         let trimmed = line.trim_start();
-        if let Some(rest) = trimmed.strip_prefix(key) {
-            if rest.trim_start().starts_with(':') {
-                return (i + 1, line.len() - trimmed.len() + 1);
-            }
+        if let Some(rest) = trimmed.strip_prefix(key)
+            && rest.trim_start().starts_with(':')
+        {
+            return (i + 1, line.len() - trimmed.len() + 1);
         }
     }
     (0, 0)

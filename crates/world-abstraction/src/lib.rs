@@ -26,6 +26,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod distance;
 pub mod occupancy;
 
 pub use occupancy::{MapError, OccupancyGrid, load_map};

@@ -49,8 +49,8 @@ impl DistanceField {
         let mut arg = vec![0usize; ph.max(pw)];
         let mut env = Envelope::new(ph.max(pw));
         for x in 0..pw {
-            for y in 0..ph {
-                f[y] = if is_site(x, y) { 0 } else { FAR };
+            for (y, fy) in f[..ph].iter_mut().enumerate() {
+                *fy = if is_site(x, y) { 0 } else { FAR };
             }
             env.transform(&f[..ph], &mut d[..ph], &mut arg[..ph]);
             for y in 0..ph {
@@ -127,8 +127,8 @@ impl Envelope {
         let n = f.len();
         let mut k: isize = -1;
         let parabola = |p: usize| f[p] as f64 + (p * p) as f64;
-        for q in 0..n {
-            if f[q] >= FAR {
+        for (q, &fq) in f.iter().enumerate() {
+            if fq >= FAR {
                 continue;
             }
             loop {
@@ -197,7 +197,7 @@ mod tests {
     proptest! {
         #[test]
         fn matches_brute_force(w in 1usize..18, h in 1usize..18, seed in proptest::collection::vec(any::<bool>(), 324), density in 1u8..6) {
-            let obstacle = |x: usize, y: usize| seed[(y * 18 + x) % 324] && (x * 7 + y * 13) % (density as usize + 1) == 0;
+            let obstacle = |x: usize, y: usize| seed[(y * 18 + x) % 324] && (x * 7 + y * 13).is_multiple_of(density as usize + 1);
             let field = DistanceField::compute(w, h, obstacle);
             for y in 0..h {
                 for x in 0..w {

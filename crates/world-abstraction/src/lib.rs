@@ -27,6 +27,8 @@
 #![forbid(unsafe_code)]
 
 pub mod distance;
+pub mod gvd;
 pub mod occupancy;
+pub mod topology;
 
 pub use occupancy::{MapError, OccupancyGrid, load_map};

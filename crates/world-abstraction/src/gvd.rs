@@ -1,0 +1,323 @@
+//! The generalized Voronoi diagram (GVD) of the free space, as a one-cell-wide skeleton of
+//! grid cells.
+//!
+//! A free cell is on the GVD when it has two distinct closest obstacles: some 4-neighbour's
+//! nearest obstacle is far from its own (more than [`GvdParams::min_site_separation`]
+//! cells apart, so that the two sides of one wall's noise do not count). Only cells whose
+//! clearance exceeds the robot radius by one and a half cells are kept, so that the robot
+//! fits there and on the straight lines between neighbouring cells. The band of such cells
+//! is thinned to one cell with the Zhang–Suen algorithm, which keeps its connectivity.
+
+use crate::distance::DistanceField;
+
+/// Parameters of the GVD and of the node graph built on it.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct GvdParams {
+    /// Robot radius, metres: the least clearance of every node and edge.
+    pub robot_radius: f64,
+    /// Distance between nodes placed along long GVD edges, metres.
+    pub node_spacing: f64,
+    /// A dead-end branch shorter than this factor times the clearance at its junction is a
+    /// spur (a branch into a corner or wall noise) and is pruned.
+    pub spur_factor: f64,
+    /// Two closest obstacle cells at least this many cells apart make a GVD cell.
+    pub min_site_separation: f64,
+}
+
+impl Default for GvdParams {
+    fn default() -> Self {
+        GvdParams {
+            robot_radius: 0.2,
+            node_spacing: 1.0,
+            spur_factor: 1.5,
+            min_site_separation: 3.0,
+        }
+    }
+}
+
+/// A set of cells of a `width × height` grid.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CellSet {
+    width: usize,
+    height: usize,
+    cells: Vec<bool>,
+}
+
+impl CellSet {
+    /// An empty set.
+    pub fn new(width: usize, height: usize) -> CellSet {
+        CellSet {
+            width,
+            height,
+            cells: vec![false; width * height],
+        }
+    }
+
+    /// Width of the grid.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height of the grid.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Whether `(x, y)` is in the set; cells outside the grid are not.
+    pub fn contains(&self, x: i64, y: i64) -> bool {
+        x >= 0
+            && y >= 0
+            && (x as usize) < self.width
+            && (y as usize) < self.height
+            && self.cells[y as usize * self.width + x as usize]
+    }
+
+    /// Adds or removes `(x, y)`.
+    pub fn set(&mut self, x: usize, y: usize, member: bool) {
+        self.cells[y * self.width + x] = member;
+    }
+
+    /// Number of cells in the set.
+    pub fn len(&self) -> usize {
+        self.cells.iter().filter(|&&c| c).count()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        !self.cells.iter().any(|&c| c)
+    }
+
+    /// The cells in the set, row by row from the bottom.
+    pub fn iter(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let w = self.width;
+        self.cells
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| **c)
+            .map(move |(i, _)| (i % w, i / w))
+    }
+
+    /// The 8-neighbours of `(x, y)` in the set.
+    pub fn neighbours8(&self, x: usize, y: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        NEIGHBOURS8.iter().filter_map(move |&(dx, dy)| {
+            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+            self.contains(nx, ny).then_some((nx as usize, ny as usize))
+        })
+    }
+}
+
+/// The 8 neighbour offsets, counter-clockwise from east.
+pub const NEIGHBOURS8: [(i64, i64); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+];
+
+/// The thinned GVD skeleton of a distance field.
+pub fn skeleton(field: &DistanceField, resolution: f64, params: &GvdParams) -> CellSet {
+    let (w, h) = (field.width(), field.height());
+    // One and a half cells above the radius: the straight line between two neighbouring
+    // skeleton cells then keeps the radius under the conservative check of
+    // `topology::segment_clearance`.
+    let min_clearance = params.robot_radius / resolution + 1.5;
+    let min_sq = (min_clearance * min_clearance).ceil() as u64;
+    let sep_sq = (params.min_site_separation * params.min_site_separation).ceil() as i64;
+    let mut band = CellSet::new(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            if field.squared(x, y) < min_sq {
+                continue;
+            }
+            let (ox, oy) = field.nearest(x, y);
+            let on_gvd = [(1i64, 0i64), (0, 1), (-1, 0), (0, -1)]
+                .iter()
+                .any(|&(dx, dy)| {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                        return false;
+                    }
+                    if field.squared(nx as usize, ny as usize) < min_sq {
+                        return false;
+                    }
+                    let (px, py) = field.nearest(nx as usize, ny as usize);
+                    let (dx, dy) = (i64::from(px - ox), i64::from(py - oy));
+                    dx * dx + dy * dy >= sep_sq
+                });
+            if on_gvd {
+                band.set(x, y, true);
+            }
+        }
+    }
+    thin(&mut band);
+    reconnect(&mut band, |x, y| field.squared(x, y) >= min_sq);
+    thin(&mut band);
+    band
+}
+
+/// Joins the skeleton's components that lie in one connected region of `clear` cells,
+/// each time by the shortest path through `clear` cells between two components (the
+/// wavefronts of a breadth-first search from every component at once meet there).
+///
+/// The GVD of a connected region is connected, but on a grid the site-separation test can
+/// miss a few cells (near doors, at jagged walls); this restores the connection without
+/// leaving the cells the robot fits in.
+pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) {
+    let (w, h) = (skel.width, skel.height);
+    let n = w * h;
+    // Component of each skeleton cell.
+    let mut comp = vec![usize::MAX; n];
+    let mut count = 0;
+    for start in 0..n {
+        if !skel.cells[start] || comp[start] != usize::MAX {
+            continue;
+        }
+        comp[start] = count;
+        let mut stack = vec![start];
+        while let Some(i) = stack.pop() {
+            for q in skel.neighbours8(i % w, i / w) {
+                let j = q.1 * w + q.0;
+                if comp[j] == usize::MAX {
+                    comp[j] = count;
+                    stack.push(j);
+                }
+            }
+        }
+        count += 1;
+    }
+    if count < 2 {
+        return;
+    }
+    // Breadth-first wavefronts from all components; `owner` is the component a cell was
+    // reached from, `from` the cell it was reached from.
+    let mut owner = comp.clone();
+    let mut from = vec![usize::MAX; n];
+    let mut queue: std::collections::VecDeque<usize> =
+        (0..n).filter(|&i| comp[i] != usize::MAX).collect();
+    let mut sets: Vec<usize> = (0..count).collect();
+    fn find(sets: &mut [usize], mut a: usize) -> usize {
+        while sets[a] != a {
+            sets[a] = sets[sets[a]];
+            a = sets[a];
+        }
+        a
+    }
+    let mut bridges = Vec::new();
+    while let Some(i) = queue.pop_front() {
+        let (x, y) = (i % w, i / w);
+        for &(dx, dy) in &NEIGHBOURS8 {
+            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+            if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                continue;
+            }
+            let j = ny as usize * w + nx as usize;
+            if !clear(nx as usize, ny as usize) {
+                continue;
+            }
+            if owner[j] == usize::MAX {
+                owner[j] = owner[i];
+                from[j] = i;
+                queue.push_back(j);
+            } else if owner[j] != owner[i] {
+                let (a, b) = (find(&mut sets, owner[i]), find(&mut sets, owner[j]));
+                if a != b {
+                    sets[a] = b;
+                    bridges.push((i, j));
+                }
+            }
+        }
+    }
+    for (i, j) in bridges {
+        for start in [i, j] {
+            let mut k = start;
+            while k != usize::MAX && !skel.cells[k] {
+                skel.cells[k] = true;
+                k = from[k];
+            }
+        }
+    }
+}
+
+/// Zhang–Suen thinning: removes boundary cells of the set in two alternating sub-passes
+/// until it is one cell wide, keeping its 8-connectivity.
+pub fn thin(set: &mut CellSet) {
+    let (w, h) = (set.width, set.height);
+    let mut to_clear = Vec::new();
+    loop {
+        let mut changed = false;
+        for pass in 0..2 {
+            to_clear.clear();
+            for y in 0..h {
+                for x in 0..w {
+                    if !set.cells[y * w + x] {
+                        continue;
+                    }
+                    // P2..P9 clockwise from north, as in Zhang & Suen (y up here).
+                    let p = |dx: i64, dy: i64| u8::from(set.contains(x as i64 + dx, y as i64 + dy));
+                    let n = [
+                        p(0, 1),
+                        p(1, 1),
+                        p(1, 0),
+                        p(1, -1),
+                        p(0, -1),
+                        p(-1, -1),
+                        p(-1, 0),
+                        p(-1, 1),
+                    ];
+                    let b: u8 = n.iter().sum();
+                    if !(2..=6).contains(&b) {
+                        continue;
+                    }
+                    let a = (0..8).filter(|&i| n[i] == 0 && n[(i + 1) % 8] == 1).count();
+                    if a != 1 {
+                        continue;
+                    }
+                    let (p2, p4, p6, p8) = (n[0], n[2], n[4], n[6]);
+                    let ok = if pass == 0 {
+                        p2 * p4 * p6 == 0 && p4 * p6 * p8 == 0
+                    } else {
+                        p2 * p4 * p8 == 0 && p2 * p6 * p8 == 0
+                    };
+                    if ok {
+                        to_clear.push(y * w + x);
+                    }
+                }
+            }
+            changed |= !to_clear.is_empty();
+            for &i in &to_clear {
+                set.cells[i] = false;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thinning_a_bar_leaves_a_line() {
+        let mut s = CellSet::new(30, 9);
+        for y in 2..7 {
+            for x in 2..28 {
+                s.set(x, y, true);
+            }
+        }
+        thin(&mut s);
+        // One cell wide: no 2×2 block remains, and it is still one connected line.
+        for (x, y) in s.iter() {
+            let block = s.contains(x as i64 + 1, y as i64)
+                && s.contains(x as i64, y as i64 + 1)
+                && s.contains(x as i64 + 1, y as i64 + 1);
+            assert!(!block);
+        }
+        assert!(s.len() >= 20, "{}", s.len());
+    }
+}

@@ -1,0 +1,522 @@
+//! The L0 navigation graph: nodes at the GVD's junctions and dead ends and along its long
+//! edges, joined by straight edges the robot can drive (Turn, then Goto).
+//!
+//! Steps: trace the skeleton into a graph of pixel paths between junction and dead-end
+//! cells; prune spurs (dead-end branches shorter than [`GvdParams::spur_factor`] times the
+//! clearance at their junction: branches into corners and wall noise); place nodes along
+//! each path every [`GvdParams::node_spacing`]; split a straight segment between two
+//! consecutive nodes until its clearance, checked cell by cell, is at least the robot
+//! radius.
+
+use crate::distance::DistanceField;
+use crate::gvd::{self, CellSet, GvdParams};
+use crate::occupancy::OccupancyGrid;
+use petgraph::graph::{NodeIndex, UnGraph};
+
+/// What a navigation node is on the GVD.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum NodeKind {
+    /// Three or more GVD branches meet.
+    Junction,
+    /// A GVD branch ends.
+    DeadEnd,
+    /// Placed along a GVD branch.
+    Waypoint,
+}
+
+/// A navigation place.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NavNode {
+    /// Its grid cell.
+    pub cell: (usize, usize),
+    /// World position, metres.
+    pub x: f64,
+    /// World position, metres.
+    pub y: f64,
+    /// A lower bound on the distance to the nearest obstacle, metres.
+    pub clearance: f64,
+    /// Junction, dead end or waypoint.
+    pub kind: NodeKind,
+}
+
+/// A straight, drivable connection between two navigation places.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NavEdge {
+    /// Length, metres.
+    pub length: f64,
+    /// Direction from the edge's first node to its second, degrees counter-clockwise from
+    /// +x in [0, 360).
+    pub bearing: f64,
+    /// A lower bound on the clearance along the whole segment, metres.
+    pub clearance: f64,
+}
+
+/// The L0 graph.
+pub type NodeGraph = UnGraph<NavNode, NavEdge>;
+
+/// Builds the navigation graph of a grid's free space.
+pub fn node_graph(grid: &OccupancyGrid, params: &GvdParams) -> NodeGraph {
+    let field = DistanceField::of_free_space(grid);
+    let skeleton = gvd::skeleton(&field, grid.resolution, params);
+    let mut sg = SkeletonGraph::trace(&skeleton, &field);
+    sg.prune_spurs(&field, params.spur_factor);
+    sg.navigation_graph(grid, &field, params)
+}
+
+/// From the distance between a cell's centre and its nearest obstacle cell's centre to a
+/// lower bound on the clearance of any point of the cell: half a cell's diagonal for the
+/// point, half a diagonal for the obstacle's square.
+const CELL_MARGIN: f64 = std::f64::consts::SQRT_2;
+
+/// From a cell centre's distance to a lower bound on the centre's own clearance.
+const CENTRE_MARGIN: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+/// A lower bound on the clearance (cells) of the straight segment between two cell centres.
+pub fn segment_clearance(field: &DistanceField, a: (usize, usize), b: (usize, usize)) -> f64 {
+    let (ax, ay) = (a.0 as f64, a.1 as f64);
+    let (bx, by) = (b.0 as f64, b.1 as f64);
+    let len = ((bx - ax).powi(2) + (by - ay).powi(2)).sqrt();
+    let steps = (len * 4.0).ceil().max(1.0) as usize;
+    let mut least = f64::INFINITY;
+    for i in 0..=steps {
+        let t = i as f64 / steps as f64;
+        let (x, y) = (ax + t * (bx - ax), ay + t * (by - ay));
+        let (cx, cy) = (x.round() as usize, y.round() as usize);
+        least = least.min(field.distance(cx, cy) - CELL_MARGIN);
+    }
+    least
+}
+
+#[derive(Clone, Debug)]
+struct Vertex {
+    cell: (usize, usize),
+    alive: bool,
+}
+
+#[derive(Clone, Debug)]
+struct Path {
+    a: usize,
+    b: usize,
+    /// Cells from `a`'s cell to `b`'s cell, both included.
+    cells: Vec<(usize, usize)>,
+    alive: bool,
+}
+
+impl Path {
+    fn length(&self) -> f64 {
+        self.cells
+            .windows(2)
+            .map(|w| {
+                let (dx, dy) = (w[0].0 as f64 - w[1].0 as f64, w[0].1 as f64 - w[1].1 as f64);
+                (dx * dx + dy * dy).sqrt()
+            })
+            .sum()
+    }
+}
+
+/// The skeleton as a graph of pixel paths.
+#[derive(Clone, Debug, Default)]
+struct SkeletonGraph {
+    vertices: Vec<Vertex>,
+    paths: Vec<Path>,
+}
+
+impl SkeletonGraph {
+    fn trace(skel: &CellSet, field: &DistanceField) -> SkeletonGraph {
+        let (w, h) = (skel.width(), skel.height());
+        let idx = |(x, y): (usize, usize)| y * w + x;
+        let degree = |c: (usize, usize)| skel.neighbours8(c.0, c.1).count();
+        // Clusters of non-path cells (degree ≠ 2) become vertices.
+        let mut cluster = vec![usize::MAX; w * h];
+        let mut parent = vec![usize::MAX; w * h];
+        let mut g = SkeletonGraph::default();
+        let mut members: Vec<Vec<(usize, usize)>> = Vec::new();
+        for c in skel.iter() {
+            if degree(c) == 2 || cluster[idx(c)] != usize::MAX {
+                continue;
+            }
+            let id = g.vertices.len();
+            let mut stack = vec![c];
+            cluster[idx(c)] = id;
+            let mut cells = Vec::new();
+            while let Some(p) = stack.pop() {
+                cells.push(p);
+                for q in skel.neighbours8(p.0, p.1) {
+                    if degree(q) != 2 && cluster[idx(q)] == usize::MAX {
+                        cluster[idx(q)] = id;
+                        stack.push(q);
+                    }
+                }
+            }
+            cells.sort_unstable_by_key(|&(x, y)| (y, x));
+            let best = *cells
+                .iter()
+                .max_by_key(|&&(x, y)| (field.squared(x, y), std::cmp::Reverse((y, x))))
+                .expect("a cluster has a cell");
+            // Routes inside the cluster, towards its representative cell.
+            parent[idx(best)] = idx(best);
+            let mut queue = std::collections::VecDeque::from([best]);
+            while let Some(p) = queue.pop_front() {
+                for q in skel.neighbours8(p.0, p.1) {
+                    if cluster[idx(q)] == id && parent[idx(q)] == usize::MAX {
+                        parent[idx(q)] = idx(p);
+                        queue.push_back(q);
+                    }
+                }
+            }
+            g.vertices.push(Vertex {
+                cell: best,
+                alive: true,
+            });
+            members.push(cells);
+        }
+        // The cells from `c` (in a cluster) to its cluster's representative.
+        let route = |c: (usize, usize)| {
+            let mut cells = vec![c];
+            let mut i = idx(c);
+            while parent[i] != i {
+                i = parent[i];
+                cells.push((i % w, i / w));
+            }
+            cells
+        };
+        let mut visited = vec![false; w * h];
+        let mut direct = std::collections::HashSet::new();
+        for (id, cells) in members.iter().enumerate() {
+            for &p in cells {
+                for q in skel.neighbours8(p.0, p.1) {
+                    let cq = cluster[idx(q)];
+                    if cq == id {
+                        continue;
+                    }
+                    if cq != usize::MAX {
+                        if direct.insert((id.min(cq), id.max(cq))) {
+                            let mut cells = route(p);
+                            cells.reverse();
+                            cells.extend(route(q));
+                            g.paths.push(Path {
+                                a: id,
+                                b: cq,
+                                cells,
+                                alive: true,
+                            });
+                        }
+                        continue;
+                    }
+                    if visited[idx(q)] {
+                        continue;
+                    }
+                    let (end, walked, last) = walk(skel, &cluster, &mut visited, p, q);
+                    let mut cells = route(p);
+                    cells.reverse();
+                    cells.extend(walked);
+                    let end = match (end, last) {
+                        (Some(e), Some(l)) => {
+                            cells.extend(route(l));
+                            e
+                        }
+                        _ => {
+                            cells.push(g.vertices[id].cell);
+                            id
+                        }
+                    };
+                    g.paths.push(Path {
+                        a: id,
+                        b: end,
+                        cells,
+                        alive: true,
+                    });
+                }
+            }
+        }
+        // Rings with no junction or end: make one of their cells a vertex.
+        for c in skel.iter() {
+            if cluster[idx(c)] != usize::MAX || visited[idx(c)] {
+                continue;
+            }
+            let id = g.vertices.len();
+            g.vertices.push(Vertex {
+                cell: c,
+                alive: true,
+            });
+            cluster[idx(c)] = id;
+            visited[idx(c)] = true;
+            if let Some(q) = skel.neighbours8(c.0, c.1).next() {
+                let (_, mut cells, _) = walk(skel, &cluster, &mut visited, c, q);
+                cells.insert(0, c);
+                cells.push(c);
+                g.paths.push(Path {
+                    a: id,
+                    b: id,
+                    cells,
+                    alive: true,
+                });
+            }
+        }
+        g
+    }
+
+    fn degree(&self, v: usize) -> usize {
+        self.paths
+            .iter()
+            .filter(|p| p.alive)
+            .map(|p| usize::from(p.a == v) + usize::from(p.b == v))
+            .sum()
+    }
+
+    /// Removes thinning artefacts: rings shorter than π times their vertex's clearance,
+    /// and of two parallel paths both that short, the longer (a real loop around an
+    /// obstacle is at least about 2π times its clearance long).
+    fn drop_pixel_loops(&mut self, field: &DistanceField) {
+        let clearance = |v: &Vertex| field.distance(v.cell.0, v.cell.1);
+        for i in 0..self.paths.len() {
+            let p = &self.paths[i];
+            if !p.alive {
+                continue;
+            }
+            let short = std::f64::consts::PI
+                * clearance(&self.vertices[p.a]).min(clearance(&self.vertices[p.b]));
+            if p.a == p.b && p.length() < short {
+                self.paths[i].alive = false;
+                continue;
+            }
+            let parallel = (0..self.paths.len()).find(|&j| {
+                let q = &self.paths[j];
+                j != i
+                    && q.alive
+                    && ((q.a, q.b) == (p.a, p.b) || (q.a, q.b) == (p.b, p.a))
+                    && q.length() < short
+            });
+            if let Some(j) = parallel
+                && p.length() < short
+            {
+                let longer = if self.paths[j].length() >= p.length() {
+                    j
+                } else {
+                    i
+                };
+                self.paths[longer].alive = false;
+            }
+        }
+    }
+
+    fn prune_spurs(&mut self, field: &DistanceField, factor: f64) {
+        self.drop_pixel_loops(field);
+        loop {
+            let mut changed = false;
+            let degrees: Vec<usize> = (0..self.vertices.len()).map(|v| self.degree(v)).collect();
+            for i in 0..self.paths.len() {
+                let p = &self.paths[i];
+                if !p.alive || p.a == p.b {
+                    continue;
+                }
+                let (end, junction) = match (degrees[p.a], degrees[p.b]) {
+                    (1, d) if d >= 3 => (p.a, p.b),
+                    (d, 1) if d >= 3 => (p.b, p.a),
+                    _ => continue,
+                };
+                let (jx, jy) = self.vertices[junction].cell;
+                if p.length() < factor * field.distance(jx, jy) {
+                    self.paths[i].alive = false;
+                    self.vertices[end].alive = false;
+                    changed = true;
+                }
+            }
+            changed |= self.dissolve_degree_two();
+            if changed {
+                self.drop_pixel_loops(field);
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+
+    /// Joins the two paths of every vertex with exactly two (other than a ring's own).
+    fn dissolve_degree_two(&mut self) -> bool {
+        let mut changed = false;
+        for v in 0..self.vertices.len() {
+            if !self.vertices[v].alive {
+                continue;
+            }
+            let incident: Vec<usize> = (0..self.paths.len())
+                .filter(|&i| self.paths[i].alive && (self.paths[i].a == v || self.paths[i].b == v))
+                .collect();
+            if incident.len() != 2 || incident.iter().any(|&i| self.paths[i].a == self.paths[i].b) {
+                continue;
+            }
+            let (p1, p2) = (
+                self.paths[incident[0]].clone(),
+                self.paths[incident[1]].clone(),
+            );
+            // Orient p1 to end at v and p2 to start at v.
+            let mut c1 = p1.cells.clone();
+            let s1 = if p1.b == v {
+                p1.a
+            } else {
+                c1.reverse();
+                p1.b
+            };
+            let mut c2 = p2.cells.clone();
+            let e2 = if p2.a == v {
+                p2.b
+            } else {
+                c2.reverse();
+                p2.a
+            };
+            c1.pop();
+            c1.extend(c2);
+            self.paths[incident[0]] = Path {
+                a: s1,
+                b: e2,
+                cells: c1,
+                alive: true,
+            };
+            self.paths[incident[1]].alive = false;
+            self.vertices[v].alive = false;
+            changed = true;
+        }
+        changed
+    }
+
+    fn navigation_graph(
+        &self,
+        grid: &OccupancyGrid,
+        field: &DistanceField,
+        params: &GvdParams,
+    ) -> NodeGraph {
+        let res = grid.resolution;
+        let radius_cells = params.robot_radius / res;
+        let spacing_cells = (params.node_spacing / res).max(1.0);
+        let mut graph = NodeGraph::default();
+        let mut index: Vec<Option<NodeIndex>> = vec![None; self.vertices.len()];
+        let node = |cell: (usize, usize), kind| {
+            let (x, y) = grid.cell_to_world(cell.0 as f64, cell.1 as f64);
+            NavNode {
+                cell,
+                x,
+                y,
+                clearance: (field.distance(cell.0, cell.1) - CENTRE_MARGIN) * res,
+                kind,
+            }
+        };
+        for (v, vertex) in self.vertices.iter().enumerate() {
+            if !vertex.alive {
+                continue;
+            }
+            let kind = match self.degree(v) {
+                0 | 1 => NodeKind::DeadEnd,
+                2 => NodeKind::Waypoint,
+                _ => NodeKind::Junction,
+            };
+            index[v] = Some(graph.add_node(node(vertex.cell, kind)));
+        }
+        let mut pair_count = std::collections::HashMap::new();
+        for p in self.paths.iter().filter(|p| p.alive) {
+            *pair_count.entry((p.a.min(p.b), p.a.max(p.b))).or_insert(0) += 1;
+        }
+        for p in self.paths.iter().filter(|p| p.alive) {
+            let n = p.cells.len();
+            let length = p.length();
+            // Evenly spaced waypoints; a ring needs two, a parallel path one, so that the
+            // graph has neither self-loops nor parallel edges.
+            let mut pieces = (length / spacing_cells).ceil().max(1.0) as usize;
+            if p.a == p.b {
+                pieces = pieces.max(3);
+            } else if pair_count[&(p.a.min(p.b), p.a.max(p.b))] > 1 {
+                pieces = pieces.max(2);
+            }
+            let mut cuts = vec![0usize];
+            let mut along = 0.0;
+            let mut next = length / pieces as f64;
+            for i in 1..n - 1 {
+                let (a, b) = (p.cells[i - 1], p.cells[i]);
+                along +=
+                    ((a.0 as f64 - b.0 as f64).powi(2) + (a.1 as f64 - b.1 as f64).powi(2)).sqrt();
+                if along >= next && cuts.len() < pieces {
+                    cuts.push(i);
+                    next += length / pieces as f64;
+                }
+            }
+            cuts.push(n - 1);
+            // Split any segment that does not keep the robot's clearance.
+            let mut i = 0;
+            while i + 1 < cuts.len() {
+                let (s, e) = (cuts[i], cuts[i + 1]);
+                if e - s >= 2 && segment_clearance(field, p.cells[s], p.cells[e]) < radius_cells {
+                    cuts.insert(i + 1, (s + e) / 2);
+                } else {
+                    i += 1;
+                }
+            }
+            let mut prev = index[p.a].expect("alive vertex");
+            for (k, &c) in cuts.iter().enumerate().skip(1) {
+                let here = if k == cuts.len() - 1 {
+                    index[p.b].expect("alive vertex")
+                } else {
+                    graph.add_node(node(p.cells[c], NodeKind::Waypoint))
+                };
+                if here != prev && graph.find_edge(prev, here).is_none() {
+                    let (a, b) = (&graph[prev], &graph[here]);
+                    let (dx, dy) = (b.x - a.x, b.y - a.y);
+                    let clearance = segment_clearance(field, a.cell, b.cell) * res;
+                    graph.add_edge(
+                        prev,
+                        here,
+                        NavEdge {
+                            length: (dx * dx + dy * dy).sqrt(),
+                            bearing: dy.atan2(dx).to_degrees().rem_euclid(360.0),
+                            clearance,
+                        },
+                    );
+                }
+                prev = here;
+            }
+        }
+        graph
+    }
+}
+
+/// What [`walk`] found: the cluster reached (if any), the path cells walked, and the
+/// cluster cell reached.
+type Walked = (Option<usize>, Vec<(usize, usize)>, Option<(usize, usize)>);
+
+/// Walks from `from` through `first` along path cells (degree 2) until a vertex cell;
+/// returns that vertex's cluster (if any), the path cells walked, and the cluster cell
+/// reached.
+fn walk(
+    skel: &CellSet,
+    cluster: &[usize],
+    visited: &mut [bool],
+    from: (usize, usize),
+    first: (usize, usize),
+) -> Walked {
+    let w = skel.width();
+    let idx = |(x, y): (usize, usize)| y * w + x;
+    let mut cells = Vec::new();
+    let (mut prev, mut cur) = (from, first);
+    loop {
+        if cluster[idx(cur)] != usize::MAX {
+            return (Some(cluster[idx(cur)]), cells, Some(cur));
+        }
+        if visited[idx(cur)] {
+            // Back at the start of a ring.
+            return (None, cells, None);
+        }
+        visited[idx(cur)] = true;
+        cells.push(cur);
+        let next = skel
+            .neighbours8(cur.0, cur.1)
+            .find(|&q| {
+                q != prev && (cluster[idx(q)] != usize::MAX || !visited[idx(q)] || q == from)
+            })
+            .or_else(|| skel.neighbours8(cur.0, cur.1).find(|&q| q != prev));
+        match next {
+            Some(n) => {
+                prev = cur;
+                cur = n;
+            }
+            None => return (None, cells, None),
+        }
+    }
+}

@@ -1,0 +1,304 @@
+//! The navigation graph of synthetic scenes and of the real maps.
+
+use petgraph::algo::connected_components;
+use std::path::Path;
+use world_abstraction::gvd::GvdParams;
+use world_abstraction::occupancy::{OccupancyGrid, load_map};
+use world_abstraction::topology::{NodeGraph, NodeKind, node_graph};
+
+const RES: f64 = 0.05;
+
+/// A grid of obstacles with the given rectangles (x0, y0, x1, y1 in cells, exclusive) free.
+fn scene(
+    w: usize,
+    h: usize,
+    free: &[(usize, usize, usize, usize)],
+    blocked: &[(usize, usize, usize, usize)],
+) -> OccupancyGrid {
+    let mut g = OccupancyGrid::filled(w, h, RES, 100);
+    for &(x0, y0, x1, y1) in free {
+        for y in y0..y1 {
+            for x in x0..x1 {
+                g.set(x, y, 0);
+            }
+        }
+    }
+    for &(x0, y0, x1, y1) in blocked {
+        for y in y0..y1 {
+            for x in x0..x1 {
+                g.set(x, y, 100);
+            }
+        }
+    }
+    g
+}
+
+fn count(g: &NodeGraph, kind: NodeKind) -> usize {
+    g.node_weights().filter(|n| n.kind == kind).count()
+}
+
+/// Every node and every straight edge keeps the robot radius from every occupied cell
+/// (checked here by brute force: distance from points to the obstacle squares).
+fn assert_clear(grid: &OccupancyGrid, g: &NodeGraph, radius: f64) {
+    let obstacles: Vec<(f64, f64)> = (0..grid.height())
+        .flat_map(|y| (0..grid.width()).map(move |x| (x, y)))
+        .filter(|&(x, y)| !grid.is_free(x, y))
+        .map(|(x, y)| grid.cell_to_world(x as f64, y as f64))
+        .collect();
+    // Distance from a point to an obstacle cell (a square of side RES).
+    let clearance = |px: f64, py: f64| {
+        obstacles
+            .iter()
+            .map(|&(ox, oy)| {
+                let dx = ((px - ox).abs() - RES / 2.0).max(0.0);
+                let dy = ((py - oy).abs() - RES / 2.0).max(0.0);
+                (dx * dx + dy * dy).sqrt()
+            })
+            .fold(f64::INFINITY, f64::min)
+            // The map's outside is an obstacle too.
+            .min(px - grid.origin[0])
+            .min(py - grid.origin[1])
+            .min(grid.origin[0] + grid.width() as f64 * RES - px)
+            .min(grid.origin[1] + grid.height() as f64 * RES - py)
+    };
+    for n in g.node_weights() {
+        assert!(
+            clearance(n.x, n.y) >= radius,
+            "node at ({}, {}) has clearance {}",
+            n.x,
+            n.y,
+            clearance(n.x, n.y)
+        );
+        assert!(n.clearance >= radius && n.clearance <= clearance(n.x, n.y) + 1e-9);
+    }
+    for e in g.edge_indices() {
+        let (a, b) = g.edge_endpoints(e).unwrap();
+        let (a, b) = (&g[a], &g[b]);
+        for i in 0..=20 {
+            let t = i as f64 / 20.0;
+            let (x, y) = (a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+            assert!(
+                clearance(x, y) >= radius,
+                "edge point ({x}, {y}) has clearance {}",
+                clearance(x, y)
+            );
+        }
+        let edge = &g[e];
+        assert!(edge.clearance >= radius);
+        assert!((edge.length - ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt()).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn corridor_is_one_path() {
+    // 1 m wide, 15 m long.
+    let grid = scene(320, 40, &[(10, 10, 310, 30)], &[]);
+    let p = GvdParams::default();
+    let g = node_graph(&grid, &p);
+    assert_eq!(connected_components(&g), 1);
+    assert_eq!(count(&g, NodeKind::Junction), 0, "{g:?}");
+    assert_eq!(count(&g, NodeKind::DeadEnd), 2);
+    assert_eq!(g.edge_count(), g.node_count() - 1, "a path");
+    // Nodes about every metre along the centre line.
+    assert!((13..=17).contains(&g.node_count()), "{}", g.node_count());
+    for n in g.node_weights() {
+        assert!(
+            (n.y - grid.cell_to_world(0.0, 19.5).1).abs() < 0.06,
+            "off-centre node {n:?}"
+        );
+    }
+    assert_clear(&grid, &g, p.robot_radius);
+}
+
+#[test]
+fn t_junction_has_one_junction() {
+    let grid = scene(320, 200, &[(10, 10, 310, 30), (150, 30, 170, 190)], &[]);
+    let p = GvdParams::default();
+    let g = node_graph(&grid, &p);
+    assert_eq!(connected_components(&g), 1);
+    assert_eq!(count(&g, NodeKind::Junction), 1);
+    assert_eq!(count(&g, NodeKind::DeadEnd), 3);
+    assert_eq!(g.edge_count(), g.node_count() - 1, "a tree");
+    assert_clear(&grid, &g, p.robot_radius);
+}
+
+#[test]
+fn two_rooms_joined_by_a_door() {
+    // Two 4 m × 4 m rooms; a 0.8 m door in the 0.2 m wall between them.
+    let grid = scene(
+        180,
+        90,
+        &[(5, 5, 85, 85), (89, 5, 169, 85), (85, 37, 89, 53)],
+        &[],
+    );
+    let p = GvdParams::default();
+    let g = node_graph(&grid, &p);
+    assert_eq!(connected_components(&g), 1);
+    let wall = grid.cell_to_world(87.0, 0.0).0;
+    let crosses = g.edge_indices().any(|e| {
+        let (a, b) = g.edge_endpoints(e).unwrap();
+        (g[a].x - wall) * (g[b].x - wall) < 0.0
+    });
+    assert!(crosses, "an edge passes through the door");
+    assert!(g.node_weights().any(|n| n.x < wall) && g.node_weights().any(|n| n.x > wall));
+    assert_clear(&grid, &g, p.robot_radius);
+}
+
+#[test]
+fn pillar_in_a_hall_makes_a_loop() {
+    // A 6 m hall with a 1.5 m pillar in the middle.
+    let grid = scene(130, 130, &[(5, 5, 125, 125)], &[(50, 50, 80, 80)]);
+    let p = GvdParams::default();
+    let g = node_graph(&grid, &p);
+    assert_eq!(connected_components(&g), 1);
+    // One independent cycle: around the pillar.
+    assert_eq!(
+        g.edge_count() + 1,
+        g.node_count() + 1,
+        "cycle rank 1: {} edges, {} nodes",
+        g.edge_count(),
+        g.node_count()
+    );
+    assert_clear(&grid, &g, p.robot_radius);
+}
+
+#[test]
+fn narrow_gap_is_not_crossed() {
+    // Two rooms joined by a 0.3 m slit: too narrow for a 0.2 m radius robot.
+    let grid = scene(
+        180,
+        90,
+        &[(5, 5, 85, 85), (89, 5, 169, 85), (85, 42, 89, 48)],
+        &[],
+    );
+    let g = node_graph(&grid, &GvdParams::default());
+    assert_eq!(connected_components(&g), 2);
+}
+
+#[test]
+fn real_maps_give_clear_graphs() {
+    for name in [
+        "ipa_lab_ipa",
+        "ipa_lab_intel",
+        "ipa_freiburg79",
+        "aws_small_house",
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../maps")
+            .join(name)
+            .join("map.yaml");
+        let grid = load_map(&path).unwrap();
+        let p = GvdParams::default();
+        let g = node_graph(&grid, &p);
+        assert!(g.node_count() > 20, "{name}: {} nodes", g.node_count());
+        for n in g.node_weights() {
+            assert!(grid.is_free(n.cell.0, n.cell.1));
+            assert!(n.clearance >= p.robot_radius, "{name}: {n:?}");
+        }
+        for e in g.edge_weights() {
+            assert!(e.clearance >= p.robot_radius, "{name}: {e:?}");
+        }
+        eprintln!(
+            "{name}: {} nodes, {} edges, {} components",
+            g.node_count(),
+            g.edge_count(),
+            connected_components(&g)
+        );
+    }
+}
+
+/// Components (8-connected) of the cells with at least `min_sq` squared clearance, each
+/// given as a representative label per cell (usize::MAX outside).
+fn clear_space_labels(
+    field: &world_abstraction::distance::DistanceField,
+    min_sq: u64,
+) -> Vec<usize> {
+    let (w, h) = (field.width(), field.height());
+    let mut label = vec![usize::MAX; w * h];
+    let mut next = 0;
+    for start in 0..w * h {
+        if label[start] != usize::MAX || field.squared(start % w, start / w) < min_sq {
+            continue;
+        }
+        label[start] = next;
+        let mut stack = vec![start];
+        while let Some(i) = stack.pop() {
+            let (x, y) = ((i % w) as i64, (i / w) as i64);
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                        continue;
+                    }
+                    let j = ny as usize * w + nx as usize;
+                    if label[j] == usize::MAX && field.squared(nx as usize, ny as usize) >= min_sq {
+                        label[j] = next;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        next += 1;
+    }
+    label
+}
+
+#[test]
+fn one_connected_graph_per_free_region_on_real_maps() {
+    use std::collections::{HashMap, HashSet};
+    use world_abstraction::distance::DistanceField;
+    for name in [
+        "ipa_lab_ipa",
+        "ipa_lab_intel",
+        "ipa_freiburg79",
+        "aws_small_house",
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../maps")
+            .join(name)
+            .join("map.yaml");
+        let grid = load_map(&path).unwrap();
+        let p = GvdParams::default();
+        let g = node_graph(&grid, &p);
+        let field = DistanceField::of_free_space(&grid);
+        let floor = p.robot_radius / grid.resolution + 1.5;
+        let labels = clear_space_labels(&field, (floor * floor).ceil() as u64);
+        // Graph component of each node, and the free region it stands in.
+        let mut uf = petgraph::unionfind::UnionFind::<usize>::new(g.node_count());
+        for e in g.edge_indices() {
+            let (a, b) = g.edge_endpoints(e).unwrap();
+            uf.union(a.index(), b.index());
+        }
+        let mut region_of_component: HashMap<usize, usize> = HashMap::new();
+        let mut components_of_region: HashMap<usize, HashSet<usize>> = HashMap::new();
+        for n in g.node_indices() {
+            let c = uf.find(n.index());
+            let (x, y) = g[n].cell;
+            let region = labels[y * grid.width() + x];
+            assert_ne!(
+                region,
+                usize::MAX,
+                "{name}: node outside the robot's free space"
+            );
+            let r = *region_of_component.entry(c).or_insert(region);
+            assert_eq!(
+                r, region,
+                "{name}: one graph component spans two free regions"
+            );
+            components_of_region.entry(region).or_default().insert(c);
+        }
+        for (region, comps) in &components_of_region {
+            assert_eq!(
+                comps.len(),
+                1,
+                "{name}: free region {region} holds {} graph components",
+                comps.len()
+            );
+        }
+        eprintln!(
+            "{name}: {} free regions with nodes, {} graph components",
+            components_of_region.len(),
+            connected_components(&g)
+        );
+    }
+}

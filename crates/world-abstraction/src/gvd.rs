@@ -246,55 +246,59 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) {
 /// until it is one cell wide, keeping its 8-connectivity.
 pub fn thin(set: &mut CellSet) {
     let (w, h) = (set.width, set.height);
+    // A copy with a one-cell empty border, so neighbour lookups need no bounds checks.
+    let pw = w + 2;
+    let mut grid = vec![0u8; pw * (h + 2)];
+    let mut live = Vec::new();
+    for (x, y) in set.iter() {
+        let i = (y + 1) * pw + x + 1;
+        grid[i] = 1;
+        live.push(i);
+    }
+    // P2..P9 clockwise from north, as in Zhang & Suen (y up here).
+    let offsets: [isize; 8] = {
+        let pw = pw as isize;
+        [pw, pw + 1, 1, 1 - pw, -pw, -pw - 1, -1, pw - 1]
+    };
     let mut to_clear = Vec::new();
     loop {
         let mut changed = false;
         for pass in 0..2 {
             to_clear.clear();
-            for y in 0..h {
-                for x in 0..w {
-                    if !set.cells[y * w + x] {
-                        continue;
-                    }
-                    // P2..P9 clockwise from north, as in Zhang & Suen (y up here).
-                    let p = |dx: i64, dy: i64| u8::from(set.contains(x as i64 + dx, y as i64 + dy));
-                    let n = [
-                        p(0, 1),
-                        p(1, 1),
-                        p(1, 0),
-                        p(1, -1),
-                        p(0, -1),
-                        p(-1, -1),
-                        p(-1, 0),
-                        p(-1, 1),
-                    ];
-                    let b: u8 = n.iter().sum();
-                    if !(2..=6).contains(&b) {
-                        continue;
-                    }
-                    let a = (0..8).filter(|&i| n[i] == 0 && n[(i + 1) % 8] == 1).count();
-                    if a != 1 {
-                        continue;
-                    }
-                    let (p2, p4, p6, p8) = (n[0], n[2], n[4], n[6]);
-                    let ok = if pass == 0 {
-                        p2 * p4 * p6 == 0 && p4 * p6 * p8 == 0
-                    } else {
-                        p2 * p4 * p8 == 0 && p2 * p6 * p8 == 0
-                    };
-                    if ok {
-                        to_clear.push(y * w + x);
-                    }
+            for &i in &live {
+                let n = offsets.map(|o| grid[(i as isize + o) as usize]);
+                let b: u8 = n.iter().sum();
+                if !(2..=6).contains(&b) {
+                    continue;
+                }
+                let a = (0..8).filter(|&k| n[k] == 0 && n[(k + 1) % 8] == 1).count();
+                if a != 1 {
+                    continue;
+                }
+                let (p2, p4, p6, p8) = (n[0], n[2], n[4], n[6]);
+                let ok = if pass == 0 {
+                    p2 * p4 * p6 == 0 && p4 * p6 * p8 == 0
+                } else {
+                    p2 * p4 * p8 == 0 && p2 * p6 * p8 == 0
+                };
+                if ok {
+                    to_clear.push(i);
                 }
             }
             changed |= !to_clear.is_empty();
             for &i in &to_clear {
-                set.cells[i] = false;
+                grid[i] = 0;
             }
+            live.retain(|&i| grid[i] == 1);
         }
         if !changed {
             break;
         }
+    }
+    set.cells.iter_mut().for_each(|c| *c = false);
+    for i in live {
+        let (x, y) = (i % pw - 1, i / pw - 1);
+        set.cells[y * w + x] = true;
     }
 }
 

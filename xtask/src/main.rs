@@ -3,6 +3,8 @@
 //! - `cargo xtask aec-chain [--reps N]`: the abductive planner on chains of rooms, flat
 //!   and compound; prints a Markdown table of deterministic resolution steps beside the
 //!   median wall time, and the growth per room compared with formula (8).
+//! - `cargo xtask world-pictures [--out DIR]`: the GVD and node graph of each shared map,
+//!   as SVG (default `docs/images/`), with a line of figures per map.
 
 use aec_planner::{Config, Outcome, Planner};
 use hipawo_benches::rooms_chain;
@@ -22,11 +24,67 @@ fn main() -> ExitCode {
             aec_chain(reps);
             ExitCode::SUCCESS
         }
+        Some("world-pictures") => {
+            let out = args
+                .iter()
+                .position(|a| a == "--out")
+                .and_then(|i| args.get(i + 1))
+                .map_or_else(
+                    || std::path::PathBuf::from("docs/images"),
+                    std::path::PathBuf::from,
+                );
+            match world_pictures(&out) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("xtask: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
         _ => {
-            eprintln!("usage: cargo xtask aec-chain [--reps N]");
+            eprintln!("usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR]");
             ExitCode::from(2)
         }
     }
+}
+
+/// Writes `gvd-<map>.svg` for each shared map and prints its figures.
+fn world_pictures(out: &std::path::Path) -> Result<(), String> {
+    use world_abstraction::{distance::DistanceField, gvd, occupancy::load_map, picture, topology};
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let maps = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps");
+    println!("| map | cells | GVD cells | nodes | edges | junctions | dead ends | components |");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|");
+    for name in [
+        "ipa_lab_ipa",
+        "ipa_lab_intel",
+        "ipa_freiburg79",
+        "aws_small_house",
+    ] {
+        let grid = load_map(&maps.join(name).join("map.yaml")).map_err(|e| e.to_string())?;
+        let params = gvd::GvdParams::default();
+        let field = DistanceField::of_free_space(&grid);
+        let skeleton = gvd::skeleton(&field, grid.resolution, &params);
+        let graph = topology::node_graph(&grid, &params);
+        let kind = |k| graph.node_weights().filter(|n| n.kind == k).count();
+        println!(
+            "| {name} | {}×{} | {} | {} | {} | {} | {} | {} |",
+            grid.width(),
+            grid.height(),
+            skeleton.len(),
+            graph.node_count(),
+            graph.edge_count(),
+            kind(topology::NodeKind::Junction),
+            kind(topology::NodeKind::DeadEnd),
+            petgraph::algo::connected_components(&graph)
+        );
+        let svg = picture::graph_svg(&grid, Some(&skeleton), &graph);
+        let path = out.join(format!("gvd-{name}.svg"));
+        let tmp = path.with_extension("svg.tmp");
+        std::fs::write(&tmp, svg).map_err(|e| format!("{}: {e}", tmp.display()))?;
+        std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
 }
 
 /// Median wall time (ms) over `reps` runs, and the deterministic step count.

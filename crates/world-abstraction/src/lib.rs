@@ -29,6 +29,7 @@
 pub mod distance;
 pub mod gvd;
 pub mod occupancy;
+pub mod picture;
 pub mod topology;
 
 pub use occupancy::{MapError, OccupancyGrid, load_map};

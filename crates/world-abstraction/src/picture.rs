@@ -1,0 +1,80 @@
+//! Pictures of a world model as SVG: the occupancy map (embedded as a PNG), the GVD
+//! skeleton, and the navigation graph.
+
+use crate::gvd::CellSet;
+use crate::occupancy::OccupancyGrid;
+use crate::topology::{NodeGraph, NodeKind};
+use base64::Engine as _;
+use std::fmt::Write as _;
+
+/// The map as a PNG: free cells white, occupied black, unknown grey; image row 0 at the top.
+pub fn map_png(grid: &OccupancyGrid) -> Vec<u8> {
+    let (w, h) = (grid.width(), grid.height());
+    let mut img = image::GrayImage::new(w as u32, h as u32);
+    for y in 0..h {
+        for x in 0..w {
+            let v = match grid.get(x, y) {
+                0 => 255,
+                -1 => 205,
+                _ => 0,
+            };
+            img.put_pixel(x as u32, (h - 1 - y) as u32, image::Luma([v]));
+        }
+    }
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png)
+        .expect("encoding a PNG in memory does not fail");
+    out.into_inner()
+}
+
+/// An SVG of the map, the skeleton (grey) and the graph: edges red, junctions blue, dead
+/// ends green, waypoints orange. One SVG unit is one cell.
+pub fn graph_svg(grid: &OccupancyGrid, skeleton: Option<&CellSet>, graph: &NodeGraph) -> String {
+    let (w, h) = (grid.width(), grid.height());
+    let png = base64::engine::general_purpose::STANDARD.encode(map_png(grid));
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<image width="{w}" height="{h}" image-rendering="pixelated" href="data:image/png;base64,{png}"/>"#
+    );
+    // Cell (x, y) with y up is at SVG (x + 0.5, h - y - 0.5).
+    let px = |x: usize, y: usize| (x as f64 + 0.5, h as f64 - y as f64 - 0.5);
+    if let Some(skel) = skeleton {
+        let _ = write!(s, r##"<path fill="#9a9a9a" d=""##);
+        for (x, y) in skel.iter() {
+            let _ = write!(s, "M{} {}h1v1h-1z", x, h - 1 - y);
+        }
+        let _ = writeln!(s, r#""/>"#);
+    }
+    let _ = write!(
+        s,
+        r##"<g stroke="#d62728" stroke-width="1.6" stroke-linecap="round">"##
+    );
+    for e in graph.edge_indices() {
+        let (a, b) = graph.edge_endpoints(e).expect("edge");
+        let ((x1, y1), (x2, y2)) = (
+            px(graph[a].cell.0, graph[a].cell.1),
+            px(graph[b].cell.0, graph[b].cell.1),
+        );
+        let _ = write!(s, r#"<line x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}"/>"#);
+    }
+    let _ = writeln!(s, "</g>");
+    for n in graph.node_weights() {
+        let (cx, cy) = px(n.cell.0, n.cell.1);
+        let (colour, r) = match n.kind {
+            NodeKind::Junction => ("#1f77b4", 3.2),
+            NodeKind::DeadEnd => ("#2ca02c", 3.2),
+            NodeKind::Waypoint => ("#ff7f0e", 2.4),
+        };
+        let _ = write!(
+            s,
+            r#"<circle cx="{cx}" cy="{cy}" r="{r}" fill="{colour}"/>"#
+        );
+    }
+    let _ = writeln!(s, "\n</svg>");
+    s
+}

@@ -1,9 +1,11 @@
 //! The `hipawo` command. Thin: argument parsing and wiring of the library crates.
 //!
-//! `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain
-//! with the abductive planner (default: the shipped paper-navigation domain). The
-//! hierarchical commands of `docs/contract.md` (`plan`, `world`, `render`, `validate`)
-//! arrive with the world abstraction and the JAH domains.
+//! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain
+//!   with the abductive planner (default: the shipped paper-navigation domain).
+//! - `hipawo world show --world W --format json` prints a world file as JSON.
+//!
+//! The other commands of `docs/contract.md` (`plan`, `world build`, `render`, `validate`)
+//! arrive with the room segmentation and the JAH domains.
 
 use aec_planner::{Config, Outcome, Plan, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -33,6 +35,30 @@ enum Command {
     /// Plan the problem of a single-level event-calculus domain file with the abductive
     /// planner (AEC).
     Aec(AecArgs),
+    /// World files: show.
+    #[command(subcommand)]
+    World(WorldCommand),
+}
+
+#[derive(Subcommand)]
+enum WorldCommand {
+    /// Print a world file (.ron or .json) as JSON, with the same fields as the RON form.
+    Show(ShowArgs),
+}
+
+#[derive(clap::Args)]
+struct ShowArgs {
+    /// The world file.
+    #[arg(long)]
+    world: PathBuf,
+    /// Output format (JSON only).
+    #[arg(long, value_enum, default_value_t = WorldFormat::Json)]
+    format: WorldFormat,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum WorldFormat {
+    Json,
 }
 
 #[derive(clap::Args)]
@@ -66,6 +92,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Aec(args) => aec(&args),
+        Command::World(WorldCommand::Show(args)) => world_show(&args),
     };
     match result {
         Ok(code) => code,
@@ -136,6 +163,16 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
     } else {
         ExitCode::from(1)
     })
+}
+
+fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
+    let WorldFormat::Json = args.format;
+    let w = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&w.world).map_err(|e| e.to_string())?
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn goal_text(goal: &[GoalLiteral]) -> String {

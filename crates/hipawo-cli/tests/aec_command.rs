@@ -126,3 +126,40 @@ fn bad_inputs_exit_2_with_one_message() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn world_show_prints_json_and_refuses_bad_files() {
+    let dir = std::env::temp_dir().join(format!("hipawo-world-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("w.ron");
+    std::fs::write(
+        &good,
+        r#"(rooms: ["r1"], spaces: [(name: "s1", room: "r1")],
+  nodes: [(name: "n1", space: "s1", x: 0.0, y: 0.0), (name: "n2", space: "s1", x: 1.0, y: 0.0)],
+  edges: [("n1", "n2")], objects: [(name: "cup", node: "n2")], robot: (node: "n1", heading: 90.0))"#,
+    )
+    .unwrap();
+    let out = hipawo(&[
+        "world",
+        "show",
+        "--world",
+        good.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["robot"]["heading"], 90.0);
+    assert_eq!(v["edges"][0], serde_json::json!(["n1", "n2"]));
+    assert_eq!(v["objects"][0]["node"], "n2");
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"rooms": ["r1"], "spaces": [], "nodes": [], "edges": [], "robot": {"node": "n5", "heading": 0}}"#).unwrap();
+    let out = hipawo(&["world", "show", "--world", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("bad.json:1:") && err.contains("the robot starts at node `n5`"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

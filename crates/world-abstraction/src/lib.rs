@@ -31,5 +31,6 @@ pub mod gvd;
 pub mod occupancy;
 pub mod picture;
 pub mod topology;
+pub mod world;
 
 pub use occupancy::{MapError, OccupancyGrid, load_map};

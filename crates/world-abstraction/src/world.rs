@@ -1,0 +1,433 @@
+//! The topological world file of `docs/contract.md` §2: rooms, spaces, nodes, edges,
+//! objects and the robot, as RON or JSON (chosen by the file's extension).
+//!
+//! Loading checks what the contract requires: every name unique in its list, every
+//! reference resolved, finite coordinates. Errors name the file, and the line and column
+//! (of the syntax error, or of the offending name).
+
+use serde::{Deserialize, Serialize};
+use std::collections::{HashMap, HashSet};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// World files larger than this are refused.
+pub const MAX_WORLD_BYTES: u64 = 512 * 1024 * 1024;
+
+/// A space of a room (L1): a part of a room, such as a kitchen or a living area.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Space {
+    /// Unique name.
+    pub name: String,
+    /// The room it belongs to.
+    pub room: String,
+}
+
+/// A navigation node (L0).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Node {
+    /// Unique name.
+    pub name: String,
+    /// The space it belongs to.
+    pub space: String,
+    /// Position, metres.
+    pub x: f64,
+    /// Position, metres.
+    pub y: f64,
+    /// Distance to the nearest obstacle, metres (written by `world build`; optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clearance: Option<f64>,
+}
+
+/// An object, at a node.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Object {
+    /// Unique name.
+    pub name: String,
+    /// The node where it is.
+    pub node: String,
+}
+
+/// The robot's start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Robot {
+    /// The node where it starts.
+    pub node: String,
+    /// Heading in degrees, 0 along +x, counter-clockwise positive (REP 103).
+    pub heading: f64,
+}
+
+/// A world model, as in the world file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct World {
+    /// Room names (L2).
+    pub rooms: Vec<String>,
+    /// Spaces (L1).
+    pub spaces: Vec<Space>,
+    /// Nodes (L0).
+    pub nodes: Vec<Node>,
+    /// Undirected edges between nodes.
+    pub edges: Vec<(String, String)>,
+    /// Objects at nodes.
+    #[serde(default)]
+    pub objects: Vec<Object>,
+    /// The robot.
+    pub robot: Robot,
+}
+
+/// An error reading or checking a world file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WorldError {
+    /// The file.
+    pub file: PathBuf,
+    /// 1-based line, 0 when unknown.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for WorldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line == 0 {
+            write!(f, "{}: {}", self.file.display(), self.message)
+        } else {
+            write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file.display(),
+                self.line,
+                self.column,
+                self.message
+            )
+        }
+    }
+}
+
+impl std::error::Error for WorldError {}
+
+/// The world file's format, from its extension.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// `.ron`
+    Ron,
+    /// `.json`
+    Json,
+}
+
+impl Format {
+    /// The format of a path by its extension.
+    pub fn of(path: &Path) -> Option<Format> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "ron" => Some(Format::Ron),
+            "json" => Some(Format::Json),
+            _ => None,
+        }
+    }
+}
+
+/// A world with its derived relations: indices by name, adjacency, entry nodes.
+#[derive(Clone, Debug)]
+pub struct CheckedWorld {
+    /// The world as read.
+    pub world: World,
+    node_index: HashMap<String, usize>,
+    space_index: HashMap<String, usize>,
+    /// Neighbours of each node (by index), in edge order.
+    pub adjacency: Vec<Vec<usize>>,
+}
+
+impl CheckedWorld {
+    /// Index of the node called `name`.
+    pub fn node(&self, name: &str) -> Option<usize> {
+        self.node_index.get(name).copied()
+    }
+
+    /// Index of the space called `name`.
+    pub fn space(&self, name: &str) -> Option<usize> {
+        self.space_index.get(name).copied()
+    }
+
+    /// Whether node `i` is an entry node: it has a neighbour in another space.
+    pub fn is_entry(&self, i: usize) -> bool {
+        let s = &self.world.nodes[i].space;
+        self.adjacency[i]
+            .iter()
+            .any(|&j| &self.world.nodes[j].space != s)
+    }
+
+    /// The entry nodes, in node order.
+    pub fn entry_nodes(&self) -> Vec<usize> {
+        (0..self.world.nodes.len())
+            .filter(|&i| self.is_entry(i))
+            .collect()
+    }
+}
+
+/// Parses a world from text in `format`; `path` is used in messages.
+pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWorld, WorldError> {
+    let world: World = match format {
+        Format::Ron => ron::Options::default()
+            .from_str(text)
+            .map_err(|e| WorldError {
+                file: path.to_owned(),
+                line: e.span.start.line,
+                column: e.span.start.col,
+                message: e.code.to_string(),
+            })?,
+        Format::Json => serde_json::from_str(text).map_err(|e| WorldError {
+            file: path.to_owned(),
+            line: e.line(),
+            column: e.column(),
+            message: {
+                let m = e.to_string();
+                // serde_json appends " at line L column C": the position is reported already.
+                m.rsplit_once(" at line ")
+                    .map_or(m.clone(), |(head, _)| head.to_owned())
+            },
+        })?,
+    };
+    check(world, text, path)
+}
+
+/// Reads a world file (`.ron` or `.json`).
+pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
+    let whole = |message: String| WorldError {
+        file: path.to_owned(),
+        line: 0,
+        column: 0,
+        message,
+    };
+    let format =
+        Format::of(path).ok_or_else(|| whole("a world file must end in .ron or .json".into()))?;
+    let meta = std::fs::metadata(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+    if meta.len() > MAX_WORLD_BYTES {
+        return Err(whole(format!(
+            "{} bytes is larger than a world file may be ({MAX_WORLD_BYTES})",
+            meta.len()
+        )));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+    parse_world(&text, format, path)
+}
+
+/// Writes a world file in the format its extension names, through a temporary file, so
+/// that a failure leaves no partial file.
+pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
+    let whole = |message: String| WorldError {
+        file: path.to_owned(),
+        line: 0,
+        column: 0,
+        message,
+    };
+    let text = match Format::of(path)
+        .ok_or_else(|| whole("a world file must end in .ron or .json".into()))?
+    {
+        Format::Ron => ron::ser::to_string_pretty(world, ron::ser::PrettyConfig::default())
+            .map_err(|e| whole(e.to_string()))?,
+        Format::Json => serde_json::to_string_pretty(world).map_err(|e| whole(e.to_string()))?,
+    };
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp",
+        path.file_name()
+            .map_or_else(|| "world".into(), |n| n.to_string_lossy().into_owned())
+    ));
+    std::fs::write(&tmp, text + "\n").map_err(|e| whole(format!("cannot write: {e}")))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        whole(format!("cannot write: {e}"))
+    })
+}
+
+/// Line and column of the `nth` (0-based) occurrence of `"name"` in the text after the
+/// field `section` (the whole text if the field is not found).
+fn locate_in(text: &str, section: &str, name: &str, nth: usize) -> (usize, usize) {
+    let start = [format!("{section}:"), format!("\"{section}\":")]
+        .iter()
+        .filter_map(|k| text.find(k.as_str()))
+        .min()
+        .unwrap_or(0);
+    let quoted = format!("\"{name}\"");
+    match text[start..]
+        .match_indices(&quoted)
+        .nth(nth)
+        .map(|(i, m)| (i + start, m))
+    {
+        Some((at, _)) => {
+            let before = &text[..at];
+            let line = before.matches('\n').count() + 1;
+            let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
+                .chars()
+                .count()
+                + 1;
+            (line, col)
+        }
+        None => (0, 0),
+    }
+}
+
+fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldError> {
+    let error_at = |section: &str, name: &str, message: String| {
+        let (line, column) = locate_in(text, section, name, 0);
+        WorldError {
+            file: path.to_owned(),
+            line,
+            column,
+            message,
+        }
+    };
+    fn unique<'a>(
+        names: impl Iterator<Item = &'a str>,
+        what: &str,
+    ) -> Result<(), (String, String, usize)> {
+        let mut set = HashSet::new();
+        for n in names {
+            if !set.insert(n) {
+                return Err((n.to_owned(), format!("{what} `{n}` is defined twice"), 1));
+            }
+        }
+        Ok(())
+    }
+    for (names, what, section) in [
+        (
+            world.rooms.iter().map(String::as_str).collect::<Vec<_>>(),
+            "room",
+            "rooms",
+        ),
+        (
+            world.spaces.iter().map(|s| s.name.as_str()).collect(),
+            "space",
+            "spaces",
+        ),
+        (
+            world.nodes.iter().map(|n| n.name.as_str()).collect(),
+            "node",
+            "nodes",
+        ),
+        (
+            world.objects.iter().map(|o| o.name.as_str()).collect(),
+            "object",
+            "objects",
+        ),
+    ] {
+        if let Err((name, message, nth)) = unique(names.into_iter(), what) {
+            let (line, column) = locate_in(text, section, &name, nth);
+            return Err(WorldError {
+                file: path.to_owned(),
+                line,
+                column,
+                message,
+            });
+        }
+    }
+    let rooms: HashSet<&str> = world.rooms.iter().map(String::as_str).collect();
+    let space_index: HashMap<String, usize> = world
+        .spaces
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.name.clone(), i))
+        .collect();
+    let node_index: HashMap<String, usize> = world
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.name.clone(), i))
+        .collect();
+    for s in &world.spaces {
+        if !rooms.contains(s.room.as_str()) {
+            return Err(error_at(
+                "spaces",
+                &s.room,
+                format!(
+                    "space `{}` is in room `{}`, which is not in `rooms`",
+                    s.name, s.room
+                ),
+            ));
+        }
+    }
+    for n in &world.nodes {
+        if !space_index.contains_key(&n.space) {
+            return Err(error_at(
+                "nodes",
+                &n.space,
+                format!(
+                    "node `{}` is in space `{}`, which is not in `spaces`",
+                    n.name, n.space
+                ),
+            ));
+        }
+        if !(n.x.is_finite() && n.y.is_finite()) {
+            return Err(error_at(
+                "nodes",
+                &n.name,
+                format!(
+                    "node `{}` has a coordinate that is not a finite number",
+                    n.name
+                ),
+            ));
+        }
+    }
+    let mut adjacency = vec![Vec::new(); world.nodes.len()];
+    for (a, b) in &world.edges {
+        let ia = *node_index.get(a).ok_or_else(|| {
+            error_at(
+                "edges",
+                a,
+                format!("edge ({a}, {b}) names node `{a}`, which is not in `nodes`"),
+            )
+        })?;
+        let ib = *node_index.get(b).ok_or_else(|| {
+            error_at(
+                "edges",
+                b,
+                format!("edge ({a}, {b}) names node `{b}`, which is not in `nodes`"),
+            )
+        })?;
+        if ia == ib {
+            return Err(error_at(
+                "edges",
+                a,
+                format!("edge ({a}, {b}) joins a node to itself"),
+            ));
+        }
+        if !adjacency[ia].contains(&ib) {
+            adjacency[ia].push(ib);
+            adjacency[ib].push(ia);
+        }
+    }
+    for o in &world.objects {
+        if !node_index.contains_key(&o.node) {
+            return Err(error_at(
+                "objects",
+                &o.node,
+                format!(
+                    "object `{}` is at node `{}`, which is not in `nodes`",
+                    o.name, o.node
+                ),
+            ));
+        }
+    }
+    if !node_index.contains_key(&world.robot.node) {
+        return Err(error_at(
+            "robot",
+            &world.robot.node,
+            format!(
+                "the robot starts at node `{}`, which is not in `nodes`",
+                world.robot.node
+            ),
+        ));
+    }
+    if !world.robot.heading.is_finite() {
+        return Err(error_at(
+            "robot",
+            "heading",
+            "the robot's heading is not a finite number".into(),
+        ));
+    }
+    Ok(CheckedWorld {
+        world,
+        node_index,
+        space_index,
+        adjacency,
+    })
+}

@@ -1,0 +1,145 @@
+//! The world file of docs/contract.md §2: the contract's example, RON and JSON, and
+//! malformed files.
+
+use std::path::{Path, PathBuf};
+use world_abstraction::world::{Format, load_world, parse_world, save_world};
+
+const CONTRACT_EXAMPLE: &str = r#"(
+    rooms: ["r1", "r2"],
+    spaces: [
+        (name: "kitchen", room: "r1"),
+        (name: "living", room: "r1"),
+        (name: "hall", room: "r2"),
+    ],
+    nodes: [
+        (name: "n1", space: "kitchen", x: 0.0, y: 0.0),
+        (name: "n2", space: "kitchen", x: 1.5, y: 0.0),
+        (name: "n3", space: "living", x: 1.5, y: 2.0),
+        (name: "n4", space: "hall", x: 4.0, y: 2.0),
+    ],
+    edges: [("n1", "n2"), ("n2", "n3"), ("n3", "n4")],
+    objects: [(name: "cup", node: "n4")],
+    robot: (node: "n1", heading: 0.0),
+)"#;
+
+fn ron(
+    text: &str,
+) -> Result<world_abstraction::world::CheckedWorld, world_abstraction::world::WorldError> {
+    parse_world(text, Format::Ron, Path::new("w.ron"))
+}
+
+#[test]
+fn contract_example_loads_with_entry_nodes() {
+    let w = ron(CONTRACT_EXAMPLE).unwrap();
+    assert_eq!(w.world.nodes.len(), 4);
+    let entries: Vec<&str> = w
+        .entry_nodes()
+        .iter()
+        .map(|&i| w.world.nodes[i].name.as_str())
+        .collect();
+    // n2 (kitchen) neighbours n3 (living); n3 neighbours n4 (hall).
+    assert_eq!(entries, ["n2", "n3", "n4"]);
+    assert!(!w.is_entry(w.node("n1").unwrap()));
+}
+
+#[test]
+fn ron_and_json_round_trip() {
+    let w = ron(CONTRACT_EXAMPLE).unwrap().world;
+    let dir = std::env::temp_dir().join(format!("wa-world-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["w.ron", "w.json"] {
+        let p: PathBuf = dir.join(name);
+        save_world(&w, &p).unwrap();
+        let back = load_world(&p).unwrap().world;
+        assert_eq!(back, w, "{name}");
+    }
+    assert!(
+        std::fs::read_dir(&dir).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .ends_with(".tmp"))
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[track_caller]
+fn expect(from: &str, to: &str, line: usize, column: usize, message: &str) {
+    assert!(CONTRACT_EXAMPLE.contains(from), "{from}");
+    let e = ron(&CONTRACT_EXAMPLE.replacen(from, to, 1)).expect_err("should fail");
+    assert_eq!((e.line, e.column), (line, column), "{e}");
+    assert!(
+        e.message.contains(message),
+        "`{}` lacks `{message}`",
+        e.message
+    );
+}
+
+#[test]
+fn malformed_worlds() {
+    expect(
+        "(\"n3\", \"n4\")",
+        "(\"n3\", \"n9\")",
+        14,
+        48,
+        "names node `n9`, which is not in `nodes`",
+    );
+    expect(
+        "space: \"hall\"",
+        "space: \"hal\"",
+        12,
+        29,
+        "space `hal`, which is not in `spaces`",
+    );
+    expect(
+        "room: \"r2\"",
+        "room: \"r3\"",
+        6,
+        30,
+        "room `r3`, which is not in `rooms`",
+    );
+    expect(
+        "(name: \"n2\", space",
+        "(name: \"n1\", space",
+        10,
+        16,
+        "node `n1` is defined twice",
+    );
+    expect(
+        "node: \"n4\")]",
+        "node: \"n7\")]",
+        15,
+        35,
+        "object `cup` is at node `n7`",
+    );
+    expect(
+        "robot: (node: \"n1\"",
+        "robot: (node: \"n0\"",
+        16,
+        19,
+        "the robot starts at node `n0`",
+    );
+    expect(
+        "(\"n1\", \"n2\")",
+        "(\"n1\", \"n1\")",
+        14,
+        14,
+        "joins a node to itself",
+    );
+    expect("x: 4.0", "x: four", 12, 39, "Expected float");
+    expect("robot: (node: \"n1\", heading: 0.0),", "", 17, 1, "robot");
+}
+
+#[test]
+fn json_errors_have_positions() {
+    let e = parse_world(
+        "{\n  \"rooms\": [\"r1\",\n}",
+        Format::Json,
+        Path::new("w.json"),
+    )
+    .unwrap_err();
+    assert_eq!(e.line, 3, "{e}");
+    assert!(!e.message.contains(" at line "), "{e}");
+    let e = load_world(Path::new("world.yaml")).unwrap_err();
+    assert!(e.message.contains(".ron or .json"), "{e}");
+}

@@ -41,11 +41,70 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("segmentation-scores") => match segmentation_scores() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask: {e}");
+                ExitCode::from(1)
+            }
+        },
         _ => {
-            eprintln!("usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR]");
+            eprintln!(
+                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores"
+            );
             ExitCode::from(2)
         }
     }
+}
+
+/// Scores the room segmentation of each ipa map (and its furnished variant) against its
+/// ground truth, as `maps/README.md` describes.
+fn segmentation_scores() -> Result<(), String> {
+    use world_abstraction::occupancy::{Mode, load_image, load_map};
+    use world_abstraction::{distance::DistanceField, gvd, segmentation as seg};
+    let maps = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps");
+    println!(
+        "| map | segments | rooms | precision (per segment) | recall (per room) | precision (pooled) | recall (pooled) |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    for (name, furnished) in [
+        ("ipa_lab_ipa", "lab_ipa_furnitures.png"),
+        ("ipa_lab_intel", "lab_intel_furnitures.png"),
+        ("ipa_freiburg79", "Freiburg79_scan_furnitures.png"),
+    ] {
+        let dir = maps.join(name);
+        let truth = seg::load_label_image(&dir.join("gt_labels.png"))?;
+        let plain = load_map(&dir.join("map.yaml")).map_err(|e| e.to_string())?;
+        let mut furn = load_image(&dir.join(furnished), Mode::Trinary, false, 0.0197, 0.0197)
+            .map_err(|e| e.to_string())?;
+        furn.resolution = plain.resolution;
+        furn.origin = plain.origin;
+        for (variant, grid) in [("", plain), (" (furnished)", furn)] {
+            let field = DistanceField::of_free_space(&grid);
+            let skeleton = world_abstraction::topology::pruned_skeleton(
+                &gvd::skeleton(&field, grid.resolution, &gvd::GvdParams::default()),
+                &field,
+                &gvd::GvdParams::default(),
+            );
+            let (labels, _) = seg::segment_rooms(
+                &grid,
+                &field,
+                &skeleton,
+                &seg::SegmentationParams::default(),
+            );
+            let s = seg::score(&labels, &truth);
+            println!(
+                "| {name}{variant} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                s.segments,
+                s.rooms,
+                s.precision_per_segment,
+                s.recall_per_room,
+                s.precision_pooled,
+                s.recall_pooled
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Writes `gvd-<map>.svg` for each shared map and prints its figures.

@@ -30,6 +30,7 @@ pub mod distance;
 pub mod gvd;
 pub mod occupancy;
 pub mod picture;
+pub mod segmentation;
 pub mod topology;
 pub mod world;
 

@@ -63,6 +63,22 @@ pub fn node_graph(grid: &OccupancyGrid, params: &GvdParams) -> NodeGraph {
     sg.navigation_graph(grid, &field, params)
 }
 
+/// The skeleton's cells that survive spur pruning: the GVD the node graph is built on.
+pub fn pruned_skeleton(skeleton: &CellSet, field: &DistanceField, params: &GvdParams) -> CellSet {
+    let mut sg = SkeletonGraph::trace(skeleton, field);
+    sg.prune_spurs(field, params.spur_factor);
+    let mut out = CellSet::new(skeleton.width(), skeleton.height());
+    for p in sg.paths.iter().filter(|p| p.alive) {
+        for &(x, y) in &p.cells {
+            out.set(x, y, true);
+        }
+    }
+    for v in sg.vertices.iter().filter(|v| v.alive) {
+        out.set(v.cell.0, v.cell.1, true);
+    }
+    out
+}
+
 /// From the distance between a cell's centre and its nearest obstacle cell's centre to a
 /// lower bound on the clearance of any point of the cell: half a cell's diagonal for the
 /// point, half a diagonal for the obstacle's square.

@@ -1,0 +1,454 @@
+//! Room segmentation by Voronoi critical points, and its scoring against a ground truth.
+//!
+//! A *critical point* is a GVD cell whose clearance is the least of all GVD cells within
+//! [`SegmentationParams::window`] along the skeleton, no more than half a door
+//! ([`SegmentationParams::max_door_width`]), and whose two nearest obstacles lie on
+//! opposite sides. Its *critical line* joins those two obstacles through it: a doorway.
+//! The free space minus the critical lines falls into regions; regions smaller than
+//! [`SegmentationParams::min_room_area`] join the neighbour they share the longest border
+//! with.
+
+use crate::distance::DistanceField;
+use crate::gvd::{CellSet, NEIGHBOURS8};
+use crate::occupancy::OccupancyGrid;
+use std::collections::HashMap;
+
+/// Parameters of the segmentation.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct SegmentationParams {
+    /// Widest doorway, metres.
+    pub max_door_width: f64,
+    /// Distance along the skeleton over which a critical point is the narrowest, metres.
+    pub window: f64,
+    /// Smallest room, square metres.
+    pub min_room_area: f64,
+    /// Least angle between the directions to the two obstacles of a critical point, degrees.
+    pub min_opening_angle: f64,
+}
+
+impl Default for SegmentationParams {
+    fn default() -> Self {
+        SegmentationParams {
+            max_door_width: 1.2,
+            window: 1.0,
+            min_room_area: 2.0,
+            min_opening_angle: 135.0,
+        }
+    }
+}
+
+/// A labelling of the grid's cells: 0 outside every region, 1.. a region.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Labels {
+    width: usize,
+    height: usize,
+    labels: Vec<u32>,
+    count: u32,
+}
+
+impl Labels {
+    /// Width of the grid.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height of the grid.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The label of cell `(x, y)` (row 0 at the bottom).
+    pub fn get(&self, x: usize, y: usize) -> u32 {
+        self.labels[y * self.width + x]
+    }
+
+    /// Number of regions; labels run from 1 to this.
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+
+    /// From a raw row-major array (row 0 at the bottom); labels are renumbered 1.. in
+    /// order of first appearance.
+    pub fn from_raw(width: usize, height: usize, raw: &[u32]) -> Labels {
+        let mut map = HashMap::new();
+        let mut labels = vec![0; width * height];
+        for (i, &r) in raw.iter().enumerate() {
+            if r != 0 {
+                let next = map.len() as u32 + 1;
+                labels[i] = *map.entry(r).or_insert(next);
+            }
+        }
+        Labels {
+            width,
+            height,
+            count: map.len() as u32,
+            labels,
+        }
+    }
+}
+
+/// Reads a label image (8- or 16-bit grey, 0 = no room; row 0 at the top, as images are).
+pub fn load_label_image(path: &std::path::Path) -> Result<Labels, String> {
+    let img = image::open(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .into_luma16();
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let mut raw = vec![0u32; w * h];
+    for (x, y, p) in img.enumerate_pixels() {
+        raw[(h - 1 - y as usize) * w + x as usize] = u32::from(p.0[0]);
+    }
+    Ok(Labels::from_raw(w, h, &raw))
+}
+
+/// A critical point and its line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CriticalLine {
+    /// The GVD cell.
+    pub point: (usize, usize),
+    /// The two obstacle cells it joins.
+    pub ends: [(i32, i32); 2],
+}
+
+/// The critical points of a skeleton.
+pub fn critical_lines(
+    field: &DistanceField,
+    skeleton: &CellSet,
+    resolution: f64,
+    params: &SegmentationParams,
+) -> Vec<CriticalLine> {
+    let (w, _) = (field.width(), field.height());
+    // Rounded, not floored: a 1.2 m door at 5 cm is 12 cells, 144 cells², and
+    // (0.6 / 0.05)² is 143.999… in floating point.
+    let max_sq = ((params.max_door_width / 2.0 / resolution).powi(2) + 1e-6).floor() as u64;
+    let window = (params.window / resolution).ceil() as usize;
+    let mut lines = Vec::new();
+    for (x, y) in skeleton.iter() {
+        let d = field.squared(x, y);
+        if d > max_sq {
+            continue;
+        }
+        // A doorway is a saddle of the clearance along the path through it: walk both
+        // ways (stopping at junctions), and require no narrower cell on either side within
+        // the window (ties: the first in order), and each side to go on for half of it.
+        let here = (x, y);
+        let nbrs: Vec<(usize, usize)> = skeleton.neighbours8(x, y).collect();
+        if nbrs.len() != 2 {
+            continue;
+        }
+        let mut saddle = true;
+        for &first in &nbrs {
+            let (mut prev, mut cur) = (here, first);
+            let mut steps = 1;
+            loop {
+                let dc = field.squared(cur.0, cur.1);
+                if dc < d || (dc == d && (cur.1 * w + cur.0) < (y * w + x)) {
+                    saddle = false;
+                    break;
+                }
+                if steps >= window {
+                    break;
+                }
+                let next: Vec<(usize, usize)> = skeleton
+                    .neighbours8(cur.0, cur.1)
+                    .filter(|&q| q != prev && q != here)
+                    .collect();
+                match next.len() {
+                    1 => {
+                        prev = cur;
+                        cur = next[0];
+                        steps += 1;
+                    }
+                    0 => {
+                        // A dead end close by: no room behind this side.
+                        if steps < window / 2 {
+                            saddle = false;
+                        }
+                        break;
+                    }
+                    _ => break,
+                }
+            }
+            if !saddle {
+                break;
+            }
+        }
+        if !saddle {
+            continue;
+        }
+        // The two obstacles: its own nearest, and among its neighbours' nearest the one
+        // farthest from that.
+        let o1 = field.nearest(x, y);
+        let mut o2 = o1;
+        let mut best = 0i64;
+        for &(dx, dy) in &NEIGHBOURS8 {
+            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+            if nx < 0 || ny < 0 || nx >= w as i64 || ny >= field.height() as i64 {
+                continue;
+            }
+            let o = field.nearest(nx as usize, ny as usize);
+            let sep = i64::from(o.0 - o1.0).pow(2) + i64::from(o.1 - o1.1).pow(2);
+            if sep > best {
+                best = sep;
+                o2 = o;
+            }
+        }
+        let (v1, v2) = (
+            (f64::from(o1.0) - x as f64, f64::from(o1.1) - y as f64),
+            (f64::from(o2.0) - x as f64, f64::from(o2.1) - y as f64),
+        );
+        let cos = (v1.0 * v2.0 + v1.1 * v2.1) / ((v1.0.hypot(v1.1)) * (v2.0.hypot(v2.1))).max(1e-9);
+        if cos.acos().to_degrees() < params.min_opening_angle {
+            continue;
+        }
+        lines.push(CriticalLine {
+            point: (x, y),
+            ends: [o1, o2],
+        });
+    }
+    lines
+}
+
+/// Cells of the straight line from `a` to `b` (Bresenham), clipped to the grid.
+fn raster(a: (i32, i32), b: (i32, i32), w: usize, h: usize, out: &mut Vec<usize>) {
+    let (mut x, mut y) = a;
+    let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
+    let (sx, sy) = (
+        if a.0 < b.0 { 1 } else { -1 },
+        if a.1 < b.1 { 1 } else { -1 },
+    );
+    let mut err = dx + dy;
+    loop {
+        if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
+            out.push(y as usize * w + x as usize);
+        }
+        if (x, y) == b {
+            break;
+        }
+        let e2 = 2 * err;
+        if e2 >= dy {
+            err += dy;
+            x += sx;
+        }
+        if e2 <= dx {
+            err += dx;
+            y += sy;
+        }
+    }
+}
+
+/// Segments the grid's free space into rooms; `skeleton` is the pruned GVD
+/// ([`crate::topology::pruned_skeleton`]): on the raw one, branches into corners are
+/// narrower than any door.
+pub fn segment_rooms(
+    grid: &OccupancyGrid,
+    field: &DistanceField,
+    skeleton: &CellSet,
+    params: &SegmentationParams,
+) -> (Labels, Vec<CriticalLine>) {
+    let (w, h) = (grid.width(), grid.height());
+    let lines = critical_lines(field, skeleton, grid.resolution, params);
+    let mut barrier = vec![false; w * h];
+    let mut cells = Vec::new();
+    for l in &lines {
+        let p = (l.point.0 as i32, l.point.1 as i32);
+        cells.clear();
+        raster(p, l.ends[0], w, h, &mut cells);
+        raster(p, l.ends[1], w, h, &mut cells);
+        for &i in &cells {
+            barrier[i] = true;
+        }
+    }
+    // Regions: 4-connected free cells off the barriers.
+    let mut label = vec![0u32; w * h];
+    let mut count = 0u32;
+    for start in 0..w * h {
+        if label[start] != 0 || barrier[start] || !grid.is_free(start % w, start / w) {
+            continue;
+        }
+        count += 1;
+        label[start] = count;
+        let mut stack = vec![start];
+        while let Some(i) = stack.pop() {
+            let (x, y) = (i % w, i / w);
+            for (nx, ny) in [
+                (x.wrapping_sub(1), y),
+                (x + 1, y),
+                (x, y.wrapping_sub(1)),
+                (x, y + 1),
+            ] {
+                if nx < w && ny < h {
+                    let j = ny * w + nx;
+                    if label[j] == 0 && !barrier[j] && grid.is_free(nx, ny) {
+                        label[j] = count;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+    }
+    // Barrier cells that are free join a neighbouring region.
+    for i in 0..w * h {
+        if barrier[i] && grid.is_free(i % w, i / w) && label[i] == 0 {
+            let (x, y) = (i % w, i / w);
+            if let Some(l) = [
+                (x.wrapping_sub(1), y),
+                (x + 1, y),
+                (x, y.wrapping_sub(1)),
+                (x, y + 1),
+            ]
+            .iter()
+            .filter(|&&(nx, ny)| nx < w && ny < h)
+            .map(|&(nx, ny)| label[ny * w + nx])
+            .find(|&l| l != 0)
+            {
+                label[i] = l;
+            }
+        }
+    }
+    merge_small(
+        &mut label,
+        count,
+        w,
+        h,
+        (params.min_room_area / grid.resolution.powi(2)) as usize,
+    );
+    (Labels::from_raw(w, h, &label), lines)
+}
+
+/// Merges regions smaller than `min_cells` into the neighbour with the longest shared
+/// border, smallest first, until none is left (or a small region has no neighbour).
+fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usize) {
+    let mut parent: Vec<u32> = (0..=count).collect();
+    fn find(p: &mut [u32], mut a: u32) -> u32 {
+        while p[a as usize] != a {
+            p[a as usize] = p[p[a as usize] as usize];
+            a = p[a as usize];
+        }
+        a
+    }
+    loop {
+        let mut area: HashMap<u32, usize> = HashMap::new();
+        let mut border: HashMap<(u32, u32), usize> = HashMap::new();
+        for y in 0..h {
+            for x in 0..w {
+                let a = label[y * w + x];
+                if a == 0 {
+                    continue;
+                }
+                let a = find(&mut parent, a);
+                *area.entry(a).or_default() += 1;
+                for (nx, ny) in [(x + 1, y), (x, y + 1)] {
+                    if nx < w && ny < h {
+                        let b = label[ny * w + nx];
+                        if b != 0 {
+                            let b = find(&mut parent, b);
+                            if a != b {
+                                *border.entry((a.min(b), a.max(b))).or_default() += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut small: Vec<(usize, u32)> = area
+            .iter()
+            .filter(|&(_, &n)| n < min_cells)
+            .map(|(&r, &n)| (n, r))
+            .collect();
+        small.sort_unstable();
+        let mut merged = false;
+        for (_, r) in small {
+            let best = border
+                .iter()
+                .filter(|((a, b), _)| *a == r || *b == r)
+                .max_by_key(|&(&(a, b), &n)| (n, std::cmp::Reverse(a.min(b))))
+                .map(|(&(a, b), _)| if a == r { b } else { a });
+            if let Some(to) = best {
+                let (ra, rb) = (find(&mut parent, r), find(&mut parent, to));
+                if ra != rb {
+                    parent[ra as usize] = rb;
+                    merged = true;
+                    break;
+                }
+            }
+        }
+        if !merged {
+            break;
+        }
+    }
+    for l in label.iter_mut() {
+        if *l != 0 {
+            *l = find(&mut parent, *l);
+        }
+    }
+}
+
+/// Precision and recall of a segmentation against ground-truth rooms.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Score {
+    /// Mean over segments of |segment ∩ its room| / |segment|.
+    pub precision_per_segment: f64,
+    /// Mean over rooms of |room ∩ its segment| / |room|.
+    pub recall_per_room: f64,
+    /// The same ratios pooled over pixels.
+    pub precision_pooled: f64,
+    /// Recall pooled over pixels.
+    pub recall_pooled: f64,
+    /// Segments scored.
+    pub segments: usize,
+    /// Ground-truth rooms.
+    pub rooms: usize,
+}
+
+/// Scores `segments` against `truth`, as ipa_room_segmentation's evaluation does: each
+/// segment is matched to the ground-truth room it overlaps most (its precision: the share
+/// of its pixels inside rooms that lie in that room), each room to the segment that
+/// overlaps it most (its recall: the share of all its pixels in that segment, so pixels
+/// no segment covers count against it).
+pub fn score(segments: &Labels, truth: &Labels) -> Score {
+    let mut overlap: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut seg_area: HashMap<u32, usize> = HashMap::new();
+    let mut room_area: HashMap<u32, usize> = HashMap::new();
+    for (&s, &t) in segments.labels.iter().zip(&truth.labels) {
+        if t != 0 {
+            // Every pixel of a room counts for recall, covered by a segment or not.
+            *room_area.entry(t).or_default() += 1;
+        }
+        if s == 0 || t == 0 {
+            continue;
+        }
+        *overlap.entry((s, t)).or_default() += 1;
+        *seg_area.entry(s).or_default() += 1;
+    }
+    let mut best_for_seg: HashMap<u32, usize> = HashMap::new();
+    let mut best_for_room: HashMap<u32, usize> = HashMap::new();
+    for (&(s, t), &n) in &overlap {
+        let e = best_for_seg.entry(s).or_default();
+        *e = (*e).max(n);
+        let e = best_for_room.entry(t).or_default();
+        *e = (*e).max(n);
+    }
+    let mean = |v: Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let precision_per_segment = mean(
+        seg_area
+            .iter()
+            .map(|(s, &a)| best_for_seg[s] as f64 / a as f64)
+            .collect(),
+    );
+    let recall_per_room = mean(
+        room_area
+            .iter()
+            .map(|(t, &a)| best_for_room.get(t).copied().unwrap_or(0) as f64 / a as f64)
+            .collect(),
+    );
+    let total: usize = seg_area.values().sum();
+    let room_total: usize = room_area.values().sum();
+    Score {
+        precision_per_segment,
+        recall_per_room,
+        precision_pooled: best_for_seg.values().sum::<usize>() as f64 / total.max(1) as f64,
+        recall_pooled: best_for_room.values().sum::<usize>() as f64 / room_total.max(1) as f64,
+        segments: seg_area.len(),
+        rooms: room_area.len(),
+    }
+}

@@ -1,0 +1,73 @@
+//! Room segmentation on synthetic scenes, and the score itself.
+
+use world_abstraction::distance::DistanceField;
+use world_abstraction::gvd::{self, GvdParams};
+use world_abstraction::occupancy::OccupancyGrid;
+use world_abstraction::segmentation::{Labels, SegmentationParams, score, segment_rooms};
+use world_abstraction::topology::pruned_skeleton;
+
+/// Two 4 m × 4 m rooms side by side, a 0.2 m wall between them with a door `door` cells
+/// wide (5 cm cells); and the ground truth: room 1 left of the wall, room 2 right.
+fn two_rooms(door: usize) -> (OccupancyGrid, Labels) {
+    let (w, h) = (180, 90);
+    let mut g = OccupancyGrid::filled(w, h, 0.05, 100);
+    let mut truth = vec![0u32; w * h];
+    for y in 5..85 {
+        for x in 5..169 {
+            let wall = (85..89).contains(&x);
+            let in_door = (45 - door / 2..45 - door / 2 + door).contains(&y);
+            if !wall || in_door {
+                g.set(x, y, 0);
+            }
+            if !wall {
+                truth[y * w + x] = if x < 85 { 1 } else { 2 };
+            }
+        }
+    }
+    (g, Labels::from_raw(w, h, &truth))
+}
+
+fn segment(g: &OccupancyGrid) -> Labels {
+    let field = DistanceField::of_free_space(g);
+    let p = GvdParams::default();
+    let skel = pruned_skeleton(&gvd::skeleton(&field, g.resolution, &p), &field, &p);
+    segment_rooms(g, &field, &skel, &SegmentationParams::default()).0
+}
+
+#[test]
+fn a_door_splits_two_rooms() {
+    for door in [16, 20, 24] {
+        // 0.8 m, 1.0 m, and exactly the widest door, 1.2 m.
+        let (g, truth) = two_rooms(door);
+        let labels = segment(&g);
+        let s = score(&labels, &truth);
+        assert_eq!(s.segments, 2, "door {door}: {s:?}");
+        assert!(
+            s.precision_pooled > 0.99 && s.recall_pooled > 0.97,
+            "door {door}: {s:?}"
+        );
+    }
+}
+
+#[test]
+fn an_opening_wider_than_a_door_joins_the_rooms() {
+    let (g, truth) = two_rooms(40);
+    let s = score(&segment(&g), &truth);
+    assert_eq!(s.segments, 1, "{s:?}");
+    assert!((s.precision_pooled - 0.5).abs() < 0.02, "{s:?}");
+}
+
+#[test]
+fn score_of_over_and_under_segmentation() {
+    // Truth: two rooms of 4 cells. Over: room 1 split in two. Under: one segment.
+    let truth = Labels::from_raw(8, 1, &[1, 1, 1, 1, 2, 2, 2, 2]);
+    let over = Labels::from_raw(8, 1, &[1, 1, 3, 3, 2, 2, 2, 2]);
+    let s = score(&over, &truth);
+    assert_eq!((s.precision_pooled, s.recall_pooled), (1.0, 0.75));
+    let under = Labels::from_raw(8, 1, &[1; 8]);
+    let s = score(&under, &truth);
+    assert_eq!((s.precision_pooled, s.recall_per_room), (0.5, 1.0));
+    // Pixels no segment covers count against recall.
+    let partial = Labels::from_raw(8, 1, &[1, 1, 0, 0, 2, 2, 2, 2]);
+    assert_eq!(score(&partial, &truth).recall_pooled, 0.75);
+}

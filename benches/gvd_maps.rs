@@ -1,11 +1,14 @@
-//! World abstraction on the shared real maps: distance transform alone, and the whole
-//! map → GVD → node graph pipeline. Target (issue 3): under 50 ms per map on one core.
+//! World abstraction on the shared real maps: the distance transform alone, map → GVD →
+//! node graph, and map → GVD → room segmentation. Target (issue 3): GVD and segmentation
+//! under 50 ms per map on one core.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
 use world_abstraction::distance::DistanceField;
-use world_abstraction::gvd::GvdParams;
+use world_abstraction::gvd::{self, GvdParams};
+use world_abstraction::segmentation::{SegmentationParams, segment_rooms};
+use world_abstraction::topology::pruned_skeleton;
 use world_abstraction::occupancy::load_map;
 use world_abstraction::topology::node_graph;
 
@@ -35,6 +38,19 @@ fn maps(c: &mut Criterion) {
         });
     }
     graph.finish();
+    let mut rooms = c.benchmark_group("gvd_and_segmentation");
+    for name in MAPS {
+        let grid = load_map(&root.join(name).join("map.yaml")).expect("shipped map");
+        let params = GvdParams::default();
+        rooms.bench_with_input(BenchmarkId::from_parameter(name), &grid, |b, g| {
+            b.iter(|| {
+                let field = DistanceField::of_free_space(g);
+                let skeleton = pruned_skeleton(&gvd::skeleton(&field, g.resolution, &params), &field, &params);
+                black_box(segment_rooms(g, &field, &skeleton, &SegmentationParams::default()))
+            })
+        });
+    }
+    rooms.finish();
 }
 
 criterion_group! {

@@ -7,10 +7,10 @@ use std::hint::black_box;
 use std::path::Path;
 use world_abstraction::distance::DistanceField;
 use world_abstraction::gvd::{self, GvdParams};
-use world_abstraction::segmentation::{SegmentationParams, segment_rooms};
-use world_abstraction::topology::pruned_skeleton;
 use world_abstraction::occupancy::load_map;
+use world_abstraction::segmentation::{SegmentationParams, segment_rooms};
 use world_abstraction::topology::node_graph;
+use world_abstraction::topology::pruned_skeleton;
 
 const MAPS: [&str; 4] = [
     "ipa_lab_ipa",
@@ -45,8 +45,17 @@ fn maps(c: &mut Criterion) {
         rooms.bench_with_input(BenchmarkId::from_parameter(name), &grid, |b, g| {
             b.iter(|| {
                 let field = DistanceField::of_free_space(g);
-                let skeleton = pruned_skeleton(&gvd::skeleton(&field, g.resolution, &params), &field, &params);
-                black_box(segment_rooms(g, &field, &skeleton, &SegmentationParams::default()))
+                let skeleton = pruned_skeleton(
+                    &gvd::skeleton(&field, g.resolution, &params),
+                    &field,
+                    &params,
+                );
+                black_box(segment_rooms(
+                    g,
+                    &field,
+                    &skeleton,
+                    &SegmentationParams::default(),
+                ))
             })
         });
     }

@@ -154,8 +154,9 @@ pub fn skeleton(field: &DistanceField, resolution: f64, params: &GvdParams) -> C
         }
     }
     thin(&mut band);
-    reconnect(&mut band, |x, y| field.squared(x, y) >= min_sq);
-    thin(&mut band);
+    if reconnect(&mut band, |x, y| field.squared(x, y) >= min_sq) {
+        thin(&mut band);
+    }
     band
 }
 
@@ -165,8 +166,8 @@ pub fn skeleton(field: &DistanceField, resolution: f64, params: &GvdParams) -> C
 ///
 /// The GVD of a connected region is connected, but on a grid the site-separation test can
 /// miss a few cells (near doors, at jagged walls); this restores the connection without
-/// leaving the cells the robot fits in.
-pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) {
+/// leaving the cells the robot fits in. Returns whether it added any cell.
+pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) -> bool {
     let (w, h) = (skel.width, skel.height);
     let n = w * h;
     // Component of each skeleton cell.
@@ -190,7 +191,7 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) {
         count += 1;
     }
     if count < 2 {
-        return;
+        return false;
     }
     // Breadth-first wavefronts from all components; `owner` is the component a cell was
     // reached from, `from` the cell it was reached from.
@@ -231,6 +232,7 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) {
             }
         }
     }
+    let added = !bridges.is_empty();
     for (i, j) in bridges {
         for start in [i, j] {
             let mut k = start;
@@ -240,6 +242,7 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) {
             }
         }
     }
+    added
 }
 
 /// Zhang–Suen thinning: removes boundary cells of the set in two alternating sub-passes

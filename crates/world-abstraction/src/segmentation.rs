@@ -317,68 +317,65 @@ pub fn segment_rooms(
 
 /// Merges regions smaller than `min_cells` into the neighbour with the longest shared
 /// border, smallest first, until none is left (or a small region has no neighbour).
+/// Areas and borders are counted once; merging updates them.
 fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usize) {
-    let mut parent: Vec<u32> = (0..=count).collect();
-    fn find(p: &mut [u32], mut a: u32) -> u32 {
-        while p[a as usize] != a {
-            p[a as usize] = p[p[a as usize] as usize];
-            a = p[a as usize];
-        }
-        a
-    }
-    loop {
-        let mut area: HashMap<u32, usize> = HashMap::new();
-        let mut border: HashMap<(u32, u32), usize> = HashMap::new();
-        for y in 0..h {
-            for x in 0..w {
-                let a = label[y * w + x];
-                if a == 0 {
-                    continue;
-                }
-                let a = find(&mut parent, a);
-                *area.entry(a).or_default() += 1;
-                for (nx, ny) in [(x + 1, y), (x, y + 1)] {
-                    if nx < w && ny < h {
-                        let b = label[ny * w + nx];
-                        if b != 0 {
-                            let b = find(&mut parent, b);
-                            if a != b {
-                                *border.entry((a.min(b), a.max(b))).or_default() += 1;
-                            }
-                        }
+    let n = count as usize + 1;
+    let mut area = vec![0usize; n];
+    let mut border: Vec<HashMap<u32, usize>> = vec![HashMap::new(); n];
+    for y in 0..h {
+        for x in 0..w {
+            let a = label[y * w + x];
+            if a == 0 {
+                continue;
+            }
+            area[a as usize] += 1;
+            for (nx, ny) in [(x + 1, y), (x, y + 1)] {
+                if nx < w && ny < h {
+                    let b = label[ny * w + nx];
+                    if b != 0 && b != a {
+                        *border[a as usize].entry(b).or_default() += 1;
+                        *border[b as usize].entry(a).or_default() += 1;
                     }
                 }
             }
         }
-        let mut small: Vec<(usize, u32)> = area
+    }
+    let mut into: Vec<u32> = (0..n as u32).collect();
+    let mut alive: Vec<bool> = (0..n).map(|r| r > 0 && area[r] > 0).collect();
+    loop {
+        // The smallest region below the limit that has a neighbour (ties: lowest label).
+        let Some(r) = (1..n)
+            .filter(|&r| alive[r] && area[r] < min_cells && !border[r].is_empty())
+            .min_by_key(|&r| (area[r], r))
+        else {
+            break;
+        };
+        let to = *border[r]
             .iter()
-            .filter(|&(_, &n)| n < min_cells)
-            .map(|(&r, &n)| (n, r))
-            .collect();
-        small.sort_unstable();
-        let mut merged = false;
-        for (_, r) in small {
-            let best = border
-                .iter()
-                .filter(|((a, b), _)| *a == r || *b == r)
-                .max_by_key(|&(&(a, b), &n)| (n, std::cmp::Reverse(a.min(b))))
-                .map(|(&(a, b), _)| if a == r { b } else { a });
-            if let Some(to) = best {
-                let (ra, rb) = (find(&mut parent, r), find(&mut parent, to));
-                if ra != rb {
-                    parent[ra as usize] = rb;
-                    merged = true;
-                    break;
-                }
+            .max_by_key(|&(&b, &len)| (len, std::cmp::Reverse(b)))
+            .map(|(b, _)| b)
+            .expect("a neighbour");
+        let edges = std::mem::take(&mut border[r]);
+        for (b, len) in edges {
+            border[b as usize].remove(&(r as u32));
+            if b != to {
+                *border[b as usize].entry(to).or_default() += len;
+                *border[to as usize].entry(b).or_default() += len;
             }
         }
-        if !merged {
-            break;
-        }
+        area[to as usize] += area[r];
+        alive[r] = false;
+        into[r] = to;
     }
+    let resolve = |mut r: u32| {
+        while into[r as usize] != r {
+            r = into[r as usize];
+        }
+        r
+    };
     for l in label.iter_mut() {
         if *l != 0 {
-            *l = find(&mut parent, *l);
+            *l = resolve(*l);
         }
     }
 }

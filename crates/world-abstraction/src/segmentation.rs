@@ -342,14 +342,11 @@ fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usi
     }
     let mut into: Vec<u32> = (0..n as u32).collect();
     let mut alive: Vec<bool> = (0..n).map(|r| r > 0 && area[r] > 0).collect();
-    loop {
-        // The smallest region below the limit that has a neighbour (ties: lowest label).
-        let Some(r) = (1..n)
-            .filter(|&r| alive[r] && area[r] < min_cells && !border[r].is_empty())
-            .min_by_key(|&r| (area[r], r))
-        else {
-            break;
-        };
+    // The smallest region below the limit that has a neighbour (ties: lowest label).
+    while let Some(r) = (1..n)
+        .filter(|&r| alive[r] && area[r] < min_cells && !border[r].is_empty())
+        .min_by_key(|&r| (area[r], r))
+    {
         let to = *border[r]
             .iter()
             .max_by_key(|&(&b, &len)| (len, std::cmp::Reverse(b)))

@@ -907,6 +907,29 @@ impl<'a> Search<'a> {
         list
     }
 
+    /// Whether the static and comparison literals of an effect axiom's body hold under
+    /// `env`. Its fluent conditions are not looked at, and a failed proof counts as
+    /// holding: both err on the side of seeing an effect (a threat). Callers undo the
+    /// bindings.
+    fn statics_hold(&mut self, body: &[Literal], env: &mut Env) -> bool {
+        let statics: Vec<StaticGoal> = body
+            .iter()
+            .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
+            .map(|lit| lit.to_static_goal(&mut self.b, env))
+            .collect();
+        if statics.is_empty() {
+            return true;
+        }
+        let mut steps = 0;
+        let ok = self
+            .theory
+            .statics
+            .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
+            .unwrap_or(true);
+        self.stats.resolution_steps += steps;
+        ok
+    }
+
     /// Caches event `e`'s action in resolved form once it is ground.
     fn ground_event(&mut self, e: EventId) -> bool {
         let ev = &self.r.events[e as usize];
@@ -939,21 +962,7 @@ impl<'a> Search<'a> {
                 continue;
             }
             let mark = self.b.mark();
-            let statics: Vec<StaticGoal> = ax
-                .body
-                .iter()
-                .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
-                .map(|lit| lit.to_static_goal(&mut self.b, &mut env))
-                .collect();
-            let mut steps = 0;
-            let holds = statics.is_empty()
-                || self
-                    .theory
-                    .statics
-                    .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
-                    .unwrap_or(true);
-            self.stats.resolution_steps += steps;
-            if holds {
+            if self.statics_hold(&ax.body, &mut env) {
                 let f = self.b.instantiate(&ax.fluent, &mut env);
                 let f = self.b.resolve(&f);
                 match ax.kind {
@@ -1021,6 +1030,8 @@ impl<'a> Search<'a> {
             }
             return Threat::Yes;
         }
+        let (action, fluent) = (ev.action.clone(), link.fluent.clone());
+        let (at, from, to) = (ev.end, link.from, link.to);
         let wanted = if link.positive {
             EffectKind::Terminates
         } else {
@@ -1028,44 +1039,24 @@ impl<'a> Search<'a> {
         };
         let mut env = std::mem::take(&mut self.env);
         let mut result = Threat::No;
-        for &ax_id in self.theory.effects_of(&ev.action) {
+        for &ax_id in self.theory.effects_of(&action) {
             let ax = &self.theory.effects[ax_id];
             if ax.kind != wanted
                 || ax
                     .fluent
                     .functor()
-                    .is_some_and(|f| Some(f) != link.fluent.functor())
+                    .is_some_and(|f| Some(f) != fluent.functor())
             {
                 continue;
             }
             env.reset(ax.nvars);
-            if !(ec_logic::bindings::match_ground(&ax.action, &mut env, &ev.action)
-                && ec_logic::bindings::match_ground(&ax.fluent, &mut env, &link.fluent))
+            if !(ec_logic::bindings::match_ground(&ax.action, &mut env, &action)
+                && ec_logic::bindings::match_ground(&ax.fluent, &mut env, &fluent))
             {
                 continue;
             }
-            if ax
-                .body
-                .iter()
-                .all(|lit| !matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
-            {
-                result = Threat::Yes;
-                break;
-            }
             let mark = self.b.mark();
-            let statics: Vec<StaticGoal> = ax
-                .body
-                .iter()
-                .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
-                .map(|lit| lit.to_static_goal(&mut self.b, &mut env))
-                .collect();
-            let mut steps = 0;
-            let ok = self
-                .theory
-                .statics
-                .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
-                .unwrap_or(true);
-            self.stats.resolution_steps += steps;
+            let ok = self.statics_hold(&ax.body, &mut env);
             self.b.undo(mark);
             if ok {
                 result = Threat::Yes;
@@ -1073,11 +1064,8 @@ impl<'a> Search<'a> {
             }
         }
         self.env = env;
-        if result == Threat::Yes {
-            let (at, from, to) = (ev.end, link.from, link.to);
-            if self.r.precedes(at, from) || self.r.precedes(to, at) {
-                return Threat::No;
-            }
+        if result == Threat::Yes && (self.r.precedes(at, from) || self.r.precedes(to, at)) {
+            return Threat::No;
         }
         result
     }
@@ -1112,22 +1100,7 @@ impl<'a> Search<'a> {
             let verdict = if !matched {
                 Threat::No
             } else {
-                // Static conditions decide; fluent conditions are assumed to hold.
-                let statics: Vec<StaticGoal> = ax
-                    .body
-                    .iter()
-                    .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
-                    .map(|lit| lit.to_static_goal(&mut self.b, &mut env))
-                    .collect();
-                let mut steps = 0;
-                let ok = statics.is_empty()
-                    || self
-                        .theory
-                        .statics
-                        .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
-                        .unwrap_or(true);
-                self.stats.resolution_steps += steps;
-                match (ok, bound_runtime) {
+                match (self.statics_hold(&ax.body, &mut env), bound_runtime) {
                     (false, _) => Threat::No,
                     (true, true) => Threat::Maybe,
                     (true, false) => Threat::Yes,

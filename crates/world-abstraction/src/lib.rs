@@ -27,6 +27,7 @@
 #![forbid(unsafe_code)]
 
 pub mod distance;
+pub mod error;
 pub mod gvd;
 pub mod occupancy;
 pub mod picture;
@@ -34,4 +35,5 @@ pub mod segmentation;
 pub mod topology;
 pub mod world;
 
+pub use error::FileError;
 pub use occupancy::{MapError, OccupancyGrid, load_map};

@@ -9,9 +9,9 @@
 //! occupancy (0 free, 255 unknown). The origin is the pose of the lower-left pixel, y up
 //! (REP 103): grid row 0 is the image's bottom row.
 
+use crate::error::FileError;
 use serde::Deserialize;
-use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Maps with more cells than this are refused before their image is decoded.
 pub const MAX_CELLS: u64 = 1 << 28;
@@ -135,45 +135,11 @@ enum Negate {
     Bool(bool),
 }
 
-/// An error reading a map: the file, and the line and column where the format has them.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct MapError {
-    /// The file concerned (the YAML, or the image it names).
-    pub file: PathBuf,
-    /// 1-based line, 0 when not applicable.
-    pub line: usize,
-    /// 1-based column.
-    pub column: usize,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for MapError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.line == 0 {
-            write!(f, "{}: {}", self.file.display(), self.message)
-        } else {
-            write!(
-                f,
-                "{}:{}:{}: {}",
-                self.file.display(),
-                self.line,
-                self.column,
-                self.message
-            )
-        }
-    }
-}
-
-impl std::error::Error for MapError {}
+/// An error reading a map.
+pub type MapError = FileError;
 
 fn whole(file: &Path, message: impl Into<String>) -> MapError {
-    MapError {
-        file: file.to_owned(),
-        line: 0,
-        column: 0,
-        message: message.into(),
-    }
+    FileError::whole(file, message)
 }
 
 /// The 1-based line and column of `key:` at the start of a line of `text`, for errors about

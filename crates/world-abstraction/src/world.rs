@@ -5,10 +5,10 @@
 //! reference resolved, finite coordinates. Errors name the file, and the line and column
 //! (of the syntax error, or of the offending name).
 
+use crate::error::FileError;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, HashSet};
-use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// World files larger than this are refused.
 pub const MAX_WORLD_BYTES: u64 = 512 * 1024 * 1024;
@@ -75,36 +75,7 @@ pub struct World {
 }
 
 /// An error reading or checking a world file.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct WorldError {
-    /// The file.
-    pub file: PathBuf,
-    /// 1-based line, 0 when unknown.
-    pub line: usize,
-    /// 1-based column.
-    pub column: usize,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for WorldError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.line == 0 {
-            write!(f, "{}: {}", self.file.display(), self.message)
-        } else {
-            write!(
-                f,
-                "{}:{}:{}: {}",
-                self.file.display(),
-                self.line,
-                self.column,
-                self.message
-            )
-        }
-    }
-}
-
-impl std::error::Error for WorldError {}
+pub type WorldError = FileError;
 
 /// The world file's format, from its extension.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -192,12 +163,7 @@ pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWor
 
 /// Reads a world file (`.ron` or `.json`).
 pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
-    let whole = |message: String| WorldError {
-        file: path.to_owned(),
-        line: 0,
-        column: 0,
-        message,
-    };
+    let whole = |message: String| FileError::whole(path, message);
     let format =
         Format::of(path).ok_or_else(|| whole("a world file must end in .ron or .json".into()))?;
     let meta = std::fs::metadata(path).map_err(|e| whole(format!("cannot read: {e}")))?;
@@ -214,12 +180,7 @@ pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
 /// Writes a world file in the format its extension names, through a temporary file, so
 /// that a failure leaves no partial file.
 pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
-    let whole = |message: String| WorldError {
-        file: path.to_owned(),
-        line: 0,
-        column: 0,
-        message,
-    };
+    let whole = |message: String| FileError::whole(path, message);
     let text = match Format::of(path)
         .ok_or_else(|| whole("a world file must end in .ron or .json".into()))?
     {

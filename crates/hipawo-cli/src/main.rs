@@ -233,6 +233,29 @@ fn plan_json(outcome: &Outcome, stats: &Stats, goal: &str) -> Value {
         "tree": {"action": goal, "level": 1, "children": children},
         "stats": stats_json(stats),
     });
+    if let Some(p) = outcome.plan() {
+        // The partially ordered narrative: every event with its time points, and the
+        // orderings between time points (t0 is the start; t1, the end, follows all).
+        let events: Vec<Value> = p
+            .events
+            .iter()
+            .map(|e| {
+                json!({
+                    "action": e.action.to_string(),
+                    "start": format!("t{}", e.start.0),
+                    "end": format!("t{}", e.end.0),
+                    "compound": e.kind == ec_logic::ActionKind::Compound,
+                    "parent": e.parent,
+                })
+            })
+            .collect();
+        let orderings: Vec<Value> = p
+            .orderings
+            .iter()
+            .map(|(a, b)| json!([format!("t{}", a.0), format!("t{}", b.0)]))
+            .collect();
+        out["narrative"] = json!({"events": events, "orderings": orderings});
+    }
     if let Outcome::BudgetExhausted(b) = outcome {
         out["budget"] = json!(b.to_string());
     }

@@ -49,6 +49,9 @@ fn json_has_the_contract_fields_and_deterministic_expansions() {
         serde_json::json!({"action": "Go", "args": ["home", "supermarket"]})
     );
     assert!(a["tree"]["children"].is_array());
+    // The partial order: five events, each after the start.
+    assert_eq!(a["narrative"]["events"].as_array().unwrap().len(), 5);
+    assert!(a["narrative"]["orderings"].as_array().unwrap().len() >= 4);
     assert_eq!(a["stats"]["expansions"], b["stats"]["expansions"]);
     assert!(a["stats"]["expansions"].as_u64().unwrap() > 0);
 }

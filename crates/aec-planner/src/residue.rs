@@ -74,6 +74,8 @@ pub struct ResidueMark {
     abduced: usize,
 }
 
+const NONE: u32 = u32::MAX;
+
 #[derive(Clone, Debug)]
 enum Change {
     Edge(TimePoint),
@@ -92,8 +94,10 @@ pub struct Residue {
     pub events: Vec<Event>,
     /// The protected links, in the order proved.
     pub links: Vec<Link>,
-    /// `succ[t]`: time points directly after `t`.
-    succ: Vec<Vec<TimePoint>>,
+    /// Orderings as linked lists in one vector: `head[t]` is the last edge out of `t`
+    /// (`NONE` if none), each edge `(later, next edge out of the same point)`.
+    head: Vec<u32>,
+    edges: Vec<(TimePoint, u32)>,
     /// The primitive event at each time point, if any.
     primitive_at: Vec<Option<EventId>>,
     refined: Vec<bool>,
@@ -118,14 +122,15 @@ impl Residue {
     pub fn reset(&mut self) {
         self.events.clear();
         self.links.clear();
-        self.succ.clear();
+        self.head.clear();
+        self.edges.clear();
         self.primitive_at.clear();
         self.refined.clear();
         self.loop_keys.clear();
         self.support.clear();
         self.log.clear();
         self.abduced = 0;
-        self.succ.resize(2, Vec::new());
+        self.head.resize(2, NONE);
         self.primitive_at.resize(2, None);
     }
 
@@ -134,7 +139,7 @@ impl Residue {
         ResidueMark {
             events: self.events.len(),
             links: self.links.len(),
-            times: self.succ.len(),
+            times: self.head.len(),
             log: self.log.len(),
             abduced: self.abduced,
         }
@@ -145,7 +150,9 @@ impl Residue {
         while self.log.len() > m.log {
             match self.log.pop().expect("log entry") {
                 Change::Edge(from) => {
-                    self.succ[from.0 as usize].pop();
+                    let e = self.head[from.0 as usize];
+                    self.head[from.0 as usize] = self.edges[e as usize].1;
+                    self.edges.pop();
                 }
                 Change::Refined(e) => self.refined[e as usize] = false,
                 Change::Primitive(t) => self.primitive_at[t.0 as usize] = None,
@@ -171,20 +178,20 @@ impl Residue {
         self.loop_keys.truncate(m.events);
         self.support.truncate(m.events);
         self.links.truncate(m.links);
-        self.succ.truncate(m.times);
+        self.head.truncate(m.times);
         self.primitive_at.truncate(m.times);
         self.abduced = m.abduced;
     }
 
     /// Number of time points, `START` and `END` included.
     pub fn time_count(&self) -> usize {
-        self.succ.len()
+        self.head.len()
     }
 
     /// A new time point, after `START` and before `END`.
     pub fn new_time(&mut self) -> TimePoint {
-        let t = TimePoint(self.succ.len() as u32);
-        self.succ.push(Vec::new());
+        let t = TimePoint(self.head.len() as u32);
+        self.head.push(NONE);
         self.primitive_at.push(None);
         t
     }
@@ -313,15 +320,16 @@ impl Residue {
             self.stamp.iter_mut().for_each(|s| *s = 0);
             self.epoch = 1;
         }
-        if self.stamp.len() < self.succ.len() {
-            self.stamp.resize(self.succ.len(), 0);
+        if self.stamp.len() < self.head.len() {
+            self.stamp.resize(self.head.len(), 0);
         }
         self.stack.clear();
         self.stack.push(a);
         self.stamp[a.0 as usize] = self.epoch;
         while let Some(t) = self.stack.pop() {
-            for i in 0..self.succ[t.0 as usize].len() {
-                let n = self.succ[t.0 as usize][i];
+            let mut e = self.head[t.0 as usize];
+            while e != NONE {
+                let (n, next) = self.edges[e as usize];
                 if n == b {
                     return true;
                 }
@@ -329,6 +337,7 @@ impl Residue {
                     self.stamp[n.0 as usize] = self.epoch;
                     self.stack.push(n);
                 }
+                e = next;
             }
         }
         false
@@ -345,7 +354,9 @@ impl Residue {
         if self.precedes(b, a) {
             return false;
         }
-        self.succ[a.0 as usize].push(b);
+        let next = self.head[a.0 as usize];
+        self.head[a.0 as usize] = self.edges.len() as u32;
+        self.edges.push((b, next));
         self.log.push(Change::Edge(a));
         true
     }
@@ -353,23 +364,32 @@ impl Residue {
     /// Every explicit ordering `a < b`.
     pub fn orderings(&self) -> Vec<(TimePoint, TimePoint)> {
         let mut v = Vec::new();
-        for (a, succ) in self.succ.iter().enumerate() {
-            for &b in succ {
-                v.push((TimePoint(a as u32), b));
-            }
+        for a in 0..self.head.len() {
+            let mut out = self.successors(TimePoint(a as u32));
+            out.reverse();
+            v.extend(out.into_iter().map(|b| (TimePoint(a as u32), b)));
         }
         v
+    }
+
+    /// The time points directly after `t`, most recent ordering first.
+    fn successors(&self, t: TimePoint) -> Vec<TimePoint> {
+        let mut out = Vec::new();
+        let mut e = self.head[t.0 as usize];
+        while e != NONE {
+            out.push(self.edges[e as usize].0);
+            e = self.edges[e as usize].1;
+        }
+        out
     }
 
     /// The time points in an order consistent with the orderings, `START` first and `END`
     /// last; among unordered points, the one made first comes first.
     pub fn linearize(&self) -> Vec<TimePoint> {
-        let n = self.succ.len();
+        let n = self.head.len();
         let mut indegree = vec![0usize; n];
-        for succ in &self.succ {
-            for b in succ {
-                indegree[b.0 as usize] += 1;
-            }
+        for &(b, _) in &self.edges {
+            indegree[b.0 as usize] += 1;
         }
         let mut ready: std::collections::BinaryHeap<std::cmp::Reverse<u32>> = (2..n as u32)
             .filter(|&t| indegree[t as usize] == 0)
@@ -378,7 +398,7 @@ impl Residue {
         let mut order = vec![ec_logic::TimePoint::START];
         while let Some(std::cmp::Reverse(t)) = ready.pop() {
             order.push(TimePoint(t));
-            for b in &self.succ[t as usize] {
+            for b in self.successors(TimePoint(t)).iter().rev() {
                 indegree[b.0 as usize] -= 1;
                 if indegree[b.0 as usize] == 0 && b.0 >= 2 {
                     ready.push(std::cmp::Reverse(b.0));

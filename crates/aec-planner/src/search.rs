@@ -288,7 +288,7 @@ impl<'a> Search<'a> {
 
     /// One depth-first round at the current bound.
     fn round(&mut self) -> Result<Option<Plan>, Stop> {
-        self.b = Bindings::new();
+        self.b.clear();
         self.r.reset();
         self.choices.clear();
         let goals: Vec<Goal> = self
@@ -411,7 +411,7 @@ impl<'a> Search<'a> {
                 positive,
             } => {
                 let fluent = self.b.deref(fluent).clone();
-                let mut alts = Vec::new();
+                let mut alts = Vec::with_capacity(self.r.events.len() + self.initially.len() + 4);
                 let at_start = matches!(self.b.deref(time), Term::Time(TimePoint::START));
                 let axioms = if at_start {
                     Rc::from(Vec::new())

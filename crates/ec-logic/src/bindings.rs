@@ -86,6 +86,12 @@ impl Bindings {
         Bindings::default()
     }
 
+    /// Forgets every variable, keeping the memory for reuse.
+    pub fn clear(&mut self) {
+        self.slots.clear();
+        self.trail.clear();
+    }
+
     /// A new unbound variable.
     pub fn fresh(&mut self) -> Term {
         let id = u32::try_from(self.slots.len()).expect("more than 2^32 variables");

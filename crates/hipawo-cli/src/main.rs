@@ -2,10 +2,11 @@
 //!
 //! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain
 //!   with the abductive planner (default: the shipped paper-navigation domain).
-//! - `hipawo world show --world W --format json` prints a world file as JSON.
+//! - `hipawo world build --map M.yaml --out W.ron|W.json [--svg F.svg] [--labels F.png]`
+//!   builds a world file from a map; `hipawo world show --world W --format json` prints one.
 //!
-//! The other commands of `docs/contract.md` (`plan`, `world build`, `render`, `validate`)
-//! arrive with the room segmentation and the JAH domains.
+//! The other commands of `docs/contract.md` (`plan`, `render`, `validate`) arrive with the
+//! JAH domains; `world build --semantics` with semantics files.
 
 use aec_planner::{Config, Outcome, Plan, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -42,8 +43,33 @@ enum Command {
 
 #[derive(Subcommand)]
 enum WorldCommand {
+    /// Build a world file from a ROS map_server map: GVD nodes, rooms from the room
+    /// segmentation, one space per room.
+    Build(BuildArgs),
     /// Print a world file (.ron or .json) as JSON, with the same fields as the RON form.
     Show(ShowArgs),
+}
+
+#[derive(clap::Args)]
+struct BuildArgs {
+    /// The map's YAML file.
+    #[arg(long)]
+    map: PathBuf,
+    /// The world file to write (.ron or .json).
+    #[arg(long)]
+    out: PathBuf,
+    /// Also draw the world as SVG.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Also write a 16-bit PNG with one id per space (0 elsewhere), the map's size.
+    #[arg(long)]
+    labels: Option<PathBuf>,
+    /// Semantics file naming regions and objects (not supported yet).
+    #[arg(long)]
+    semantics: Option<PathBuf>,
+    /// Robot radius, metres.
+    #[arg(long, default_value_t = 0.2)]
+    robot_radius: f64,
 }
 
 #[derive(clap::Args)]
@@ -93,6 +119,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Aec(args) => aec(&args),
         Command::World(WorldCommand::Show(args)) => world_show(&args),
+        Command::World(WorldCommand::Build(args)) => world_build(&args),
     };
     match result {
         Ok(code) => code,
@@ -163,6 +190,78 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// Writes `bytes` to `path` through a temporary file, so nothing half-written is left.
+fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp",
+        path.file_name()
+            .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned())
+    ));
+    std::fs::write(&tmp, bytes).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{}: cannot write: {e}", path.display())
+    })
+}
+
+fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
+    use world_abstraction::{
+        build, gvd::GvdParams, occupancy, picture, segmentation::SegmentationParams, world,
+    };
+    if let Some(s) = &args.semantics {
+        return Err(format!(
+            "{}: semantics files are not supported yet",
+            s.display()
+        ));
+    }
+    if world::Format::of(&args.out).is_none() {
+        return Err(format!(
+            "{}: the world file must end in .ron or .json",
+            args.out.display()
+        ));
+    }
+    if !(args.robot_radius.is_finite() && args.robot_radius > 0.0) {
+        return Err(format!(
+            "--robot-radius must be a positive number of metres, not {}",
+            args.robot_radius
+        ));
+    }
+    let grid = occupancy::load_map(&args.map).map_err(|e| e.to_string())?;
+    let params = GvdParams {
+        robot_radius: args.robot_radius,
+        ..GvdParams::default()
+    };
+    let built =
+        build::build_world(&grid, &params, &SegmentationParams::default()).ok_or_else(|| {
+            format!(
+                "{}: no place in the map has room for a robot of radius {} m",
+                args.map.display(),
+                args.robot_radius
+            )
+        })?;
+    // Render everything first, write after: a failure leaves no partial output.
+    let svg = args.svg.as_ref().map(|_| picture::world_svg(&grid, &built));
+    let labels = args
+        .labels
+        .as_ref()
+        .map(|_| build::labels_png(&built, grid.width(), grid.height()));
+    world::save_world(&built.world, &args.out).map_err(|e| e.to_string())?;
+    if let (Some(path), Some(svg)) = (&args.svg, svg) {
+        write_atomically(path, svg.as_bytes())?;
+    }
+    if let (Some(path), Some(png)) = (&args.labels, labels) {
+        write_atomically(path, &png)?;
+    }
+    eprintln!(
+        "{}: {} rooms, {} nodes, {} edges",
+        args.out.display(),
+        built.world.rooms.len(),
+        built.world.nodes.len(),
+        built.world.edges.len()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {

@@ -166,3 +166,76 @@ fn world_show_prints_json_and_refuses_bad_files() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn world_build_writes_a_loadable_world_and_nothing_on_error() {
+    let dir = std::env::temp_dir().join(format!("hipawo-build-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let map: PathBuf = [
+        env!("CARGO_MANIFEST_DIR"),
+        "..",
+        "..",
+        "maps",
+        "ipa_freiburg79",
+        "map.yaml",
+    ]
+    .iter()
+    .collect();
+    let (out, svg, labels) = (dir.join("w.json"), dir.join("w.svg"), dir.join("w.png"));
+    let run = hipawo(&[
+        "world",
+        "build",
+        "--map",
+        map.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--labels",
+        labels.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let shown = hipawo(&["world", "show", "--world", out.to_str().unwrap()]);
+    assert_eq!(shown.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&shown.stdout).unwrap();
+    assert!(
+        v["rooms"].as_array().unwrap().len() > 10,
+        "Freiburg 79 has about 20 rooms"
+    );
+    assert!(v["nodes"].as_array().unwrap().len() > 50);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    let png = image::open(&labels).unwrap();
+    assert_eq!((png.width(), png.height()), (800, 544));
+    // A broken map: exit 2, one message, no output file.
+    let bad = dir.join("bad.yaml");
+    std::fs::write(&bad, "image: missing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n").unwrap();
+    let out2 = dir.join("w2.ron");
+    let run = hipawo(&[
+        "world",
+        "build",
+        "--map",
+        bad.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let err = String::from_utf8(run.stderr).unwrap();
+    assert!(
+        err.contains("missing.pgm: cannot read the map image"),
+        "{err}"
+    );
+    assert!(!out2.exists());
+    assert!(
+        std::fs::read_dir(&dir).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .ends_with(".tmp"))
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

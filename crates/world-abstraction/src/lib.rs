@@ -26,6 +26,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod build;
 pub mod distance;
 pub mod error;
 pub mod gvd;

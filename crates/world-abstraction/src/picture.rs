@@ -78,3 +78,71 @@ pub fn graph_svg(grid: &OccupancyGrid, skeleton: Option<&CellSet>, graph: &NodeG
     let _ = writeln!(s, "\n</svg>");
     s
 }
+
+/// An SVG of a built world: the map, room outlines (dark blue), edges (grey), nodes
+/// coloured by space, entry nodes ringed in black.
+pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> String {
+    let (w, h) = (grid.width(), grid.height());
+    let png = base64::engine::general_purpose::STANDARD.encode(map_png(grid));
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<image width="{w}" height="{h}" image-rendering="pixelated" href="data:image/png;base64,{png}"/>"#
+    );
+    // Room outlines: cells whose right or upper neighbour is in another room.
+    let _ = write!(s, r##"<path fill="#1f3a93" d=""##);
+    for y in 0..h {
+        for x in 0..w {
+            let here = built.space_of_cell[y * w + x];
+            if here == 0 {
+                continue;
+            }
+            let differs = |nx: usize, ny: usize| {
+                let other = built.space_of_cell[ny * w + nx];
+                other != 0 && other != here
+            };
+            if (x + 1 < w && differs(x + 1, y)) || (y + 1 < h && differs(x, y + 1)) {
+                let _ = write!(s, "M{} {}h1v1h-1z", x, h - 1 - y);
+            }
+        }
+    }
+    let _ = writeln!(s, r#""/>"#);
+    let px = |x: usize, y: usize| (x as f64 + 0.5, h as f64 - y as f64 - 0.5);
+    let g = &built.graph;
+    let _ = write!(s, r##"<g stroke="#777" stroke-width="1.2">"##);
+    for e in g.edge_indices() {
+        let (a, b) = g.edge_endpoints(e).expect("edge");
+        let ((x1, y1), (x2, y2)) = (px(g[a].cell.0, g[a].cell.1), px(g[b].cell.0, g[b].cell.1));
+        let _ = write!(s, r#"<line x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}"/>"#);
+    }
+    let _ = writeln!(s, "</g>");
+    const PALETTE: [&str; 10] = [
+        "#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0", "#f032e6", "#bcf60c",
+        "#008080", "#9a6324",
+    ];
+    for n in g.node_indices() {
+        let node = &built.world.nodes[n.index()];
+        let space: usize = node.space.trim_start_matches('s').parse().unwrap_or(0);
+        let entry = g
+            .neighbors(n)
+            .any(|m| built.world.nodes[m.index()].space != node.space);
+        let (cx, cy) = px(g[n].cell.0, g[n].cell.1);
+        let stroke = if entry {
+            r#" stroke="black" stroke-width="1.5""#
+        } else {
+            ""
+        };
+        let r = if entry { 4.0 } else { 2.8 };
+        let _ = write!(
+            s,
+            r#"<circle cx="{cx}" cy="{cy}" r="{r}" fill="{}"{stroke}/>"#,
+            PALETTE[space % PALETTE.len()]
+        );
+    }
+    let _ = writeln!(s, "\n</svg>");
+    s
+}

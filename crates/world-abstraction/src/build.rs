@@ -78,11 +78,10 @@ pub fn build_world(
     let mut space_of_cell = vec![0u16; grid.width() * grid.height()];
     for y in 0..grid.height() {
         for x in 0..grid.width() {
-            if let Some(&room) = room_of_label.get(&labels.get(x, y)) {
-                if labels.get(x, y) != 0 {
-                    space_of_cell[y * grid.width() + x] =
-                        u16::try_from(room + 1).unwrap_or(u16::MAX);
-                }
+            if let Some(&room) = room_of_label.get(&labels.get(x, y))
+                && labels.get(x, y) != 0
+            {
+                space_of_cell[y * grid.width() + x] = u16::try_from(room + 1).unwrap_or(u16::MAX);
             }
         }
     }

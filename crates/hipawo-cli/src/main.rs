@@ -64,7 +64,7 @@ struct BuildArgs {
     /// Also write a 16-bit PNG with one id per space (0 elsewhere), the map's size.
     #[arg(long)]
     labels: Option<PathBuf>,
-    /// Semantics file naming regions and objects (not supported yet).
+    /// Semantics file (RON): named regions that become spaces, objects, the robot's start.
     #[arg(long)]
     semantics: Option<PathBuf>,
     /// Robot radius, metres.
@@ -228,19 +228,27 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
             args.robot_radius
         ));
     }
+    let semantics = match &args.semantics {
+        Some(p) => {
+            Some(world_abstraction::semantics::load_semantics(p).map_err(|e| e.to_string())?)
+        }
+        None => None,
+    };
     let grid = occupancy::load_map(&args.map).map_err(|e| e.to_string())?;
     let params = GvdParams {
         robot_radius: args.robot_radius,
         ..GvdParams::default()
     };
-    let built =
-        build::build_world(&grid, &params, &SegmentationParams::default()).ok_or_else(|| {
-            format!(
-                "{}: no place in the map has room for a robot of radius {} m",
-                args.map.display(),
-                args.robot_radius
-            )
-        })?;
+    let built = build::build_world(
+        &grid,
+        &params,
+        &SegmentationParams::default(),
+        semantics.as_ref(),
+    )
+    .map_err(|e| match &args.semantics {
+        Some(s) if e.starts_with("region") => format!("{}: {e}", s.display()),
+        _ => format!("{}: {e}", args.map.display()),
+    })?;
     // Render everything first, write after: a failure leaves no partial output.
     let svg = args.svg.as_ref().map(|_| picture::world_svg(&grid, &built));
     let labels = args

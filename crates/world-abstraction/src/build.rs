@@ -1,15 +1,19 @@
 //! From an occupancy map to a world model: the node graph, rooms from the room
-//! segmentation, and (until semantics files exist) one space per room.
+//! segmentation, spaces from a semantics file's regions or one per room.
 //!
-//! Names: rooms `r1…`, spaces `s1…` (space `sK` is room `rK`'s), nodes `n1…` in the node
-//! graph's order. The robot starts at `n1`, heading 0°, unless the caller moves it.
+//! Names: rooms `r1…`, nodes `n1…` in the node graph's order; a node inside a semantics
+//! region is in the space named by the region (whose room is the one holding most of the
+//! region's nodes), any other node in its room's space `sK` (for room `rK`). Objects and
+//! the robot go to their nearest node; without a semantics file the robot starts at `n1`,
+//! heading 0°.
 
 use crate::distance::DistanceField;
 use crate::gvd::{self, CellSet, GvdParams};
 use crate::occupancy::OccupancyGrid;
 use crate::segmentation::{Labels, SegmentationParams, segment_rooms};
+use crate::semantics::Semantics;
 use crate::topology::{NodeGraph, node_graph, pruned_skeleton};
-use crate::world::{Node, Robot, Space, World};
+use crate::world::{Node, Object, Robot, Space, World};
 use std::collections::BTreeMap;
 
 /// A world model built from a map, with what it was built from.
@@ -27,18 +31,23 @@ pub struct BuiltWorld {
     pub space_of_cell: Vec<u16>,
 }
 
-/// Builds the world model of a map.
+/// Builds the world model of a map. Fails when no place has room for the robot, or when
+/// the semantics do not fit the map (a region with no node, a name taken twice).
 pub fn build_world(
     grid: &OccupancyGrid,
     gvd_params: &GvdParams,
     seg_params: &SegmentationParams,
-) -> Option<BuiltWorld> {
+    semantics: Option<&Semantics>,
+) -> Result<BuiltWorld, String> {
     let field = DistanceField::of_free_space(grid);
     let raw = gvd::skeleton(&field, grid.resolution, gvd_params);
     let skeleton = pruned_skeleton(&raw, &field, gvd_params);
     let graph = node_graph(grid, gvd_params);
     if graph.node_count() == 0 {
-        return None;
+        return Err(format!(
+            "no place in the map has room for a robot of radius {} m",
+            gvd_params.robot_radius
+        ));
     }
     let (labels, _) = segment_rooms(grid, &field, &skeleton, seg_params);
     // Rooms are the segments that hold a node, numbered in node order.
@@ -49,20 +58,68 @@ pub fn build_world(
         let next = room_of_label.len();
         node_room.push(*room_of_label.entry(label).or_insert(next));
     }
-    let rooms: Vec<String> = (1..=room_of_label.len()).map(|i| format!("r{i}")).collect();
-    let spaces: Vec<Space> = (1..=room_of_label.len())
-        .map(|i| Space {
-            name: format!("s{i}"),
-            room: format!("r{i}"),
-        })
+    let empty = Semantics::default();
+    let sem = semantics.unwrap_or(&empty);
+    let positions: Vec<(f64, f64)> = graph.node_weights().map(|n| (n.x, n.y)).collect();
+    // Region of each node: the first region containing it.
+    let node_region: Vec<Option<usize>> = positions
+        .iter()
+        .map(|&(x, y)| sem.regions.iter().position(|r| r.contains(x, y)))
         .collect();
+    // Each region's room: the one holding most of its nodes (ties: the lower).
+    let mut spaces: Vec<Space> = Vec::new();
+    let mut region_space = vec![usize::MAX; sem.regions.len()];
+    for (ri, region) in sem.regions.iter().enumerate() {
+        let mut count: BTreeMap<usize, usize> = BTreeMap::new();
+        for (i, r) in node_region.iter().enumerate() {
+            if *r == Some(ri) {
+                *count.entry(node_room[i]).or_default() += 1;
+            }
+        }
+        let Some((&room, _)) = count
+            .iter()
+            .max_by_key(|&(&room, &n)| (n, std::cmp::Reverse(room)))
+        else {
+            return Err(format!(
+                "region `{}` contains no node: check its coordinates (metres, map frame)",
+                region.name
+            ));
+        };
+        region_space[ri] = spaces.len();
+        spaces.push(Space {
+            name: region.name.clone(),
+            room: format!("r{}", room + 1),
+        });
+    }
+    // A default space for each room that keeps nodes outside every region.
+    let mut default_space = vec![usize::MAX; room_of_label.len()];
+    for (i, &room) in node_room.iter().enumerate() {
+        if node_region[i].is_none() && default_space[room] == usize::MAX {
+            let name = format!("s{}", room + 1);
+            if sem.regions.iter().any(|r| r.name == name) {
+                return Err(format!(
+                    "region name `{name}` is the name of a room's default space: rename the region"
+                ));
+            }
+            default_space[room] = spaces.len();
+            spaces.push(Space {
+                name,
+                room: format!("r{}", room + 1),
+            });
+        }
+    }
+    let node_space: Vec<usize> = (0..node_room.len())
+        .map(|i| node_region[i].map_or(default_space[node_room[i]], |r| region_space[r]))
+        .collect();
+    let mut rooms: Vec<String> = spaces.iter().map(|s| s.room.clone()).collect();
+    rooms.sort_by_key(|r| r[1..].parse::<usize>().unwrap_or(0));
+    rooms.dedup();
     let nodes: Vec<Node> = graph
         .node_weights()
-        .zip(&node_room)
         .enumerate()
-        .map(|(i, (n, &room))| Node {
+        .map(|(i, n)| Node {
             name: format!("n{}", i + 1),
-            space: format!("s{}", room + 1),
+            space: spaces[node_space[i]].name.clone(),
             x: round_mm(n.x),
             y: round_mm(n.y),
             clearance: Some(round_mm(n.clearance)),
@@ -75,27 +132,63 @@ pub fn build_world(
             (format!("n{}", a.index() + 1), format!("n{}", b.index() + 1))
         })
         .collect();
+    let nearest = |x: f64, y: f64| {
+        (0..positions.len())
+            .min_by(|&a, &b| {
+                let da = (positions[a].0 - x).powi(2) + (positions[a].1 - y).powi(2);
+                let db = (positions[b].0 - x).powi(2) + (positions[b].1 - y).powi(2);
+                da.total_cmp(&db)
+            })
+            .expect("at least one node")
+    };
+    let objects: Vec<Object> = sem
+        .objects
+        .iter()
+        .map(|o| Object {
+            name: o.name.clone(),
+            node: format!("n{}", nearest(o.x, o.y) + 1),
+        })
+        .collect();
+    let robot = match &sem.robot {
+        Some(start) => Robot {
+            node: format!("n{}", nearest(start.x, start.y) + 1),
+            heading: start.heading,
+        },
+        None => Robot {
+            node: "n1".into(),
+            heading: 0.0,
+        },
+    };
+    // Space of every cell, for `--labels`: its region if inside one, else its room's
+    // default space (0 where there is none).
     let mut space_of_cell = vec![0u16; grid.width() * grid.height()];
     for y in 0..grid.height() {
         for x in 0..grid.width() {
-            if let Some(&room) = room_of_label.get(&labels.get(x, y))
-                && labels.get(x, y) != 0
-            {
-                space_of_cell[y * grid.width() + x] = u16::try_from(room + 1).unwrap_or(u16::MAX);
+            let label = labels.get(x, y);
+            if label == 0 {
+                continue;
+            }
+            let (wx, wy) = grid.cell_to_world(x as f64, y as f64);
+            let space = match sem.regions.iter().position(|r| r.contains(wx, wy)) {
+                Some(r) if region_space[r] != usize::MAX => Some(region_space[r]),
+                _ => room_of_label
+                    .get(&label)
+                    .map(|&room| default_space[room])
+                    .filter(|&s| s != usize::MAX),
+            };
+            if let Some(s) = space {
+                space_of_cell[y * grid.width() + x] = u16::try_from(s + 1).unwrap_or(u16::MAX);
             }
         }
     }
-    Some(BuiltWorld {
+    Ok(BuiltWorld {
         world: World {
             rooms,
             spaces,
             nodes,
             edges,
-            objects: Vec::new(),
-            robot: Robot {
-                node: "n1".into(),
-                heading: 0.0,
-            },
+            objects,
+            robot,
         },
         graph,
         skeleton,

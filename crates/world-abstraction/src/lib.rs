@@ -33,6 +33,7 @@ pub mod gvd;
 pub mod occupancy;
 pub mod picture;
 pub mod segmentation;
+pub mod semantics;
 pub mod topology;
 pub mod world;
 

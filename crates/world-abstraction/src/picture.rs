@@ -126,7 +126,12 @@ pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> Stri
     ];
     for n in g.node_indices() {
         let node = &built.world.nodes[n.index()];
-        let space: usize = node.space.trim_start_matches('s').parse().unwrap_or(0);
+        let space = built
+            .world
+            .spaces
+            .iter()
+            .position(|s| s.name == node.space)
+            .unwrap_or(0);
         let entry = g
             .neighbors(n)
             .any(|m| built.world.nodes[m.index()].space != node.space);

@@ -5,8 +5,9 @@
 //! - `hipawo world build --map M.yaml --out W.ron|W.json [--svg F.svg] [--labels F.png]`
 //!   builds a world file from a map; `hipawo world show --world W --format json` prints one.
 //!
-//! The other commands of `docs/contract.md` (`plan`, `render`, `validate`) arrive with the
-//! JAH domains; `world build --semantics` with semantics files.
+//! - `hipawo render --world W [--plan P.json] --out F.svg` draws a world and a plan's path.
+//!
+//! `plan` and `validate` of `docs/contract.md` arrive with the JAH domains.
 
 use aec_planner::{Config, Outcome, Plan, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -36,9 +37,25 @@ enum Command {
     /// Plan the problem of a single-level event-calculus domain file with the abductive
     /// planner (AEC).
     Aec(AecArgs),
-    /// World files: show.
+    /// World files: build from a map, show.
     #[command(subcommand)]
     World(WorldCommand),
+    /// Draw a world file (and a plan's path on it) as SVG.
+    Render(RenderArgs),
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// The world file.
+    #[arg(long)]
+    world: PathBuf,
+    /// A plan JSON (as `hipawo plan --format json` writes): its Goto primitives are drawn
+    /// as the robot's path from its start.
+    #[arg(long)]
+    plan: Option<PathBuf>,
+    /// The SVG to write.
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(Subcommand)]
@@ -120,6 +137,7 @@ fn main() -> ExitCode {
         Command::Aec(args) => aec(&args),
         Command::World(WorldCommand::Show(args)) => world_show(&args),
         Command::World(WorldCommand::Build(args)) => world_build(&args),
+        Command::Render(args) => render(&args),
     };
     match result {
         Ok(code) => code,
@@ -269,6 +287,56 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
         built.world.nodes.len(),
         built.world.edges.len()
     );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The nodes a plan visits: the robot's start, then the node of each `Goto`.
+fn plan_path(
+    world: &world_abstraction::world::CheckedWorld,
+    plan: &Path,
+) -> Result<Vec<usize>, String> {
+    let text = std::fs::read_to_string(plan)
+        .map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
+    let v: Value = serde_json::from_str(&text).map_err(|e| {
+        let m = e.to_string();
+        let m = m
+            .rsplit_once(" at line ")
+            .map_or(m.clone(), |(head, _)| head.to_owned());
+        format!("{}:{}:{}: {m}", plan.display(), e.line(), e.column())
+    })?;
+    let primitives = v["primitives"]
+        .as_array()
+        .ok_or_else(|| format!("{}: no `primitives` array", plan.display()))?;
+    let start = world.node(&world.world.robot.node).expect("checked world");
+    let mut path = vec![start];
+    for (i, p) in primitives.iter().enumerate() {
+        if p["action"] == "Goto" {
+            let name = p["args"][0].as_str().ok_or_else(|| {
+                format!(
+                    "{}: primitive {i}: Goto without a node name",
+                    plan.display()
+                )
+            })?;
+            let node = world.node(name).ok_or_else(|| {
+                format!(
+                    "{}: primitive {i}: Goto to `{name}`, which is not a node of the world",
+                    plan.display()
+                )
+            })?;
+            path.push(node);
+        }
+    }
+    Ok(path)
+}
+
+fn render(args: &RenderArgs) -> Result<ExitCode, String> {
+    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let path = match &args.plan {
+        Some(p) => plan_path(&world, p)?,
+        None => Vec::new(),
+    };
+    let svg = world_abstraction::picture::world_file_svg(&world, &path);
+    write_atomically(&args.out, svg.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }
 

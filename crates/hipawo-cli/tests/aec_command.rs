@@ -239,3 +239,78 @@ fn world_build_writes_a_loadable_world_and_nothing_on_error() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn render_draws_a_world_and_a_plan_path() {
+    let dir = std::env::temp_dir().join(format!("hipawo-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = dir.join("w.ron");
+    std::fs::write(
+        &world,
+        r#"(rooms: ["r1", "r2"], spaces: [(name: "a", room: "r1"), (name: "b", room: "r2")],
+  nodes: [(name: "n1", space: "a", x: 0.0, y: 0.0), (name: "n2", space: "a", x: 1.0, y: 0.0), (name: "n3", space: "b", x: 1.0, y: 1.0)],
+  edges: [("n1", "n2"), ("n2", "n3")], objects: [(name: "cup", node: "n3")], robot: (node: "n1", heading: 0.0))"#,
+    )
+    .unwrap();
+    let plan = dir.join("p.json");
+    std::fs::write(
+        &plan,
+        r#"{"status": "found", "primitives": [{"action": "Turn", "args": ["n2", "left", 0]}, {"action": "Goto", "args": ["n2", 100]}, {"action": "Turn", "args": ["n3", "left", 90]}, {"action": "Goto", "args": ["n3", 100]}]}"#,
+    )
+    .unwrap();
+    let out = dir.join("r.svg");
+    let run = hipawo(&[
+        "render",
+        "--world",
+        world.to_str().unwrap(),
+        "--plan",
+        plan.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let path = svg.split("class=\"plan\"").nth(1).expect("a plan path");
+    let points = path
+        .split("points=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    assert_eq!(points.split(' ').count(), 3, "start, n2, n3: {points}");
+    assert_eq!(
+        svg.matches("<circle").count(),
+        4,
+        "three nodes and the robot"
+    );
+    // A plan that goes to a node the world does not have.
+    std::fs::write(
+        &plan,
+        r#"{"primitives": [{"action": "Goto", "args": ["n9", 100]}]}"#,
+    )
+    .unwrap();
+    let out2 = dir.join("r2.svg");
+    let run = hipawo(&[
+        "render",
+        "--world",
+        world.to_str().unwrap(),
+        "--plan",
+        plan.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let err = String::from_utf8(run.stderr).unwrap();
+    assert!(
+        err.contains("p.json: primitive 0: Goto to `n9`, which is not a node of the world"),
+        "{err}"
+    );
+    assert!(!out2.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -151,3 +151,118 @@ pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> Stri
     let _ = writeln!(s, "\n</svg>");
     s
 }
+
+/// An SVG of a world file alone (no map): edges, nodes coloured by space with their names,
+/// entry nodes ringed, objects, the robot's start and heading, and — if given — a path
+/// through nodes (by index), drawn on top.
+pub fn world_file_svg(world: &crate::world::CheckedWorld, path: &[usize]) -> String {
+    let w = &world.world;
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for n in &w.nodes {
+        x0 = x0.min(n.x);
+        y0 = y0.min(n.y);
+        x1 = x1.max(n.x);
+        y1 = y1.max(n.y);
+    }
+    let span = (x1 - x0).max(y1 - y0).max(1.0);
+    let scale = (1000.0 / span).min(100.0);
+    let margin = 40.0;
+    let (width, height) = (
+        (x1 - x0) * scale + 2.0 * margin,
+        (y1 - y0) * scale + 2.0 * margin,
+    );
+    let p = |x: f64, y: f64| {
+        (
+            margin + (x - x0) * scale,
+            height - margin - (y - y0) * scale,
+        )
+    };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.1} {height:.1}" font-family="sans-serif" font-size="10">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = write!(s, r##"<g stroke="#999" stroke-width="1.5">"##);
+    for (a, b) in &w.edges {
+        let (ia, ib) = (
+            world.node(a).expect("checked"),
+            world.node(b).expect("checked"),
+        );
+        let ((ax, ay), (bx, by)) = (
+            p(w.nodes[ia].x, w.nodes[ia].y),
+            p(w.nodes[ib].x, w.nodes[ib].y),
+        );
+        let _ = write!(
+            s,
+            r#"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}"/>"#
+        );
+    }
+    let _ = writeln!(s, "</g>");
+    if path.len() > 1 {
+        let points: Vec<String> = path
+            .iter()
+            .map(|&i| {
+                let (x, y) = p(w.nodes[i].x, w.nodes[i].y);
+                format!("{x:.1},{y:.1}")
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            r##"<polyline class="plan" fill="none" stroke="#d62728" stroke-width="4" stroke-opacity="0.7" stroke-linejoin="round" points="{}"/>"##,
+            points.join(" ")
+        );
+    }
+    const PALETTE: [&str; 10] = [
+        "#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0", "#f032e6", "#bcf60c",
+        "#008080", "#9a6324",
+    ];
+    for (i, n) in w.nodes.iter().enumerate() {
+        let space = world.space(&n.space).unwrap_or(0);
+        let (x, y) = p(n.x, n.y);
+        let stroke = if world.is_entry(i) {
+            r#" stroke="black" stroke-width="2""#
+        } else {
+            ""
+        };
+        let _ = write!(
+            s,
+            r#"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="{}"{stroke}><title>{} ({})</title></circle><text x="{:.1}" y="{:.1}">{}</text>"#,
+            PALETTE[space % PALETTE.len()],
+            n.name,
+            n.space,
+            x + 6.0,
+            y - 6.0,
+            n.name
+        );
+    }
+    for o in &w.objects {
+        let i = world.node(&o.node).expect("checked");
+        let (x, y) = p(w.nodes[i].x, w.nodes[i].y);
+        let _ = write!(
+            s,
+            r##"<path d="M{:.1} {:.1}l6 6l-6 6l-6 -6z" fill="#ffbf00" stroke="black"/><text x="{:.1}" y="{:.1}" font-weight="bold">{}</text>"##,
+            x,
+            y - 18.0,
+            x + 8.0,
+            y - 10.0,
+            o.name
+        );
+    }
+    let r = world.node(&w.robot.node).expect("checked");
+    let (rx, ry) = p(w.nodes[r].x, w.nodes[r].y);
+    let (hs, hc) = w.robot.heading.to_radians().sin_cos();
+    let _ = writeln!(
+        s,
+        r#"<line x1="{rx:.1}" y1="{ry:.1}" x2="{:.1}" y2="{:.1}" stroke="black" stroke-width="3"/><circle cx="{rx:.1}" cy="{ry:.1}" r="8" fill="none" stroke="black" stroke-width="2"/>"#,
+        rx + 20.0 * hc,
+        ry - 20.0 * hs
+    );
+    let _ = writeln!(s, "</svg>");
+    s
+}

@@ -7,7 +7,9 @@
 //!
 //! - `hipawo render --world W [--plan P.json] --out F.svg` draws a world and a plan's path.
 //!
-//! `plan` and `validate` of `docs/contract.md` arrive with the JAH domains.
+//! - `hipawo validate --world W --plan P.json` replays a plan's L0 primitives (contract §4).
+//!
+//! `plan` of `docs/contract.md` arrives with the JAH domains.
 
 use aec_planner::{Config, Outcome, Plan, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -42,6 +44,19 @@ enum Command {
     World(WorldCommand),
     /// Draw a world file (and a plan's path on it) as SVG.
     Render(RenderArgs),
+    /// Replay a plan's primitives on a world: exit 0 only if it is executable and reaches
+    /// its goal.
+    Validate(ValidateArgs),
+}
+
+#[derive(clap::Args)]
+struct ValidateArgs {
+    /// The world file.
+    #[arg(long)]
+    world: PathBuf,
+    /// The plan JSON (its `primitives` and `goal`).
+    #[arg(long)]
+    plan: PathBuf,
 }
 
 #[derive(clap::Args)]
@@ -138,6 +153,7 @@ fn main() -> ExitCode {
         Command::World(WorldCommand::Show(args)) => world_show(&args),
         Command::World(WorldCommand::Build(args)) => world_build(&args),
         Command::Render(args) => render(&args),
+        Command::Validate(args) => validate(&args),
     };
     match result {
         Ok(code) => code,
@@ -288,6 +304,72 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
         built.world.edges.len()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Reads a plan JSON file; errors give line:column.
+fn read_plan_json(plan: &Path) -> Result<Value, String> {
+    let text = std::fs::read_to_string(plan)
+        .map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
+    serde_json::from_str(&text).map_err(|e| {
+        let m = e.to_string();
+        let m = m
+            .rsplit_once(" at line ")
+            .map_or(m.clone(), |(head, _)| head.to_owned());
+        format!("{}:{}:{}: {m}", plan.display(), e.line(), e.column())
+    })
+}
+
+fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
+    use world_abstraction::execution::{Arg, Primitive, execute, goal_holds};
+    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let v = read_plan_json(&args.plan)?;
+    let bad = |m: String| format!("{}: {m}", args.plan.display());
+    let list = v["primitives"]
+        .as_array()
+        .ok_or_else(|| bad("no `primitives` array".into()))?;
+    let mut plan = Vec::with_capacity(list.len());
+    for (i, p) in list.iter().enumerate() {
+        let action = p["action"]
+            .as_str()
+            .ok_or_else(|| bad(format!("primitive {i}: no `action` name")))?;
+        let raw = p["args"]
+            .as_array()
+            .ok_or_else(|| bad(format!("primitive {i}: no `args` array")))?;
+        let args = raw
+            .iter()
+            .map(|a| match a {
+                Value::String(s) => Ok(Arg::Name(s.clone())),
+                Value::Number(n) => Ok(Arg::Number(n.as_f64().unwrap_or(f64::NAN))),
+                other => Err(bad(format!(
+                    "primitive {i}: argument `{other}` is neither a name nor a number"
+                ))),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        plan.push(Primitive {
+            action: action.to_owned(),
+            args,
+        });
+    }
+    let goal = v["goal"].as_str().ok_or_else(|| bad("no `goal`".into()))?;
+    match execute(&world, &plan) {
+        Err(e) => {
+            println!("invalid: {e}");
+            Ok(ExitCode::from(1))
+        }
+        Ok(state) => {
+            if goal_holds(&world, &state, goal).map_err(bad)? {
+                println!(
+                    "valid: {} primitives, {:.2} m driven, {goal} holds",
+                    plan.len(),
+                    state.distance
+                );
+                Ok(ExitCode::SUCCESS)
+            } else {
+                println!("invalid: the plan executes but {goal} does not hold at its end");
+                Ok(ExitCode::from(1))
+            }
+        }
+    }
 }
 
 /// The nodes a plan visits: the robot's start, then the node of each `Goto`.

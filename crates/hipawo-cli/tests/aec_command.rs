@@ -314,3 +314,153 @@ fn render_draws_a_world_and_a_plan_path() {
     assert!(!out2.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+const CONTRACT_WORLD: &str = r#"(
+    rooms: ["r1", "r2"],
+    spaces: [(name: "kitchen", room: "r1"), (name: "living", room: "r1"), (name: "hall", room: "r2")],
+    nodes: [
+        (name: "n1", space: "kitchen", x: 0.0, y: 0.0),
+        (name: "n2", space: "kitchen", x: 1.5, y: 0.0),
+        (name: "n3", space: "living", x: 1.5, y: 2.0),
+        (name: "n4", space: "hall", x: 4.0, y: 2.0),
+    ],
+    edges: [("n1", "n2"), ("n2", "n3"), ("n3", "n4")],
+    objects: [(name: "cup", node: "n4")],
+    robot: (node: "n1", heading: 0.0),
+)"#;
+
+/// Find the cup at n4, come back to n1, report: every heading computed from the last.
+const FETCH_AND_REPORT: &str = r#"[
+    ["Turn", "n2", "left", 0], ["Goto", "n2", 150], ["Turn", "n3", "left", 90], ["Goto", "n3", 200],
+    ["Turn", "n4", "right", 90], ["Goto", "n4", 250], ["RecgObject", "cup"],
+    ["Turn", "n3", "left", 180], ["Goto", "n3", 250], ["Turn", "n2", "left", 90], ["Goto", "n2", 200],
+    ["Turn", "n1", "right", 90], ["Goto", "n1", 150], ["Speak", "cup"]
+]"#;
+
+fn plan_json(steps: &serde_json::Value, goal: &str) -> String {
+    let primitives: Vec<serde_json::Value> = steps
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let s = s.as_array().unwrap();
+            serde_json::json!({"action": s[0], "args": s[1..]})
+        })
+        .collect();
+    serde_json::json!({"status": "found", "planner": "hipawo", "goal": goal, "primitives": primitives}).to_string()
+}
+
+#[test]
+fn validate_replays_plans_by_the_contract() {
+    let dir = std::env::temp_dir().join(format!("hipawo-validate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = dir.join("w.ron");
+    std::fs::write(&world, CONTRACT_WORLD).unwrap();
+    let plan = dir.join("p.json");
+    let good: serde_json::Value = serde_json::from_str(FETCH_AND_REPORT).unwrap();
+    let run = |steps: &serde_json::Value, goal: &str| {
+        std::fs::write(&plan, plan_json(steps, goal)).unwrap();
+        let out = hipawo(&[
+            "validate",
+            "--world",
+            world.to_str().unwrap(),
+            "--plan",
+            plan.to_str().unwrap(),
+        ]);
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned()
+                + &String::from_utf8_lossy(&out.stderr),
+        )
+    };
+    let (code, text) = run(&good, "Reported(cup)");
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("12.00 m driven"), "{text}");
+    // Each way to break it, and the message that names the problem.
+    let edit = |i: usize, step: serde_json::Value| {
+        let mut v = good.clone();
+        v[i] = step;
+        v
+    };
+    let cases = [
+        (
+            edit(1, serde_json::json!(["Goto", "n2", 160])),
+            "the distance is 150.0 cm, not 160",
+        ),
+        (
+            edit(2, serde_json::json!(["Turn", "n3", "right", 90])),
+            "off the bearing to n3",
+        ),
+        (
+            edit(3, serde_json::json!(["Goto", "n4", 200])),
+            "n4 is not adjacent to n2",
+        ),
+        (
+            edit(6, serde_json::json!(["RecgObject", "plate"])),
+            "`plate` is not an object",
+        ),
+        (
+            edit(0, serde_json::json!(["Turn", "n2", "up", 0])),
+            "`up` is not left or right",
+        ),
+        (
+            edit(0, serde_json::json!(["Turn", "n2", "left", 190])),
+            "whole degrees in 0..=180",
+        ),
+        (
+            edit(0, serde_json::json!(["Fly", "n2"])),
+            "`Fly` is not an L0 primitive",
+        ),
+        (
+            edit(1, serde_json::json!(["Goto", "n9", 150])),
+            "`n9` is not a node of the world",
+        ),
+    ];
+    for (steps, message) in cases {
+        let (code, text) = run(&steps, "Reported(cup)");
+        assert_eq!(code, Some(1), "{message}: {text}");
+        assert!(text.contains(message), "`{text}` lacks `{message}`");
+    }
+    // Speaking before coming back, and a goal that does not hold.
+    let mut early = good.as_array().unwrap()[..7].to_vec();
+    early.push(serde_json::json!(["Speak", "cup"]));
+    let (code, text) = run(&serde_json::Value::Array(early), "Reported(cup)");
+    assert_eq!(code, Some(1));
+    assert!(text.contains("not back at its start n1"), "{text}");
+    let (code, text) = run(
+        &serde_json::Value::Array(good.as_array().unwrap()[..7].to_vec()),
+        "Reported(cup)",
+    );
+    assert_eq!(code, Some(1));
+    assert!(text.contains("Reported(cup) does not hold"), "{text}");
+    // Malformed plan files: exit 2 with the position.
+    std::fs::write(
+        &plan,
+        "{\"primitives\": [\n  {\"action\": \"Goto\", \"args\": [\"n2\", 150],\n]}",
+    )
+    .unwrap();
+    let out = hipawo(&[
+        "validate",
+        "--world",
+        world.to_str().unwrap(),
+        "--plan",
+        plan.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("p.json:3:1:"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::write(&plan, r#"{"primitives": [], "goal": "Happy(robot)"}"#).unwrap();
+    let out = hipawo(&[
+        "validate",
+        "--world",
+        world.to_str().unwrap(),
+        "--plan",
+        plan.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`Happy` is not a goal validate knows"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -29,6 +29,7 @@
 pub mod build;
 pub mod distance;
 pub mod error;
+pub mod execution;
 pub mod gvd;
 pub mod occupancy;
 pub mod picture;

@@ -27,9 +27,8 @@ pub fn map_png(grid: &OccupancyGrid) -> Vec<u8> {
     out.into_inner()
 }
 
-/// An SVG of the map, the skeleton (grey) and the graph: edges red, junctions blue, dead
-/// ends green, waypoints orange. One SVG unit is one cell.
-pub fn graph_svg(grid: &OccupancyGrid, skeleton: Option<&CellSet>, graph: &NodeGraph) -> String {
+/// The start of an SVG document one unit per cell, with the map drawn in it.
+fn svg_over_map(grid: &OccupancyGrid) -> String {
     let (w, h) = (grid.width(), grid.height());
     let png = base64::engine::general_purpose::STANDARD.encode(map_png(grid));
     let mut s = String::new();
@@ -41,6 +40,20 @@ pub fn graph_svg(grid: &OccupancyGrid, skeleton: Option<&CellSet>, graph: &NodeG
         s,
         r#"<image width="{w}" height="{h}" image-rendering="pixelated" href="data:image/png;base64,{png}"/>"#
     );
+    s
+}
+
+/// Colours of spaces, by index.
+const PALETTE: [&str; 10] = [
+    "#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0", "#f032e6", "#bcf60c",
+    "#008080", "#9a6324",
+];
+
+/// An SVG of the map, the skeleton (grey) and the graph: edges red, junctions blue, dead
+/// ends green, waypoints orange. One SVG unit is one cell.
+pub fn graph_svg(grid: &OccupancyGrid, skeleton: Option<&CellSet>, graph: &NodeGraph) -> String {
+    let h = grid.height();
+    let mut s = svg_over_map(grid);
     // Cell (x, y) with y up is at SVG (x + 0.5, h - y - 0.5).
     let px = |x: usize, y: usize| (x as f64 + 0.5, h as f64 - y as f64 - 0.5);
     if let Some(skel) = skeleton {
@@ -83,16 +96,7 @@ pub fn graph_svg(grid: &OccupancyGrid, skeleton: Option<&CellSet>, graph: &NodeG
 /// coloured by space, entry nodes ringed in black.
 pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> String {
     let (w, h) = (grid.width(), grid.height());
-    let png = base64::engine::general_purpose::STANDARD.encode(map_png(grid));
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<image width="{w}" height="{h}" image-rendering="pixelated" href="data:image/png;base64,{png}"/>"#
-    );
+    let mut s = svg_over_map(grid);
     // Room outlines: cells whose right or upper neighbour is in another room.
     let _ = write!(s, r##"<path fill="#1f3a93" d=""##);
     for y in 0..h {
@@ -120,10 +124,6 @@ pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> Stri
         let _ = write!(s, r#"<line x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}"/>"#);
     }
     let _ = writeln!(s, "</g>");
-    const PALETTE: [&str; 10] = [
-        "#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0", "#f032e6", "#bcf60c",
-        "#008080", "#9a6324",
-    ];
     for n in g.node_indices() {
         let node = &built.world.nodes[n.index()];
         let space = built
@@ -218,10 +218,6 @@ pub fn world_file_svg(world: &crate::world::CheckedWorld, path: &[usize]) -> Str
             points.join(" ")
         );
     }
-    const PALETTE: [&str; 10] = [
-        "#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0", "#f032e6", "#bcf60c",
-        "#008080", "#9a6324",
-    ];
     for (i, n) in w.nodes.iter().enumerate() {
         let space = world.space(&n.space).unwrap_or(0);
         let (x, y) = p(n.x, n.y);

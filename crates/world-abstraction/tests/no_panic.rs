@@ -69,3 +69,35 @@ proptest! {
         let _ = parse_semantics(&mutate(SEMANTICS, &edits), Path::new("s.ron"));
     }
 }
+
+const MAP_YAML: &str = "image: m.pgm\nresolution: 0.05\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_maps_never_panic(
+        edits in proptest::collection::vec((any::<usize>(), any::<u8>(), any::<usize>()), 1..6),
+        bytes in proptest::collection::vec((any::<usize>(), any::<u8>()), 0..6),
+        case in any::<u32>(),
+    ) {
+        let dir = std::env::temp_dir().join(format!("wa-nopanic-{}-{case}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut pgm = b"P5\n8 4\n255\n".to_vec();
+        pgm.extend((0..32u8).map(|i| if i % 3 == 0 { 0 } else { 254 }));
+        for (pos, b) in bytes {
+            let pos = pos % pgm.len();
+            pgm[pos] = b;
+        }
+        std::fs::write(dir.join("m.pgm"), &pgm).unwrap();
+        let yaml = dir.join("m.yaml");
+        std::fs::write(&yaml, mutate(MAP_YAML, &edits)).unwrap();
+        let _ = world_abstraction::occupancy::load_map(&yaml);
+        std::fs::write(&yaml, MAP_YAML).unwrap();
+        if let Ok(grid) = world_abstraction::occupancy::load_map(&yaml) {
+            // Whatever loads builds a graph without panicking.
+            let _ = world_abstraction::topology::node_graph(&grid, &world_abstraction::gvd::GvdParams::default());
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -4,7 +4,8 @@
 //!   and compound; prints a Markdown table of deterministic resolution steps beside the
 //!   median wall time, and the growth per room compared with formula (8).
 //! - `cargo xtask world-pictures [--out DIR]`: the GVD and node graph of each shared map,
-//!   as SVG (default `docs/images/`), with a line of figures per map.
+//!   and the world `hipawo world build` makes of it, as SVG (default `docs/images/`), with
+//!   a line of figures per map.
 
 use aec_planner::{Config, Outcome, Planner};
 use hipawo_benches::rooms_chain;
@@ -137,11 +138,27 @@ fn world_pictures(out: &std::path::Path) -> Result<(), String> {
             kind(topology::NodeKind::DeadEnd),
             petgraph::algo::connected_components(&graph)
         );
-        let svg = picture::graph_svg(&grid, Some(&skeleton), &graph);
-        let path = out.join(format!("gvd-{name}.svg"));
-        let tmp = path.with_extension("svg.tmp");
-        std::fs::write(&tmp, svg).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let built = world_abstraction::build::build_world(
+            &grid,
+            &params,
+            &world_abstraction::segmentation::SegmentationParams::default(),
+            None,
+        )?;
+        for (file, svg) in [
+            (
+                format!("gvd-{name}.svg"),
+                picture::graph_svg(&grid, Some(&skeleton), &graph),
+            ),
+            (
+                format!("world-{name}.svg"),
+                picture::world_svg(&grid, &built),
+            ),
+        ] {
+            let path = out.join(file);
+            let tmp = path.with_extension("svg.tmp");
+            std::fs::write(&tmp, svg).map_err(|e| format!("{}: {e}", tmp.display()))?;
+            std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
     }
     Ok(())
 }

@@ -125,7 +125,7 @@ fn world_pictures(out: &std::path::Path) -> Result<(), String> {
         let params = gvd::GvdParams::default();
         let field = DistanceField::of_free_space(&grid);
         let skeleton = gvd::skeleton(&field, grid.resolution, &params);
-        let graph = topology::node_graph(&grid, &params);
+        let (graph, _) = topology::topology_of(&grid, &field, &skeleton, &params);
         let kind = |k| graph.node_weights().filter(|n| n.kind == k).count();
         println!(
             "| {name} | {}×{} | {} | {} | {} | {} | {} | {} |",

@@ -12,7 +12,7 @@ use crate::gvd::{self, CellSet, GvdParams};
 use crate::occupancy::OccupancyGrid;
 use crate::segmentation::{Labels, SegmentationParams, segment_rooms};
 use crate::semantics::Semantics;
-use crate::topology::{NodeGraph, node_graph, pruned_skeleton};
+use crate::topology::{NodeGraph, topology_of};
 use crate::world::{Node, Object, Robot, Space, World};
 use std::collections::BTreeMap;
 
@@ -41,8 +41,7 @@ pub fn build_world(
 ) -> Result<BuiltWorld, String> {
     let field = DistanceField::of_free_space(grid);
     let raw = gvd::skeleton(&field, grid.resolution, gvd_params);
-    let skeleton = pruned_skeleton(&raw, &field, gvd_params);
-    let graph = node_graph(grid, gvd_params);
+    let (graph, skeleton) = topology_of(grid, &field, &raw, gvd_params);
     if graph.node_count() == 0 {
         return Err(format!(
             "no place in the map has room for a robot of radius {} m",

@@ -58,25 +58,34 @@ pub type NodeGraph = UnGraph<NavNode, NavEdge>;
 pub fn node_graph(grid: &OccupancyGrid, params: &GvdParams) -> NodeGraph {
     let field = DistanceField::of_free_space(grid);
     let skeleton = gvd::skeleton(&field, grid.resolution, params);
-    let mut sg = SkeletonGraph::trace(&skeleton, &field);
-    sg.prune_spurs(&field, params.spur_factor);
-    sg.navigation_graph(grid, &field, params)
+    topology_of(grid, &field, &skeleton, params).0
 }
 
 /// The skeleton's cells that survive spur pruning: the GVD the node graph is built on.
 pub fn pruned_skeleton(skeleton: &CellSet, field: &DistanceField, params: &GvdParams) -> CellSet {
+    pruned(skeleton, field, params).cells(skeleton.width(), skeleton.height())
+}
+
+/// The navigation graph and the pruned skeleton of an already computed distance field
+/// and skeleton, from one tracing of the skeleton.
+pub fn topology_of(
+    grid: &OccupancyGrid,
+    field: &DistanceField,
+    skeleton: &CellSet,
+    params: &GvdParams,
+) -> (NodeGraph, CellSet) {
+    let sg = pruned(skeleton, field, params);
+    (
+        sg.navigation_graph(grid, field, params),
+        sg.cells(skeleton.width(), skeleton.height()),
+    )
+}
+
+/// The skeleton traced into paths, spurs pruned.
+fn pruned(skeleton: &CellSet, field: &DistanceField, params: &GvdParams) -> SkeletonGraph {
     let mut sg = SkeletonGraph::trace(skeleton, field);
     sg.prune_spurs(field, params.spur_factor);
-    let mut out = CellSet::new(skeleton.width(), skeleton.height());
-    for p in sg.paths.iter().filter(|p| p.alive) {
-        for &(x, y) in &p.cells {
-            out.set(x, y, true);
-        }
-    }
-    for v in sg.vertices.iter().filter(|v| v.alive) {
-        out.set(v.cell.0, v.cell.1, true);
-    }
-    out
+    sg
 }
 
 /// From the distance between a cell's centre and its nearest obstacle cell's centre to a
@@ -270,6 +279,20 @@ impl SkeletonGraph {
             }
         }
         g
+    }
+
+    /// The cells of the live paths and vertices.
+    fn cells(&self, width: usize, height: usize) -> CellSet {
+        let mut out = CellSet::new(width, height);
+        for p in self.paths.iter().filter(|p| p.alive) {
+            for &(x, y) in &p.cells {
+                out.set(x, y, true);
+            }
+        }
+        for v in self.vertices.iter().filter(|v| v.alive) {
+            out.set(v.cell.0, v.cell.1, true);
+        }
+        out
     }
 
     fn degree(&self, v: usize) -> usize {

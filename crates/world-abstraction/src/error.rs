@@ -29,6 +29,32 @@ impl FileError {
     }
 }
 
+/// 1-based line and column (in characters) of the `nth` (0-based) occurrence of
+/// `"name"` (with its quotes) in `text`, counting from the field `section` when given and
+/// found; `(0, 0)` when there is no such occurrence.
+pub fn locate_quoted(text: &str, section: Option<&str>, name: &str, nth: usize) -> (usize, usize) {
+    let start = section.map_or(0, |section| {
+        [format!("{section}:"), format!("\"{section}\":")]
+            .iter()
+            .filter_map(|k| text.find(k.as_str()))
+            .min()
+            .unwrap_or(0)
+    });
+    let quoted = format!("\"{name}\"");
+    match text[start..].match_indices(&quoted).nth(nth) {
+        Some((i, _)) => {
+            let before = &text[..start + i];
+            let line = before.matches('\n').count() + 1;
+            let column = before[before.rfind('\n').map_or(0, |k| k + 1)..]
+                .chars()
+                .count()
+                + 1;
+            (line, column)
+        }
+        None => (0, 0),
+    }
+}
+
 impl fmt::Display for FileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.line == 0 {

@@ -12,7 +12,7 @@
 //! )
 //! ```
 
-use crate::error::FileError;
+use crate::error::{FileError, locate_quoted};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -101,17 +101,7 @@ pub fn parse_semantics(text: &str, path: &Path) -> Result<Semantics, FileError> 
             message: e.code.to_string(),
         })?;
     let at = |name: &str, message: String| {
-        let quoted = format!("\"{name}\"");
-        let (line, column) = text.find(&quoted).map_or((0, 0), |i| {
-            let before = &text[..i];
-            (
-                before.matches('\n').count() + 1,
-                before[before.rfind('\n').map_or(0, |k| k + 1)..]
-                    .chars()
-                    .count()
-                    + 1,
-            )
-        });
+        let (line, column) = locate_quoted(text, None, name, 0);
         FileError {
             file: path.to_owned(),
             line,

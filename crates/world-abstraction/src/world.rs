@@ -5,7 +5,7 @@
 //! reference resolved, finite coordinates. Errors name the file, and the line and column
 //! (of the syntax error, or of the offending name).
 
-use crate::error::FileError;
+use crate::error::{FileError, locate_quoted};
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -200,36 +200,9 @@ pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
     })
 }
 
-/// Line and column of the `nth` (0-based) occurrence of `"name"` in the text after the
-/// field `section` (the whole text if the field is not found).
-fn locate_in(text: &str, section: &str, name: &str, nth: usize) -> (usize, usize) {
-    let start = [format!("{section}:"), format!("\"{section}\":")]
-        .iter()
-        .filter_map(|k| text.find(k.as_str()))
-        .min()
-        .unwrap_or(0);
-    let quoted = format!("\"{name}\"");
-    match text[start..]
-        .match_indices(&quoted)
-        .nth(nth)
-        .map(|(i, m)| (i + start, m))
-    {
-        Some((at, _)) => {
-            let before = &text[..at];
-            let line = before.matches('\n').count() + 1;
-            let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
-                .chars()
-                .count()
-                + 1;
-            (line, col)
-        }
-        None => (0, 0),
-    }
-}
-
 fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldError> {
     let error_at = |section: &str, name: &str, message: String| {
-        let (line, column) = locate_in(text, section, name, 0);
+        let (line, column) = locate_quoted(text, Some(section), name, 0);
         WorldError {
             file: path.to_owned(),
             line,
@@ -272,7 +245,7 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
         ),
     ] {
         if let Err((name, message, nth)) = unique(names.into_iter(), what) {
-            let (line, column) = locate_in(text, section, &name, nth);
+            let (line, column) = locate_quoted(text, Some(section), &name, nth);
             return Err(WorldError {
                 file: path.to_owned(),
                 line,

@@ -319,15 +319,17 @@ fn read_plan_json(plan: &Path) -> Result<Value, String> {
     })
 }
 
-fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
-    use world_abstraction::execution::{Arg, Primitive, execute, goal_holds};
-    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
-    let v = read_plan_json(&args.plan)?;
-    let bad = |m: String| format!("{}: {m}", args.plan.display());
+/// The plan JSON's `primitives`, and the JSON itself (for its other fields).
+fn read_primitives(
+    plan: &Path,
+) -> Result<(Value, Vec<world_abstraction::execution::Primitive>), String> {
+    use world_abstraction::execution::{Arg, Primitive};
+    let v = read_plan_json(plan)?;
+    let bad = |m: String| format!("{}: {m}", plan.display());
     let list = v["primitives"]
         .as_array()
         .ok_or_else(|| bad("no `primitives` array".into()))?;
-    let mut plan = Vec::with_capacity(list.len());
+    let mut primitives = Vec::with_capacity(list.len());
     for (i, p) in list.iter().enumerate() {
         let action = p["action"]
             .as_str()
@@ -345,11 +347,19 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
                 ))),
             })
             .collect::<Result<Vec<_>, _>>()?;
-        plan.push(Primitive {
+        primitives.push(Primitive {
             action: action.to_owned(),
             args,
         });
     }
+    Ok((v, primitives))
+}
+
+fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
+    use world_abstraction::execution::{execute, goal_holds};
+    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let (v, plan) = read_primitives(&args.plan)?;
+    let bad = |m: String| format!("{}: {m}", args.plan.display());
     let goal = v["goal"].as_str().ok_or_else(|| bad("no `goal`".into()))?;
     match execute(&world, &plan) {
         Err(e) => {
@@ -377,36 +387,28 @@ fn plan_path(
     world: &world_abstraction::world::CheckedWorld,
     plan: &Path,
 ) -> Result<Vec<usize>, String> {
-    let text = std::fs::read_to_string(plan)
-        .map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| {
-        let m = e.to_string();
-        let m = m
-            .rsplit_once(" at line ")
-            .map_or(m.clone(), |(head, _)| head.to_owned());
-        format!("{}:{}:{}: {m}", plan.display(), e.line(), e.column())
-    })?;
-    let primitives = v["primitives"]
-        .as_array()
-        .ok_or_else(|| format!("{}: no `primitives` array", plan.display()))?;
+    use world_abstraction::execution::Arg;
+    let (_, primitives) = read_primitives(plan)?;
     let start = world.node(&world.world.robot.node).expect("checked world");
     let mut path = vec![start];
-    for (i, p) in primitives.iter().enumerate() {
-        if p["action"] == "Goto" {
-            let name = p["args"][0].as_str().ok_or_else(|| {
-                format!(
-                    "{}: primitive {i}: Goto without a node name",
-                    plan.display()
-                )
-            })?;
-            let node = world.node(name).ok_or_else(|| {
-                format!(
-                    "{}: primitive {i}: Goto to `{name}`, which is not a node of the world",
-                    plan.display()
-                )
-            })?;
-            path.push(node);
-        }
+    for (i, p) in primitives
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.action == "Goto")
+    {
+        let Some(Arg::Name(name)) = p.args.first() else {
+            return Err(format!(
+                "{}: primitive {i}: Goto without a node name",
+                plan.display()
+            ));
+        };
+        let node = world.node(name).ok_or_else(|| {
+            format!(
+                "{}: primitive {i}: Goto to `{name}`, which is not a node of the world",
+                plan.display()
+            )
+        })?;
+        path.push(node);
     }
     Ok(path)
 }

@@ -275,7 +275,6 @@ struct Compiler<'t> {
     vars: Vec<String>,
     by_name: HashMap<String, Var>,
     time_vars: HashSet<Var>,
-    term_vars: HashSet<Var>,
 }
 
 impl Theory {
@@ -696,7 +695,6 @@ impl<'t> Compiler<'t> {
             vars: Vec::new(),
             by_name: HashMap::default(),
             time_vars: HashSet::default(),
-            term_vars: HashSet::default(),
         }
     }
 
@@ -773,7 +771,6 @@ impl<'t> Compiler<'t> {
                         ),
                     );
                 }
-                self.term_vars.insert(v);
                 Term::Var(v)
             }
             AstTermKind::Const(c) => Term::Sym(Sym::new(c)),

@@ -46,4 +46,4 @@ pub mod residue;
 pub mod search;
 
 pub use plan::{Budget, Outcome, Plan, PlanEvent, Stats};
-pub use search::{Config, Planner};
+pub use search::{Abduce, Config, Planner};

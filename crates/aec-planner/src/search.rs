@@ -44,6 +44,23 @@ pub struct Config {
     /// Refuse a recursive decomposition that repeats an ancestor's action from the same
     /// state (the ancestor's guards at its start).
     pub loop_check: bool,
+    /// Which actions a `HoldsAt` goal may be established by abducing.
+    pub abduce: Abduce,
+}
+
+/// Which actions the planner may abduce to establish a fluent (actions added by
+/// decomposition are not affected).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+pub enum Abduce {
+    /// Primitive and compound actions (a compound one by its abstract effects).
+    #[default]
+    Any,
+    /// Primitive actions only: planning without operator abstraction (the HP and flat
+    /// baselines).
+    Primitives,
+    /// Compound actions only: every primitive comes from a decomposition, so a search
+    /// whose decompositions are finite ends, and a failure proves there is no plan.
+    Compounds,
 }
 
 impl Default for Config {
@@ -55,6 +72,7 @@ impl Default for Config {
             timeout: None,
             max_steps: None,
             loop_check: true,
+            abduce: Abduce::Any,
         }
     }
 }
@@ -83,6 +101,7 @@ impl<'t> Planner<'t> {
             config: &self.config,
             initially,
             goal: problem.goal.clone(),
+            tasks: problem.tasks.clone(),
             b: Bindings::new(),
             r: Residue::new(),
             choices: Vec::new(),
@@ -135,7 +154,8 @@ enum Goal {
         action: Term,
         start: Term,
         end: Term,
-        parent: EventId,
+        /// The compound event being decomposed; `None` for a task of the problem.
+        parent: Option<EventId>,
     },
     Before(Term, Term),
     Protect {
@@ -206,6 +226,7 @@ struct Search<'a> {
     config: &'a Config,
     initially: Vec<Term>,
     goal: Vec<GoalLiteral>,
+    tasks: Vec<Term>,
     b: Bindings,
     r: Residue,
     choices: Vec<Choice>,
@@ -302,6 +323,23 @@ impl<'a> Search<'a> {
             })
             .collect();
         let mut goals = prepend(goals, None);
+        // Tasks first, in order: each a fresh interval after the previous one.
+        let mut task_goals = Vec::with_capacity(2 * self.tasks.len());
+        let mut previous: Option<TimePoint> = None;
+        for task in self.tasks.clone() {
+            let (start, end) = (self.r.new_time(), self.r.new_time());
+            if let Some(p) = previous {
+                task_goals.push(Goal::Before(Term::Time(p), Term::Time(start)));
+            }
+            previous = Some(end);
+            task_goals.push(Goal::Happens {
+                action: task,
+                start: Term::Time(start),
+                end: Term::Time(end),
+                parent: None,
+            });
+        }
+        goals = prepend(task_goals, goals);
         loop {
             let cell = match goals {
                 Some(c) => c,
@@ -470,8 +508,16 @@ impl<'a> Search<'a> {
                         alts.push(HoldsAlt::Initially(usize::MAX));
                     }
                 }
+                let wanted = match self.config.abduce {
+                    Abduce::Any => None,
+                    Abduce::Primitives => Some(ActionKind::Primitive),
+                    Abduce::Compounds => Some(ActionKind::Compound),
+                };
                 for &ax in axioms.iter() {
-                    alts.push(HoldsAlt::New(ax));
+                    let action = &self.theory.effects[ax].action;
+                    if wanted.is_none_or(|k| self.theory.action_kind(action) == Some(k)) {
+                        alts.push(HoldsAlt::New(ax));
+                    }
                 }
                 Alts::Holds(alts.into())
             }
@@ -550,7 +596,7 @@ impl<'a> Search<'a> {
                         let other = self.r.events[existing as usize].action.clone();
                         return self.b.unify(&other, action).then_some(rest);
                     }
-                    let id = self.add_event(action.clone(), s, s, kind, Some(*parent), false)?;
+                    let id = self.add_event(action.clone(), s, s, kind, *parent, false)?;
                     Some(prepend(
                         vec![Goal::Preconditions(id, None), Goal::CheckEvent(id)],
                         rest,
@@ -559,7 +605,7 @@ impl<'a> Search<'a> {
                     if !self.r.add_before(s, e) {
                         return None;
                     }
-                    let id = self.add_event(action.clone(), s, e, kind, Some(*parent), false)?;
+                    let id = self.add_event(action.clone(), s, e, kind, *parent, false)?;
                     Some(prepend(vec![Goal::CheckEvent(id), Goal::Refine(id)], rest))
                 }
             }
@@ -870,7 +916,7 @@ impl<'a> Search<'a> {
                     action: self.b.instantiate(action, env),
                     start: self.b.instantiate(start, env),
                     end: self.b.instantiate(end, env),
-                    parent: parent.expect("Happens only in decomposition bodies"),
+                    parent,
                 },
                 Literal::Before { earlier, later } => Goal::Before(
                     self.b.instantiate(earlier, env),
@@ -898,11 +944,12 @@ impl<'a> Search<'a> {
         if let Some(list) = self.establishers.get(&key) {
             return list.clone();
         }
-        let list: Rc<[usize]> = if positive {
-            self.theory.initiators_of(fluent).into()
+        let list = if positive {
+            self.theory.initiators_of(fluent)
         } else {
-            self.theory.terminators_of(fluent).into()
+            self.theory.terminators_of(fluent)
         };
+        let list: Rc<[usize]> = list.into();
         self.establishers.insert(key, list.clone());
         list
     }

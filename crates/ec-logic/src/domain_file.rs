@@ -109,8 +109,8 @@ impl fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {}
 
-/// Reads and loads a domain file.
-pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
+/// Reads a domain file's text: size-capped, UTF-8 checked.
+pub fn read_text(path: &Path) -> Result<String, LoadError> {
     let whole = |message: String| LoadError {
         file: path.to_owned(),
         line: 0,
@@ -137,6 +137,12 @@ pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
             message: "the file is not valid UTF-8".into(),
         }
     })?;
+    Ok(text)
+}
+
+/// Reads and loads a domain file.
+pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
+    let text = read_text(path)?;
     let default_name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -144,8 +150,88 @@ pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
     load_str(&text, path, &default_name)
 }
 
+/// Reads and loads several domain files into one theory, in order: a later file may use
+/// the names an earlier one declares (a shared navigation theory, then a task's own
+/// actions). The problem parts are concatenated; the theory is checked once, at the end.
+/// The name and description are the last file's that has one.
+pub fn load_files(paths: &[&Path]) -> Result<DomainFile, LoadError> {
+    let mut texts = Vec::with_capacity(paths.len());
+    for p in paths {
+        texts.push(read_text(p)?);
+    }
+    let parts: Vec<(&str, &Path)> = texts
+        .iter()
+        .map(String::as_str)
+        .zip(paths.iter().copied())
+        .collect();
+    let default_name = paths
+        .last()
+        .and_then(|p| p.file_stem())
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    load_texts(&parts, &default_name)
+}
+
 /// Loads a domain file's text; `path` is used in messages only.
 pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFile, LoadError> {
+    load_texts(&[(text, path)], default_name)
+}
+
+/// Loads texts (each with the path used in its messages) into one theory, as
+/// [`load_files`] does with files.
+pub fn load_texts(parts: &[(&str, &Path)], default_name: &str) -> Result<DomainFile, LoadError> {
+    let mut theory = Theory::new();
+    let mut problem = Problem::default();
+    let mut compound_at: Vec<(String, &Path, (usize, usize))> = Vec::new();
+    let mut name = String::new();
+    let mut description = String::new();
+    for &(text, path) in parts {
+        let file = add_part(&mut theory, &mut problem, &mut compound_at, text, path)?;
+        if !file.name.is_empty() {
+            name = file.name;
+        }
+        if !file.description.is_empty() {
+            description = file.description;
+        }
+    }
+    if let Err(errors) = theory.check() {
+        let first = &errors[0];
+        let (path, (line, column)) = compound_at
+            .iter()
+            .find(|(s, _, _)| {
+                syntax::parse_signature(s).is_ok_and(|(n, a)| format!("{n}/{a}") == first.name)
+            })
+            .map_or(
+                (parts.last().map_or(Path::new(""), |p| p.1), (0, 0)),
+                |(_, p, pos)| (*p, *pos),
+            );
+        return Err(LoadError {
+            file: path.to_owned(),
+            line,
+            column,
+            message: first.message.clone(),
+        });
+    }
+    Ok(DomainFile {
+        name: if name.is_empty() {
+            default_name.to_owned()
+        } else {
+            name
+        },
+        description,
+        theory,
+        problem,
+    })
+}
+
+/// Adds one file's declarations, clauses, facts and problem to `theory` and `problem`.
+fn add_part<'p>(
+    theory: &mut Theory,
+    problem: &mut Problem,
+    compound_at: &mut Vec<(String, &'p Path, (usize, usize))>,
+    text: &str,
+    path: &'p Path,
+) -> Result<TheoryFile, LoadError> {
     let file: TheoryFile = ron::Options::default()
         .from_str(text)
         .map_err(|e| LoadError {
@@ -168,19 +254,17 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
         }
     };
 
-    let mut theory = Theory::new();
     let groups: [(&Vec<String>, NameKind); 4] = [
         (&file.fluents, NameKind::Fluent),
         (&file.primitives, NameKind::Action(ActionKind::Primitive)),
         (&file.compounds, NameKind::Action(ActionKind::Compound)),
         (&file.statics, NameKind::Static),
     ];
-    let mut compound_at = Vec::new();
     for (list, kind) in groups {
         for sig in list {
             let loc = at(sig);
             if kind == NameKind::Action(ActionKind::Compound) {
-                compound_at.push((sig, loc.position(0)));
+                compound_at.push((sig.clone(), path, loc.position(0)));
             }
             theory
                 .declare_signature(sig, kind)
@@ -202,7 +286,6 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
             .add_fact(t)
             .map_err(|message| loc.error(ClauseError { offset: 0, message }))?;
     }
-    let mut problem = Problem::default();
     for f in &file.initially {
         let loc = at(f);
         problem
@@ -215,31 +298,7 @@ pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFil
             .goal
             .push(theory.parse_goal(g).map_err(|e| loc.error(e))?.0);
     }
-    if let Err(errors) = theory.check() {
-        let first = &errors[0];
-        let (line, column) = compound_at
-            .iter()
-            .find(|(s, _)| {
-                syntax::parse_signature(s).is_ok_and(|(n, a)| format!("{n}/{a}") == first.name)
-            })
-            .map_or((0, 0), |(_, pos)| *pos);
-        return Err(LoadError {
-            file: path.to_owned(),
-            line,
-            column,
-            message: first.message.clone(),
-        });
-    }
-    Ok(DomainFile {
-        name: if file.name.is_empty() {
-            default_name.to_owned()
-        } else {
-            file.name
-        },
-        description: file.description,
-        theory,
-        problem,
-    })
+    Ok(file)
 }
 
 /// 1-based line and column (in characters) of byte `offset` in `text`.

@@ -241,6 +241,10 @@ pub struct Problem {
     pub initially: Vec<Term>,
     /// The goal conjunction, to hold at the end of the narrative.
     pub goal: Vec<GoalLiteral>,
+    /// Actions that must happen, in this order (an HTN-style task list): each is added
+    /// to the plan as given and, when compound, decomposed. Refinement of an abstract
+    /// step in HiPAWO is such a task: the step's compound action one level down.
+    pub tasks: Vec<Term>,
 }
 
 /// A domain theory.

@@ -9,7 +9,8 @@
 //!
 //! - `hipawo validate --world W --plan P.json` replays a plan's L0 primitives (contract §4).
 //!
-//! `plan` of `docs/contract.md` arrives with the JAH domains.
+//! - `hipawo plan --world W --goal G [--domain D] [--planner P]` plans a task with a
+//!   hierarchical domain (contract §1, §3).
 
 use aec_planner::{Config, Outcome, Plan, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -19,6 +20,9 @@ use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
+
+mod plan_command;
+mod shipped;
 
 /// The domain `hipawo aec` plans when given no file.
 const DEFAULT_DOMAIN: &str = include_str!("../../../domains/aec/paper-navigation.ron");
@@ -36,6 +40,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Plan a goal in a world with a hierarchical domain (HiPAWO, or a baseline).
+    Plan(plan_command::PlanArgs),
     /// Plan the problem of a single-level event-calculus domain file with the abductive
     /// planner (AEC).
     Aec(AecArgs),
@@ -141,7 +147,7 @@ struct AecArgs {
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
-enum Format {
+pub(crate) enum Format {
     Text,
     Json,
 }
@@ -149,6 +155,7 @@ enum Format {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Plan(args) => plan_command::run(&args),
         Command::Aec(args) => aec(&args),
         Command::World(WorldCommand::Show(args)) => world_show(&args),
         Command::World(WorldCommand::Build(args)) => world_build(&args),
@@ -449,7 +456,7 @@ fn arg_json(t: &Term) -> Value {
     }
 }
 
-fn action_json(t: &Term) -> Value {
+pub(crate) fn action_json(t: &Term) -> Value {
     let name = t
         .functor()
         .map_or_else(|| t.to_string(), |(f, _)| f.as_str().to_owned());

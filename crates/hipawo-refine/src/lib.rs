@@ -1,12 +1,34 @@
 //! # hipawo-refine — the HiPAWO procedure and its baselines
 //!
-//! Will hold (issue "JAH hierarchical domains … `hipawo plan`"): StateAbstractionChains,
-//! GenerateHighestAbsPlan and ActionRefinement down to L0 (each abstract step refined by
-//! decomposing the same-named compound action one level down with `aec-planner`), the
-//! dummy actions GotoGoalSpace / GotoGoalNode, the plan tree; and the paper's baselines
-//! in the same code: `hp` (world abstraction, fresh search per refinement), `ca`
-//! (compound actions on the whole L0 world) and `flat` (the planner on L0 primitives).
+//! HiPAWO (paper §5): abstract the robot's state level by level, plan the goal at the
+//! highest level with the abductive event-calculus planner, then refine each abstract
+//! step one level down by decomposing the compound action of the same name (JAH), until
+//! only L0 primitives remain. The baselines of the paper's experiments (§6) share the
+//! code: `hp` (world abstraction, each refinement a fresh search), `ca` (compound actions
+//! on the L0 world at once) and `flat` (the AEC on L0 primitives). See [`procedure`].
 //!
-//! Nothing is implemented here yet.
+//! ```
+//! use hipawo_refine::{Limits, PlannerKind, Status, parse_goal, plan};
+//! use jah_domain::{WorldModel, load_hierarchy};
+//! use std::path::Path;
+//!
+//! let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+//! let domain = load_hierarchy(&root.join("domains/fetch-report")).unwrap();
+//! let world = world_abstraction::world::load_world(&root.join("domains/worlds/figure6.ron")).unwrap();
+//! let model = WorldModel::new(world);
+//! let goal = parse_goal("Reported(cup)", &model).unwrap();
+//! let report = plan(&domain, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
+//! assert_eq!(report.status, Status::Found);
+//! let last = report.primitives.last().unwrap().to_string();
+//! assert_eq!(last, "Speak(cup)");
+//! ```
 
 #![forbid(unsafe_code)]
+
+pub mod goal;
+pub mod procedure;
+
+pub use goal::{Goal, parse_goal};
+pub use procedure::{
+    Limits, PlanReport, PlannerKind, RequestError, RunStats, Status, TreeNode, plan,
+};

@@ -1,0 +1,182 @@
+//! `hipawo plan`: the contract's §1 and §3.
+
+use crate::shipped;
+use clap::ValueEnum;
+use hipawo_refine::{Limits, PlanReport, PlannerKind, Status, TreeNode, parse_goal, plan};
+use jah_domain::WorldModel;
+use jah_domain::hierarchy::{load_hierarchy, load_hierarchy_with};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Duration;
+
+#[derive(clap::Args)]
+pub struct PlanArgs {
+    /// The world file (.ron or .json); default: the shipped world of the paper's Figure 6.
+    #[arg(long)]
+    pub world: Option<PathBuf>,
+    /// The goal, such as `Reported(cup)` or `At(n8)`.
+    #[arg(long)]
+    pub goal: String,
+    /// A hierarchical domain folder (with hierarchy.ron), or the name of a shipped one
+    /// (fetch-report, navigation, deliver); default: fetch-report.
+    #[arg(long)]
+    pub domain: Option<String>,
+    /// The planner.
+    #[arg(long, value_enum, default_value_t = PlannerArg::Hipawo)]
+    pub planner: PlannerArg,
+    /// Use only the N lowest levels of the domain (2: the paper's L0/L1 experiments).
+    #[arg(long)]
+    pub levels: Option<usize>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = crate::Format::Text)]
+    pub format: crate::Format,
+    /// Iterative-deepening bound of every AEC call.
+    #[arg(long, default_value_t = 64)]
+    pub max_depth: usize,
+    /// Wall-clock budget in milliseconds for the whole request.
+    #[arg(long)]
+    pub timeout_ms: Option<u64>,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum PlannerArg {
+    Hipawo,
+    Hp,
+    Ca,
+    Flat,
+}
+
+impl PlannerArg {
+    fn kind(self) -> PlannerKind {
+        match self {
+            PlannerArg::Hipawo => PlannerKind::Hipawo,
+            PlannerArg::Hp => PlannerKind::Hp,
+            PlannerArg::Ca => PlannerKind::Ca,
+            PlannerArg::Flat => PlannerKind::Flat,
+        }
+    }
+}
+
+pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
+    let name = args.domain.as_deref().unwrap_or(shipped::DEFAULT_DOMAIN);
+    let path = Path::new(name);
+    let mut hierarchy = if path.exists() {
+        load_hierarchy(path).map_err(|e| e.to_string())?
+    } else if let Some(manifest) = shipped::domain(name) {
+        load_hierarchy_with(&manifest, &shipped::read).map_err(|e| e.to_string())?
+    } else {
+        return Err(format!(
+            "{name}: no such domain folder (shipped domains: fetch-report, navigation, deliver)"
+        ));
+    };
+    if let Some(n) = args.levels {
+        hierarchy = hierarchy.lowest(n).ok_or_else(|| {
+            format!(
+                "--levels {n}: domain `{}` has {} levels",
+                hierarchy.name,
+                hierarchy.levels.len()
+            )
+        })?;
+    }
+    let world = match &args.world {
+        Some(p) => world_abstraction::world::load_world(p).map_err(|e| e.to_string())?,
+        None => {
+            let text =
+                shipped::read(Path::new(shipped::DEFAULT_WORLD)).map_err(|e| e.to_string())?;
+            world_abstraction::world::parse_world(
+                &text,
+                world_abstraction::world::Format::Ron,
+                Path::new(shipped::DEFAULT_WORLD),
+            )
+            .map_err(|e| e.to_string())?
+        }
+    };
+    let model = WorldModel::new(world);
+    let goal = parse_goal(&args.goal, &model).map_err(|e| format!("--goal: {e}"))?;
+    let limits = Limits {
+        max_depth: args.max_depth,
+        timeout: args.timeout_ms.map(Duration::from_millis),
+        max_steps: None,
+    };
+    let report = plan(&hierarchy, &model, &goal, args.planner.kind(), &limits)
+        .map_err(|e| format!("--goal: {e}"))?;
+    match args.format {
+        crate::Format::Json => println!(
+            "{}",
+            serde_json::to_string_pretty(&report_json(&report)).map_err(|e| e.to_string())?
+        ),
+        crate::Format::Text => print!("{}", report_text(&report, &hierarchy.name)),
+    }
+    Ok(if report.status == Status::Found {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn tree_json(t: &TreeNode) -> Value {
+    json!({
+        "action": t.action.to_string(),
+        "level": t.level,
+        "children": t.children.iter().map(tree_json).collect::<Vec<_>>(),
+    })
+}
+
+/// The plan JSON of the contract (§3), with more statistics.
+pub fn report_json(r: &PlanReport) -> Value {
+    let mut out = json!({
+        "status": r.status.as_str(),
+        "planner": r.planner.name(),
+        "goal": r.goal.text,
+        "primitives": r.primitives.iter().map(crate::action_json).collect::<Vec<_>>(),
+        "tree": r.tree.as_ref().map_or(Value::Null, tree_json),
+        "stats": {
+            "wall_ms": r.stats.wall_ms,
+            "expansions": r.stats.expansions,
+            "subproblems": r.stats.subproblems,
+            "facts": r.stats.facts,
+        },
+    });
+    if let Some(reason) = &r.reason {
+        out["reason"] = json!(reason);
+    }
+    if let Some(b) = &r.stats.budget {
+        out["budget"] = json!(b);
+    }
+    out
+}
+
+fn report_text(r: &PlanReport, domain: &str) -> String {
+    let mut s = String::new();
+    match (&r.tree, r.status) {
+        (Some(tree), Status::Found) => {
+            s += &format!(
+                "plan for {} ({}, domain {domain}):\n",
+                r.goal.text,
+                r.planner.name()
+            );
+            for line in tree.text().lines() {
+                s += &format!("  {line}\n");
+            }
+            s += "primitives:\n";
+            for (i, a) in r.primitives.iter().enumerate() {
+                s += &format!("  {:>3}. {a}\n", i + 1);
+            }
+        }
+        _ => {
+            s += &format!(
+                "{}: {} ({}, domain {domain}): {}\n",
+                r.status.as_str(),
+                r.goal.text,
+                r.planner.name(),
+                r.reason.as_deref().unwrap_or("no plan")
+            );
+        }
+    }
+    s += &format!(
+        "{} expansions, {} sub-problems, {} facts, {:.3} ms\n",
+        r.stats.expansions, r.stats.subproblems, r.stats.facts, r.stats.wall_ms
+    );
+    s
+}

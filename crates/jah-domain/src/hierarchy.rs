@@ -1,0 +1,293 @@
+//! A hierarchical domain as data: `domains/<name>/hierarchy.ron` lists the levels, highest
+//! first, each with the world level it plans over and the theory files that make it.
+//!
+//! ```ron
+//! (
+//!     name: "fetch-report",
+//!     description: "Find object O, come back to the start, report: Reported(O).",
+//!     levels: [
+//!         (world: rooms, theories: ["../navigation/rooms.ron", "rooms.ron"]),
+//!         (world: spaces, theories: ["../navigation/spaces.ron", "spaces.ron"]),
+//!         (world: nodes, theories: ["../navigation/nodes.ron", "nodes.ron"]),
+//!     ],
+//!     legs: [(action: "FindInRoom", target: Object(0)), (action: "Report", target: Home)],
+//!     goals: ["Reported(object)"],
+//! )
+//! ```
+//!
+//! Loading reads every theory, then checks the JAH property between each pair of
+//! adjacent levels ([`crate::jah`]).
+
+use crate::model::WorldLevel;
+use ec_logic::Theory;
+use ec_logic::domain_file;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use world_abstraction::error::{FileError, locate_quoted};
+
+/// The file a hierarchical domain folder must hold.
+pub const MANIFEST: &str = "hierarchy.ron";
+
+#[derive(Debug, Deserialize)]
+#[serde(rename = "Hierarchy", deny_unknown_fields)]
+struct HierarchyFile {
+    #[serde(default)]
+    name: String,
+    #[serde(default)]
+    description: String,
+    levels: Vec<LevelFile>,
+    #[serde(default)]
+    legs: Vec<LegRule>,
+    #[serde(default)]
+    goals: Vec<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(rename = "Level", deny_unknown_fields)]
+struct LevelFile {
+    world: WorldLevel,
+    theories: Vec<String>,
+}
+
+/// Where a leg of the route ends: a step (and the steps before it in the same plan)
+/// heads for this target. Used only to order choices (see [`crate::vocabulary`]).
+#[derive(Clone, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename = "Leg", deny_unknown_fields)]
+pub struct LegRule {
+    /// The action's name, at any level.
+    pub action: String,
+    /// Its target.
+    pub target: LegTarget,
+}
+
+/// A leg's target, from the step's arguments.
+#[derive(Clone, Debug, Deserialize, PartialEq, Eq)]
+pub enum LegTarget {
+    /// The node of the object that is argument `i`.
+    Object(usize),
+    /// The robot's start node.
+    Home,
+    /// The node that is argument `i`.
+    Node(usize),
+    /// The nodes of the space that is argument `i`.
+    Space(usize),
+}
+
+/// One level of a hierarchical domain.
+#[derive(Clone, Debug)]
+pub struct Level {
+    /// The level's number: 0 is the lowest (nodes).
+    pub number: usize,
+    /// The world level it plans over.
+    pub world: WorldLevel,
+    /// Its theory, without world facts (UpdateDomainTheory adds them).
+    pub theory: Theory,
+    /// The files it was read from.
+    pub files: Vec<PathBuf>,
+    /// Their text, for messages.
+    pub sources: Vec<String>,
+}
+
+/// A hierarchical domain: one theory per level, joined by shared actions.
+#[derive(Clone, Debug)]
+pub struct Hierarchy {
+    /// Its name.
+    pub name: String,
+    /// What it is.
+    pub description: String,
+    /// The folder it was read from.
+    pub dir: PathBuf,
+    /// Levels, lowest (L0) first.
+    pub levels: Vec<Level>,
+    /// Where each leg of a route ends.
+    pub legs: Vec<LegRule>,
+    /// The goal forms the domain documents, such as `Reported(object)`.
+    pub goals: Vec<String>,
+}
+
+impl Hierarchy {
+    /// The highest level's number.
+    pub fn top(&self) -> usize {
+        self.levels.len() - 1
+    }
+
+    /// The same domain with only its `n` lowest levels (`1..=levels`).
+    pub fn lowest(&self, n: usize) -> Option<Hierarchy> {
+        if n == 0 || n > self.levels.len() {
+            return None;
+        }
+        let mut h = self.clone();
+        h.levels.truncate(n);
+        Some(h)
+    }
+}
+
+/// Reads a hierarchical domain folder (or its `hierarchy.ron`), its theories, and checks
+/// it.
+pub fn load_hierarchy(path: &Path) -> Result<Hierarchy, FileError> {
+    let manifest = if path.is_dir() {
+        path.join(MANIFEST)
+    } else {
+        path.to_owned()
+    };
+    load_hierarchy_with(&manifest, &|p: &Path| {
+        domain_file::read_text(p).map_err(load_error)
+    })
+}
+
+/// Loads a hierarchical domain whose files `read` supplies (by path, the theory paths
+/// joined to the manifest's folder and normalised): for domains embedded in a binary.
+pub fn load_hierarchy_with(
+    manifest: &Path,
+    read: &dyn Fn(&Path) -> Result<String, FileError>,
+) -> Result<Hierarchy, FileError> {
+    let manifest = manifest.to_owned();
+    let dir = manifest.parent().unwrap_or(Path::new(".")).to_owned();
+    let text = read(&manifest)?;
+    let file: HierarchyFile = ron::Options::default()
+        .from_str(&text)
+        .map_err(|e| FileError {
+            file: manifest.clone(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
+    let at = |needle: &str, message: String| {
+        let (line, column) = locate_quoted(&text, None, needle, 0);
+        FileError {
+            file: manifest.clone(),
+            line,
+            column,
+            message,
+        }
+    };
+    if file.levels.is_empty() {
+        return Err(FileError::whole(
+            &manifest,
+            "`levels` is empty: a domain needs at least the L0 level",
+        ));
+    }
+    // Highest first in the file; levels must be consecutive and end at nodes.
+    let count = file.levels.len();
+    let mut levels = Vec::with_capacity(count);
+    for (i, lf) in file.levels.iter().enumerate().rev() {
+        let number = count - 1 - i;
+        if lf.world.index() != number {
+            let (line, column) = nth_level_position(&text, i);
+            return Err(FileError {
+                file: manifest.clone(),
+                line,
+                column,
+                message: format!(
+                    "level {i} of the list plans over {:?}, but the levels must be, highest first, {}",
+                    lf.world,
+                    ["rooms", "spaces", "nodes"][3 - count.min(3)..].join(", ")
+                ),
+            });
+        }
+        if lf.theories.is_empty() {
+            let (line, column) = nth_level_position(&text, i);
+            return Err(FileError {
+                file: manifest.clone(),
+                line,
+                column,
+                message: "a level needs at least one theory file".into(),
+            });
+        }
+        let files: Vec<PathBuf> = lf
+            .theories
+            .iter()
+            .map(|t| normalise(&dir.join(t)))
+            .collect();
+        let mut sources = Vec::with_capacity(files.len());
+        for (t, f) in lf.theories.iter().zip(&files) {
+            match read(f) {
+                Ok(text) => sources.push(text),
+                Err(e) if e.line == 0 => {
+                    return Err(at(
+                        t,
+                        format!("theory file `{}`: {}", f.display(), e.message),
+                    ));
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        let parts: Vec<(&str, &Path)> = sources
+            .iter()
+            .map(String::as_str)
+            .zip(files.iter().map(PathBuf::as_path))
+            .collect();
+        let loaded = domain_file::load_texts(&parts, "").map_err(load_error)?;
+        levels.push(Level {
+            number,
+            world: lf.world,
+            theory: loaded.theory,
+            files,
+            sources,
+        });
+    }
+    for rule in &file.legs {
+        let known = levels.iter().any(|l| {
+            l.theory.declarations().any(|(s, _, k)| {
+                s.as_str() == rule.action && matches!(k, ec_logic::NameKind::Action(_))
+            })
+        });
+        if !known {
+            return Err(at(
+                &rule.action,
+                format!(
+                    "leg rule for `{}`: no level declares an action of that name",
+                    rule.action
+                ),
+            ));
+        }
+    }
+    let h = Hierarchy {
+        name: if file.name.is_empty() {
+            dir.file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        } else {
+            file.name
+        },
+        description: file.description,
+        dir,
+        levels,
+        legs: file.legs,
+        goals: file.goals,
+    };
+    crate::jah::check(&h)?;
+    Ok(h)
+}
+
+fn load_error(e: domain_file::LoadError) -> FileError {
+    FileError {
+        file: e.file,
+        line: e.line,
+        column: e.column,
+        message: e.message,
+    }
+}
+
+/// Position of the `i`-th `world:` key in the manifest.
+fn nth_level_position(text: &str, i: usize) -> (usize, usize) {
+    match text.match_indices("world:").nth(i) {
+        Some((off, _)) => domain_file::line_col(text, off),
+        None => (0, 0),
+    }
+}
+
+/// `a/b/../c` → `a/c`, lexically (no file system access).
+pub fn normalise(p: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component> = Vec::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out.iter().collect()
+}

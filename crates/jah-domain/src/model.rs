@@ -1,0 +1,357 @@
+//! The world model seen level by level: the L0 nodes with their geometry, and the
+//! elements of each higher level (spaces, rooms) with their members, parents and
+//! neighbours, all derived from a checked world file.
+//!
+//! World abstraction is sound only when each element is connected inside: a robot in a
+//! space must be able to reach every node of it without leaving it. A space whose nodes
+//! fall into several connected pieces (or a room whose spaces do) is therefore split
+//! into one element per piece, named `name`, `name#2`, `name#3`, … in the order of their
+//! lowest node; [`WorldModel::splits`] says which were.
+
+use ec_logic::Term;
+use rustc_hash::FxHashMap;
+use serde::Deserialize;
+use world_abstraction::world::CheckedWorld;
+
+/// A level of the world model.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WorldLevel {
+    /// L0: GVD navigation nodes.
+    Nodes = 0,
+    /// L1: spaces.
+    Spaces = 1,
+    /// L2: rooms.
+    Rooms = 2,
+}
+
+impl WorldLevel {
+    /// The level's number: 0 for nodes.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The level numbered `i`.
+    pub fn from_index(i: usize) -> Option<WorldLevel> {
+        match i {
+            0 => Some(WorldLevel::Nodes),
+            1 => Some(WorldLevel::Spaces),
+            2 => Some(WorldLevel::Rooms),
+            _ => None,
+        }
+    }
+
+    /// The element kind as it appears in predicate names: `Node`, `Space`, `Room`.
+    pub fn noun(self) -> &'static str {
+        match self {
+            WorldLevel::Nodes => "Node",
+            WorldLevel::Spaces => "Space",
+            WorldLevel::Rooms => "Room",
+        }
+    }
+}
+
+/// The elements of one level.
+#[derive(Clone, Debug, Default)]
+pub struct Elements {
+    /// Element names.
+    pub names: Vec<String>,
+    /// Element names as constants.
+    pub terms: Vec<Term>,
+    /// The element each L0 node belongs to.
+    pub of_node: Vec<u32>,
+    /// Each element's parent at the next level up (empty at the highest level).
+    pub parent: Vec<u32>,
+    /// Each element's L0 nodes, ascending.
+    pub members: Vec<Vec<u32>>,
+    /// Each element's neighbours: elements of the same level joined to it by an L0 edge,
+    /// ascending.
+    pub neighbours: Vec<Vec<u32>>,
+    /// Each element's children at the level below, ascending (empty at L0).
+    pub children: Vec<Vec<u32>>,
+    /// Element index by name.
+    pub index: FxHashMap<String, u32>,
+}
+
+impl Elements {
+    /// Number of elements.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+}
+
+/// A world model: nodes, spaces and rooms with everything the planners derive from them.
+#[derive(Clone, Debug)]
+pub struct WorldModel {
+    /// The world file it was made from.
+    pub world: CheckedWorld,
+    /// Elements of L0 (nodes), L1 (spaces), L2 (rooms).
+    pub levels: [Elements; 3],
+    /// Node positions, metres.
+    pub xy: Vec<(f64, f64)>,
+    /// Each node's neighbours with the edge length in metres, ascending by node, without
+    /// duplicates or self-loops.
+    pub edges: Vec<Vec<(u32, f64)>>,
+    /// The robot's start node.
+    pub start: u32,
+    /// The robot's start heading, degrees.
+    pub heading: f64,
+    /// Each object's node, by name.
+    pub objects: FxHashMap<String, u32>,
+    /// Objects in file order, with their node.
+    pub object_list: Vec<(String, u32)>,
+    /// Spaces or rooms of the file that were split into connected pieces.
+    pub splits: Vec<String>,
+}
+
+impl WorldModel {
+    /// The model of a checked world.
+    pub fn new(world: CheckedWorld) -> WorldModel {
+        let w = &world.world;
+        let n = w.nodes.len();
+        let xy: Vec<(f64, f64)> = w.nodes.iter().map(|v| (v.x, v.y)).collect();
+        let mut edges: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        for (i, adj) in world.adjacency.iter().enumerate() {
+            let mut list: Vec<u32> = adj
+                .iter()
+                .map(|&j| j as u32)
+                .filter(|&j| j as usize != i)
+                .collect();
+            list.sort_unstable();
+            list.dedup();
+            edges[i] = list
+                .into_iter()
+                .map(|j| {
+                    let (a, b) = (xy[i], xy[j as usize]);
+                    (j, ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt())
+                })
+                .collect();
+        }
+        let mut splits = Vec::new();
+
+        // L0: every node is its own element.
+        let nodes = Elements {
+            names: w.nodes.iter().map(|v| v.name.clone()).collect(),
+            terms: w.nodes.iter().map(|v| Term::sym(&v.name)).collect(),
+            of_node: (0..n as u32).collect(),
+            parent: Vec::new(),
+            members: (0..n as u32).map(|i| vec![i]).collect(),
+            neighbours: edges
+                .iter()
+                .map(|l| l.iter().map(|e| e.0).collect())
+                .collect(),
+            ..Elements::default()
+        };
+
+        // L1: the spaces, split into connected pieces.
+        let space_of: Vec<usize> = w
+            .nodes
+            .iter()
+            .map(|v| world.space(&v.space).expect("checked world"))
+            .collect();
+        let space_names: Vec<String> = w.spaces.iter().map(|s| s.name.clone()).collect();
+        let (spaces, space_origin) = pieces(
+            n,
+            &space_of,
+            &space_names,
+            |i| nodes.neighbours[i].iter().map(|&j| j as usize).collect(),
+            &mut splits,
+        );
+
+        // L2: rooms, over space pieces, split likewise.
+        let room_names: Vec<String> = w.rooms.clone();
+        let room_index: FxHashMap<&str, usize> = room_names
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r.as_str(), i))
+            .collect();
+        let room_of_piece: Vec<usize> = space_origin
+            .iter()
+            .map(|&s| room_index[w.spaces[s].room.as_str()])
+            .collect();
+        let piece_neighbours = neighbours_of(&spaces.of_node, spaces.len(), &nodes.neighbours);
+        let (rooms_over_pieces, _) = pieces(
+            spaces.len(),
+            &room_of_piece,
+            &room_names,
+            |p| piece_neighbours[p].iter().map(|&q| q as usize).collect(),
+            &mut splits,
+        );
+
+        let mut spaces = spaces;
+        spaces.neighbours = piece_neighbours;
+        spaces.parent = rooms_over_pieces.of_node.clone();
+        let mut nodes = nodes;
+        nodes.parent = spaces.of_node.clone();
+        let room_of_node: Vec<u32> = spaces
+            .of_node
+            .iter()
+            .map(|&p| spaces.parent[p as usize])
+            .collect();
+        let mut rooms = Elements {
+            names: rooms_over_pieces.names,
+            terms: rooms_over_pieces.terms,
+            of_node: room_of_node.clone(),
+            ..Elements::default()
+        };
+        rooms.members = members_of(&room_of_node, rooms.names.len());
+        rooms.neighbours = neighbours_of(&room_of_node, rooms.names.len(), &nodes.neighbours);
+
+        spaces.children = members_of(&nodes.parent, spaces.names.len());
+        rooms.children = members_of(&spaces.parent, rooms.names.len());
+        let mut levels = [nodes, spaces, rooms];
+        for l in &mut levels {
+            l.index = l
+                .names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.clone(), i as u32))
+                .collect();
+        }
+        let object_list: Vec<(String, u32)> = w
+            .objects
+            .iter()
+            .map(|o| {
+                (
+                    o.name.clone(),
+                    world.node(&o.node).expect("checked world") as u32,
+                )
+            })
+            .collect();
+        let start = world.node(&w.robot.node).expect("checked world") as u32;
+        let heading = w.robot.heading;
+        WorldModel {
+            objects: object_list.iter().cloned().collect(),
+            object_list,
+            levels,
+            xy,
+            edges,
+            start,
+            heading,
+            splits,
+            world,
+        }
+    }
+
+    /// The element of level `level` that L0 node `node` belongs to.
+    pub fn element_of(&self, level: usize, node: u32) -> u32 {
+        self.levels[level].of_node[node as usize]
+    }
+
+    /// Number of L0 nodes.
+    pub fn node_count(&self) -> usize {
+        self.xy.len()
+    }
+
+    /// Bearing of node `b` seen from node `a`, degrees counter-clockwise from +x.
+    pub fn bearing(&self, a: u32, b: u32) -> f64 {
+        let (p, q) = (self.xy[a as usize], self.xy[b as usize]);
+        (q.1 - p.1).atan2(q.0 - p.0).to_degrees()
+    }
+
+    /// The heading the robot has after turning at `a` to face `b`, in whole degrees
+    /// counter-clockwise from its start heading, in `0..360`: turns are whole degrees, so
+    /// the robot's heading is always its start heading plus a whole number, and the turn
+    /// toward `b` ends at the one of those nearest to the bearing (`Bearing(a, b, K)`).
+    pub fn heading_toward(&self, a: u32, b: u32) -> i64 {
+        ((self.bearing(a, b) - self.heading).round() as i64).rem_euclid(360)
+    }
+}
+
+/// `(left_or_right, degrees)` of the turn from heading `from` to heading `to`, both in
+/// whole degrees: the shorter way, left (counter-clockwise) on a tie at 180.
+pub fn turn_between(from: i64, to: i64) -> (&'static str, i64) {
+    let d = (to - from).rem_euclid(360);
+    if d <= 180 {
+        ("left", d)
+    } else {
+        ("right", 360 - d)
+    }
+}
+
+/// Splits the groups of `items` (given by `group_of`) into connected pieces under
+/// `adjacent`; returns the pieces as elements (with `of_node` mapping items to pieces and
+/// `members` unset for non-node items) and the group of each piece.
+fn pieces(
+    count: usize,
+    group_of: &[usize],
+    group_names: &[String],
+    adjacent: impl Fn(usize) -> Vec<usize>,
+    splits: &mut Vec<String>,
+) -> (Elements, Vec<usize>) {
+    let mut piece = vec![u32::MAX; count];
+    let mut names = Vec::new();
+    let mut origin = Vec::new();
+    let mut seen_in_group = vec![0usize; group_names.len()];
+    for s in 0..count {
+        if piece[s] != u32::MAX {
+            continue;
+        }
+        let g = group_of[s];
+        let id = names.len() as u32;
+        seen_in_group[g] += 1;
+        let name = if seen_in_group[g] == 1 {
+            group_names[g].clone()
+        } else {
+            if seen_in_group[g] == 2 {
+                splits.push(group_names[g].clone());
+            }
+            format!("{}#{}", group_names[g], seen_in_group[g])
+        };
+        names.push(name);
+        origin.push(g);
+        piece[s] = id;
+        let mut stack = vec![s];
+        while let Some(i) = stack.pop() {
+            for j in adjacent(i) {
+                if group_of[j] == g && piece[j] == u32::MAX {
+                    piece[j] = id;
+                    stack.push(j);
+                }
+            }
+        }
+    }
+    let members = members_of(&piece, names.len());
+    (
+        Elements {
+            terms: names.iter().map(|s| Term::sym(s)).collect(),
+            names,
+            of_node: piece,
+            members,
+            ..Elements::default()
+        },
+        origin,
+    )
+}
+
+fn members_of(of: &[u32], count: usize) -> Vec<Vec<u32>> {
+    let mut m = vec![Vec::new(); count];
+    for (i, &e) in of.iter().enumerate() {
+        m[e as usize].push(i as u32);
+    }
+    m
+}
+
+/// Neighbouring elements: those joined by an edge of the level below.
+fn neighbours_of(of: &[u32], count: usize, below: &[Vec<u32>]) -> Vec<Vec<u32>> {
+    let mut nb: Vec<Vec<u32>> = vec![Vec::new(); count];
+    for (i, list) in below.iter().enumerate() {
+        let a = of[i];
+        for &j in list {
+            let b = of[j as usize];
+            if a != b {
+                nb[a as usize].push(b);
+            }
+        }
+    }
+    for l in &mut nb {
+        l.sort_unstable();
+        l.dedup();
+    }
+    nb
+}

@@ -1,0 +1,381 @@
+//! UpdateDomainTheory: the static facts of one level's theory, generated from that
+//! level's world model for one (sub-)problem.
+//!
+//! The world vocabulary (predicate names and meanings, for a level whose elements are of
+//! kind `K` — `Node`, `Space` or `Room` — and whose parents are of kind `P`):
+//!
+//! | predicate | meaning |
+//! |---|---|
+//! | `Next<K>(A, B)` | A and B are adjacent elements of the region |
+//! | `Next<K>Toward(A, B, T)` | B is a neighbour of A from which T can be reached in the region; listed nearest-to-T first |
+//! | `Entry<K>(P1, E, P2)` | E, of parent P2, is adjacent to an element of parent P1; listed by the distance of the route through it |
+//! | `Next<P>(P1, P2)` | parents P1 and P2 are adjacent |
+//! | `In<P>(E, P)` | E belongs to parent P |
+//! | `ObjectAt(O, E)` | object O is in (or at) element E |
+//! | `Home(E)` | the robot's start node is in (or is) E |
+//! | `NodeIn(N, E)` | node N, named in the goal, is in E |
+//! | `SpaceIn(S, E)` | space S, named in the goal, is (in) E |
+//! | `Dist(A, B, D)` | L0: the edge A–B is D whole centimetres long |
+//! | `Bearing(A, B, H)` | L0: facing B from A is heading H (whole degrees from the start heading) |
+//! | `Rotation(H, A, B, LR, R)` | L0: at A with heading H, facing B takes a turn of R degrees LR |
+//!
+//! Only the predicates a theory declares are generated. The orderings are heuristic
+//! knowledge from the world model (distances to a target); they decide which choice the
+//! planner tries first, never what it accepts: every step is still proved.
+
+use crate::model::{WorldLevel, WorldModel, turn_between};
+use ec_logic::{NameKind, Sym, Term, Theory};
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::rc::Rc;
+
+/// What a (sub-)problem's facts are generated for.
+#[derive(Clone, Debug)]
+pub struct Scope {
+    /// The world level of the theory.
+    pub level: WorldLevel,
+    /// The elements of that level in the region, ascending.
+    pub elements: Vec<u32>,
+    /// The robot's L0 node.
+    pub node: u32,
+    /// The robot's heading (whole degrees from its start heading).
+    pub heading: i64,
+    /// Distance from every L0 node to where the current leg of the route ends, when
+    /// known: it orders the `Entry…` facts.
+    pub leg: Option<Rc<Vec<f64>>>,
+    /// Elements for which `Next…Toward` facts are generated.
+    pub targets: Vec<u32>,
+    /// Nodes named in the goal (for `NodeIn`).
+    pub goal_nodes: Vec<u32>,
+    /// Spaces named in the goal (for `SpaceIn`), as L1 elements.
+    pub goal_spaces: Vec<u32>,
+}
+
+/// Counts of what was generated, for the statistics.
+#[derive(Clone, Debug, Default)]
+pub struct Generated {
+    /// Static facts added.
+    pub facts: usize,
+}
+
+/// Returns `base` with the static facts of `scope` added.
+pub fn update_domain_theory(
+    base: &Theory,
+    model: &WorldModel,
+    scope: &Scope,
+) -> (Theory, Generated) {
+    let mut theory = base.clone();
+    let facts = facts(&theory, model, scope);
+    let count = facts.len();
+    for f in facts {
+        theory
+            .add_fact(f)
+            .expect("vocabulary facts are declared statics");
+    }
+    (theory, Generated { facts: count })
+}
+
+/// The facts of `scope`, for the predicates `theory` declares, in the order they are to
+/// be tried.
+pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
+    let k = scope.level.index();
+    let noun = scope.level.noun();
+    let parent_noun = WorldLevel::from_index(k + 1).map(WorldLevel::noun);
+    let wants =
+        |name: &str, arity: usize| theory.kind_of(Sym::new(name), arity) == Some(NameKind::Static);
+    let lv = &model.levels[k];
+    let term = |e: u32| lv.terms[e as usize].clone();
+    let region = Region::new(model, k, &scope.elements);
+    let in_scope: FxHashSet<u32> = scope.elements.iter().copied().collect();
+    let mut out = Vec::new();
+
+    // Next<K>(A, B).
+    let next = format!("Next{noun}");
+    if wants(&next, 2) {
+        for &a in &scope.elements {
+            for &b in &lv.neighbours[a as usize] {
+                if in_scope.contains(&b) {
+                    out.push(Term::app(&next, [term(a), term(b)]));
+                }
+            }
+        }
+    }
+
+    // Distances inside the region from the robot's node.
+    let from_robot = region.dijkstra(model, &[scope.node]);
+    let robot_element = lv.of_node[scope.node as usize];
+    let base = |a: u32| -> f64 {
+        if k == 0 {
+            0.0
+        } else if lv.of_node[a as usize] == robot_element {
+            region.get(&from_robot, a)
+        } else {
+            0.0
+        }
+    };
+
+    // Next<K>Toward(A, B, T).
+    let toward = format!("Next{noun}Toward");
+    if wants(&toward, 3) {
+        for &t in &scope.targets {
+            if !in_scope.contains(&t) {
+                continue;
+            }
+            let sources: Vec<u32> = lv.members[t as usize]
+                .iter()
+                .copied()
+                .filter(|&n| region.contains(n))
+                .collect();
+            let dt = region.dijkstra(model, &sources);
+            for &a in &scope.elements {
+                if a == t {
+                    continue;
+                }
+                let mut choices: Vec<(f64, u32)> = Vec::new();
+                for &b in &lv.neighbours[a as usize] {
+                    if !in_scope.contains(&b) {
+                        continue;
+                    }
+                    let mut best = f64::INFINITY;
+                    for &x in &lv.members[a as usize] {
+                        for &(y, w) in &model.edges[x as usize] {
+                            if lv.of_node[y as usize] == b && region.contains(y) {
+                                best = best.min(base(x) + w + region.get(&dt, y));
+                            }
+                        }
+                    }
+                    if best.is_finite() {
+                        choices.push((best, b));
+                    }
+                }
+                choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+                for (_, b) in choices {
+                    out.push(Term::app(&toward, [term(a), term(b), term(t)]));
+                }
+            }
+        }
+    }
+
+    if let Some(pn) = parent_noun {
+        let up = &model.levels[k + 1];
+        let parent = |e: u32| lv.parent[e as usize];
+        let pterm = |p: u32| up.terms[p as usize].clone();
+        // Entry<K>(P1, E, P2), by the length of the route through E.
+        let entry = format!("Entry{noun}");
+        if wants(&entry, 3) {
+            let mut entries: Vec<(f64, u32, u32, u32)> = Vec::new();
+            for &e in &scope.elements {
+                let pe = parent(e);
+                let mut best: FxHashMap<u32, f64> = FxHashMap::default();
+                for &y in &lv.members[e as usize] {
+                    if !region.contains(y) {
+                        continue;
+                    }
+                    let after = scope.leg.as_ref().map_or(0.0, |leg| leg[y as usize]);
+                    for &(x, w) in &model.edges[y as usize] {
+                        let a = lv.of_node[x as usize];
+                        if !in_scope.contains(&a) || parent(a) == pe {
+                            continue;
+                        }
+                        let cost = region.get(&from_robot, x) + w + after;
+                        if !cost.is_finite() {
+                            continue;
+                        }
+                        let slot = best.entry(parent(a)).or_insert(f64::INFINITY);
+                        *slot = slot.min(cost);
+                    }
+                }
+                for (p1, cost) in best {
+                    entries.push((cost, p1, e, pe));
+                }
+            }
+            entries.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
+            for (_, p1, e, p2) in entries {
+                out.push(Term::app(&entry, [pterm(p1), term(e), pterm(p2)]));
+            }
+        }
+        // Next<P>(P1, P2) between the parents of the region.
+        let next_parent = format!("Next{pn}");
+        if wants(&next_parent, 2) {
+            let mut parents: Vec<u32> = scope.elements.iter().map(|&e| parent(e)).collect();
+            parents.sort_unstable();
+            parents.dedup();
+            for &p in &parents {
+                for &q in &up.neighbours[p as usize] {
+                    if parents.binary_search(&q).is_ok() {
+                        out.push(Term::app(&next_parent, [pterm(p), pterm(q)]));
+                    }
+                }
+            }
+        }
+        // In<P>(E, P).
+        let in_parent = format!("In{pn}");
+        if wants(&in_parent, 2) {
+            for &e in &scope.elements {
+                out.push(Term::app(&in_parent, [term(e), pterm(parent(e))]));
+            }
+        }
+    }
+
+    if wants("ObjectAt", 2) {
+        for (name, node) in &model.object_list {
+            out.push(Term::app(
+                "ObjectAt",
+                [Term::sym(name), term(lv.of_node[*node as usize])],
+            ));
+        }
+    }
+    if wants("Home", 1) {
+        out.push(Term::app("Home", [term(lv.of_node[model.start as usize])]));
+    }
+    if wants("NodeIn", 2) {
+        for &n in &scope.goal_nodes {
+            out.push(Term::app(
+                "NodeIn",
+                [
+                    model.levels[0].terms[n as usize].clone(),
+                    term(lv.of_node[n as usize]),
+                ],
+            ));
+        }
+    }
+    if k >= 1 && wants("SpaceIn", 2) {
+        for &s in &scope.goal_spaces {
+            let e = if k == 1 {
+                s
+            } else {
+                model.levels[1].parent[s as usize]
+            };
+            out.push(Term::app(
+                "SpaceIn",
+                [model.levels[1].terms[s as usize].clone(), term(e)],
+            ));
+        }
+    }
+
+    if k == 0 {
+        let (dist, bearing, rotation) =
+            (wants("Dist", 3), wants("Bearing", 3), wants("Rotation", 5));
+        for &a in &scope.elements {
+            for &(b, w) in &model.edges[a as usize] {
+                if !in_scope.contains(&b) {
+                    continue;
+                }
+                if dist {
+                    let cm = (w * 100.0).round() as i64;
+                    out.push(Term::app("Dist", [term(a), term(b), Term::Int(cm)]));
+                }
+                if bearing {
+                    let h = model.heading_toward(a, b);
+                    out.push(Term::app("Bearing", [term(a), term(b), Term::Int(h)]));
+                }
+            }
+            if rotation {
+                // The headings the robot can have at A: arrived from a neighbour, or its
+                // present heading if it stands there.
+                let mut headings: Vec<i64> = model.edges[a as usize]
+                    .iter()
+                    .map(|&(p, _)| model.heading_toward(p, a))
+                    .collect();
+                if a == scope.node {
+                    headings.push(scope.heading);
+                }
+                headings.sort_unstable();
+                headings.dedup();
+                for h in headings {
+                    for &(b, _) in &model.edges[a as usize] {
+                        if !in_scope.contains(&b) {
+                            continue;
+                        }
+                        let (lr, r) = turn_between(h, model.heading_toward(a, b));
+                        out.push(Term::app(
+                            "Rotation",
+                            [Term::Int(h), term(a), term(b), Term::sym(lr), Term::Int(r)],
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The L0 nodes of a region, with shortest-path distances computed inside it.
+struct Region {
+    local: FxHashMap<u32, u32>,
+    nodes: Vec<u32>,
+}
+
+impl Region {
+    fn new(model: &WorldModel, level: usize, elements: &[u32]) -> Region {
+        let mut nodes = Vec::new();
+        for &e in elements {
+            nodes.extend_from_slice(&model.levels[level].members[e as usize]);
+        }
+        nodes.sort_unstable();
+        nodes.dedup();
+        let local = nodes
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| (n, i as u32))
+            .collect();
+        Region { local, nodes }
+    }
+
+    fn contains(&self, n: u32) -> bool {
+        self.local.contains_key(&n)
+    }
+
+    fn get(&self, d: &[f64], n: u32) -> f64 {
+        self.local.get(&n).map_or(f64::INFINITY, |&i| d[i as usize])
+    }
+
+    /// Distances from the nearest of `sources`, moving only inside the region.
+    fn dijkstra(&self, model: &WorldModel, sources: &[u32]) -> Vec<f64> {
+        let mut d = vec![f64::INFINITY; self.nodes.len()];
+        let mut heap = BinaryHeap::new();
+        for &s in sources {
+            if let Some(&i) = self.local.get(&s) {
+                d[i as usize] = 0.0;
+                heap.push(Item(0.0, i));
+            }
+        }
+        while let Some(Item(dist, i)) = heap.pop() {
+            if dist > d[i as usize] {
+                continue;
+            }
+            for &(m, w) in &model.edges[self.nodes[i as usize] as usize] {
+                if let Some(&j) = self.local.get(&m) {
+                    let nd = dist + w;
+                    if nd < d[j as usize] {
+                        d[j as usize] = nd;
+                        heap.push(Item(nd, j));
+                    }
+                }
+            }
+        }
+        d
+    }
+}
+
+/// Distances from `sources` over the whole L0 graph.
+pub fn distances_from(model: &WorldModel, sources: &[u32]) -> Vec<f64> {
+    let all: Vec<u32> = (0..model.node_count() as u32).collect();
+    let region = Region::new(model, 0, &all);
+    region.dijkstra(model, sources)
+}
+
+#[derive(PartialEq)]
+struct Item(f64, u32);
+impl Eq for Item {}
+impl PartialOrd for Item {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Item {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}

@@ -6,6 +6,9 @@
 //! - `cargo xtask world-pictures [--out DIR]`: the GVD and node graph of each shared map,
 //!   and the world `hipawo world build` makes of it, as SVG (default `docs/images/`), with
 //!   a line of figures per map.
+//! - `cargo xtask gen-world --out W.ron [--seed S] [--rooms 3x2] [--room-nodes 4x4]
+//!   [--spaces 2] [--objects 3] [--isolated 0]`: a generated building
+//!   (`world_abstraction::synthetic`) as a world file.
 
 use aec_planner::{Config, Outcome, Planner};
 use hipawo_benches::rooms_chain;
@@ -42,6 +45,13 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("gen-world") => match gen_world(&args[1..]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask gen-world: {e}");
+                ExitCode::from(2)
+            }
+        },
         Some("segmentation-scores") => match segmentation_scores() {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -51,7 +61,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores"
+                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
             );
             ExitCode::from(2)
         }
@@ -251,4 +261,60 @@ fn per_room(rows: &[(usize, usize, u64, f64)], i: usize) -> String {
     let (pn, ps) = (rows[i - 1].0, rows[i - 1].2);
     let (n, s) = (rows[i].0, rows[i].2);
     format!("×{:.2}", (s as f64 / ps as f64).powf(1.0 / (n - pn) as f64))
+}
+
+/// `gen-world`: writes a generated building.
+fn gen_world(args: &[String]) -> Result<(), String> {
+    use world_abstraction::synthetic::{BuildingParams, building};
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .map(|i| {
+                args.get(i + 1)
+                    .cloned()
+                    .ok_or(format!("{flag} needs a value"))
+            })
+            .transpose()
+    };
+    let pair = |flag: &str, default: (usize, usize)| -> Result<(usize, usize), String> {
+        match value(flag)? {
+            None => Ok(default),
+            Some(v) => {
+                let (a, b) = v
+                    .split_once('x')
+                    .ok_or(format!("{flag} {v}: expected AxB"))?;
+                Ok((
+                    a.parse().map_err(|_| format!("{flag} {v}: expected AxB"))?,
+                    b.parse().map_err(|_| format!("{flag} {v}: expected AxB"))?,
+                ))
+            }
+        }
+    };
+    let number = |flag: &str, default: u64| -> Result<u64, String> {
+        value(flag)?.map_or(Ok(default), |v| {
+            v.parse().map_err(|_| format!("{flag} {v}: not a number"))
+        })
+    };
+    let out = value("--out")?.ok_or("--out W.ron is required")?;
+    let d = BuildingParams::default();
+    let p = BuildingParams {
+        rooms: pair("--rooms", d.rooms)?,
+        room_nodes: pair("--room-nodes", d.room_nodes)?,
+        spaces_per_room: number("--spaces", d.spaces_per_room as u64)? as usize,
+        objects: number("--objects", d.objects as u64)? as usize,
+        isolated_rooms: number("--isolated", 0)? as usize,
+        seed: number("--seed", d.seed)?,
+        ..d
+    };
+    let world = building(&p);
+    world_abstraction::world::save_world(&world, std::path::Path::new(&out))
+        .map_err(|e| e.to_string())?;
+    eprintln!(
+        "{out}: {} rooms, {} spaces, {} nodes, {} edges",
+        world.rooms.len(),
+        world.spaces.len(),
+        world.nodes.len(),
+        world.edges.len()
+    );
+    Ok(())
 }

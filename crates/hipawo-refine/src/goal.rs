@@ -17,6 +17,9 @@ pub struct Goal {
     pub nodes: Vec<u32>,
     /// Spaces it names (L1 elements).
     pub spaces: Vec<u32>,
+    /// The nodes of the objects and nodes it names, in the order it names them: the
+    /// order the task visits them in (used to order choices only).
+    pub sites: Vec<u32>,
 }
 
 /// Parses `text` as `Name(arg, …)` (or `Name`) and checks each argument names something
@@ -53,6 +56,7 @@ pub fn parse_goal(text: &str, model: &WorldModel) -> Result<Goal, String> {
         objects: Vec::new(),
         nodes: Vec::new(),
         spaces: Vec::new(),
+        sites: Vec::new(),
     };
     let mut terms = Vec::new();
     for a in &args {
@@ -66,10 +70,12 @@ pub fn parse_goal(text: &str, model: &WorldModel) -> Result<Goal, String> {
         let mut known = false;
         if let Some(&n) = model.objects.get(*a) {
             goal.objects.push(n);
+            goal.sites.push(n);
             known = true;
         }
         if let Some(&n) = model.levels[0].index.get(*a) {
             goal.nodes.push(n);
+            goal.sites.push(n);
             known = true;
         }
         if let Some(&s) = model.levels[1].index.get(*a) {

@@ -363,6 +363,22 @@ impl Run<'_> {
         out
     }
 
+    /// Where the robot comes from on its way to each site of the task, at `level`: the
+    /// sites in the order the goal names them, from the robot's node, then home.
+    fn site_sources(&self, level: usize) -> Vec<(u32, u32)> {
+        let w = self.world_level(level).index();
+        let mut out = Vec::new();
+        let mut from = self.node;
+        for &s in self.goal.sites.iter().chain([&self.model.start]) {
+            let e = self.model.element_of(w, s);
+            if !out.iter().any(|&(t, _)| t == e) {
+                out.push((e, from));
+            }
+            from = s;
+        }
+        out
+    }
+
     fn scope(
         &self,
         level: usize,
@@ -371,6 +387,7 @@ impl Run<'_> {
         leg: Option<Rc<Vec<f64>>>,
     ) -> Scope {
         Scope {
+            sources: Vec::new(),
             level: self.world_level(level),
             elements,
             node: self.node,
@@ -379,6 +396,14 @@ impl Run<'_> {
             targets,
             goal_nodes: self.goal.nodes.clone(),
             goal_spaces: self.goal.spaces.clone(),
+            task_nodes: self
+                .goal
+                .objects
+                .iter()
+                .chain(&self.goal.nodes)
+                .chain([&self.model.start])
+                .copied()
+                .collect(),
         }
     }
 
@@ -483,7 +508,8 @@ impl Run<'_> {
         let all: Vec<u32> =
             (0..self.model.levels[self.world_level(top).index()].len() as u32).collect();
         let targets = self.task_elements(top);
-        let scope = self.scope(top, all, targets, None);
+        let mut scope = self.scope(top, all, targets, None);
+        scope.sources = self.site_sources(top);
         let theory = self.theory_for(top, &scope);
         let problem = Problem {
             initially: self.abstract_state(top),
@@ -703,7 +729,8 @@ impl Run<'_> {
         let all: Vec<u32> = (0..self.model.node_count() as u32).collect();
         let targets = self.task_elements(0);
         let leg = None;
-        let scope = self.scope(0, all, targets, leg);
+        let mut scope = self.scope(0, all, targets, leg);
+        scope.sources = self.site_sources(0);
         let theory = self.theory_for(0, &scope);
         let initially = self.abstract_state(0);
         let problem = Problem {

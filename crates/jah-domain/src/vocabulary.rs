@@ -50,6 +50,12 @@ pub struct Scope {
     pub goal_nodes: Vec<u32>,
     /// Spaces named in the goal (for `SpaceIn`), as L1 elements.
     pub goal_spaces: Vec<u32>,
+    /// For some targets of `Next…Toward`, the node the robot comes from on its way there
+    /// (the previous site of the task); for the others, the robot's node.
+    pub sources: Vec<(u32, u32)>,
+    /// The L0 nodes the task is about (the goal's objects and nodes, the robot's start):
+    /// with no leg known, `Next…Toward` facts lead to these inside a target element.
+    pub task_nodes: Vec<u32>,
 }
 
 /// Counts of what was generated, for the statistics.
@@ -104,16 +110,6 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
 
     // Distances inside the region from the robot's node.
     let from_robot = region.dijkstra(model, &[scope.node]);
-    let robot_element = lv.of_node[scope.node as usize];
-    let base = |a: u32| -> f64 {
-        if k == 0 {
-            0.0
-        } else if lv.of_node[a as usize] == robot_element {
-            region.get(&from_robot, a)
-        } else {
-            0.0
-        }
-    };
 
     // Next<K>Toward(A, B, T).
     let toward = format!("Next{noun}Toward");
@@ -122,12 +118,43 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
             if !in_scope.contains(&t) {
                 continue;
             }
-            let sources: Vec<u32> = lv.members[t as usize]
+            // The cost of reaching the leg's end through T when the leg is known; else
+            // the distance to the task's nodes in T, or to T.
+            let members: Vec<u32> = lv.members[t as usize]
                 .iter()
                 .copied()
                 .filter(|&n| region.contains(n))
                 .collect();
-            let dt = region.dijkstra(model, &sources);
+            let seeds: Vec<(u32, f64)> = match &scope.leg {
+                Some(leg) => members.iter().map(|&n| (n, leg[n as usize])).collect(),
+                None => {
+                    let task: Vec<(u32, f64)> = members
+                        .iter()
+                        .filter(|n| scope.task_nodes.contains(n))
+                        .map(|&n| (n, 0.0))
+                        .collect();
+                    if task.is_empty() {
+                        members.iter().map(|&n| (n, 0.0)).collect()
+                    } else {
+                        task
+                    }
+                }
+            };
+            let dt = region.dijkstra_seeded(model, &seeds);
+            // Where the robot comes from on its way to T: the key of a move A→B is the
+            // length of the best route from there through A and B to T, exact for the
+            // elements of a shortest route.
+            let source = scope
+                .sources
+                .iter()
+                .find(|s| s.0 == t)
+                .map_or(scope.node, |s| s.1);
+            let ds = if source == scope.node {
+                None
+            } else {
+                Some(region.dijkstra(model, &[source]))
+            };
+            let base = |x: u32| region.get(ds.as_ref().unwrap_or(&from_robot), x);
             for &a in &scope.elements {
                 if a == t {
                     continue;
@@ -333,12 +360,20 @@ impl Region {
 
     /// Distances from the nearest of `sources`, moving only inside the region.
     fn dijkstra(&self, model: &WorldModel, sources: &[u32]) -> Vec<f64> {
+        let seeds: Vec<(u32, f64)> = sources.iter().map(|&s| (s, 0.0)).collect();
+        self.dijkstra_seeded(model, &seeds)
+    }
+
+    /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
+    fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
         let mut d = vec![f64::INFINITY; self.nodes.len()];
         let mut heap = BinaryHeap::new();
-        for &s in sources {
-            if let Some(&i) = self.local.get(&s) {
-                d[i as usize] = 0.0;
-                heap.push(Item(0.0, i));
+        for &(s, c) in seeds {
+            if let Some(&i) = self.local.get(&s)
+                && c < d[i as usize]
+            {
+                d[i as usize] = c;
+                heap.push(Item(c, i));
             }
         }
         while let Some(Item(dist, i)) = heap.pop() {

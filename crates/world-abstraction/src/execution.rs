@@ -10,6 +10,10 @@
 //!   the distance in whole centimetres (±1). The robot is then at N.
 //! - `RecgObject(O)`: the robot is at O's node; O is found.
 //! - `Speak(O)`: O was found and the robot is back at its start node; `Reported(O)` holds.
+//!
+//! Added by this project (the deliver domain): `Grasp(O)`: the robot is at O's node and
+//! holds nothing; it now holds O. `Release(O)`: the robot holds O; O is put down at the
+//! robot's node, and `Delivered(O, N)` holds for that node N.
 
 use crate::world::CheckedWorld;
 use std::collections::BTreeSet;
@@ -77,6 +81,10 @@ pub struct Executed {
     pub reported: BTreeSet<String>,
     /// Distance driven, metres.
     pub distance: f64,
+    /// Objects the robot holds.
+    pub holding: BTreeSet<String>,
+    /// Objects released, with the node where each was put down (last release).
+    pub released: std::collections::BTreeMap<String, usize>,
 }
 
 /// `a − b` as an angle in (−180, 180].
@@ -95,6 +103,8 @@ pub fn execute(world: &CheckedWorld, plan: &[Primitive]) -> Result<Executed, Exe
         found: BTreeSet::new(),
         reported: BTreeSet::new(),
         distance: 0.0,
+        holding: BTreeSet::new(),
+        released: Default::default(),
     };
     for (step, p) in plan.iter().enumerate() {
         let fail = |message: String| ExecutionError { step, message };
@@ -183,20 +193,44 @@ pub fn execute(world: &CheckedWorld, plan: &[Primitive]) -> Result<Executed, Exe
                 st.distance += metres;
                 st.node = target;
             }
-            "RecgObject" => {
+            "RecgObject" | "Grasp" => {
                 arity(1)?;
                 let o = name(0)?;
                 let obj =
                     w.objects.iter().find(|x| x.name == o).ok_or_else(|| {
                         fail(format!("`{p}`: `{o}` is not an object of the world"))
                     })?;
-                if world.node(&obj.node) != Some(st.node) {
+                let at = st
+                    .released
+                    .get(&o)
+                    .copied()
+                    .or_else(|| world.node(&obj.node));
+                if st.holding.contains(&o) {
+                    return Err(fail(format!("`{p}`: the robot holds {o}")));
+                }
+                if at != Some(st.node) {
                     return Err(fail(format!(
                         "`{p}`: {o} is at {}, the robot at {}",
-                        obj.node, w.nodes[st.node].name
+                        at.map_or("?", |n| w.nodes[n].name.as_str()),
+                        w.nodes[st.node].name
                     )));
                 }
-                st.found.insert(o);
+                if p.action == "Grasp" {
+                    if let Some(other) = st.holding.iter().next() {
+                        return Err(fail(format!("`{p}`: the robot holds {other} already")));
+                    }
+                    st.holding.insert(o);
+                } else {
+                    st.found.insert(o);
+                }
+            }
+            "Release" => {
+                arity(1)?;
+                let o = name(0)?;
+                if !st.holding.remove(&o) {
+                    return Err(fail(format!("`{p}`: the robot does not hold {o}")));
+                }
+                st.released.insert(o, st.node);
             }
             "Speak" => {
                 arity(1)?;
@@ -214,7 +248,7 @@ pub fn execute(world: &CheckedWorld, plan: &[Primitive]) -> Result<Executed, Exe
             }
             other => {
                 return Err(fail(format!(
-                    "`{other}` is not an L0 primitive (Turn, Goto, RecgObject, Speak)"
+                    "`{other}` is not an L0 primitive (Turn, Goto, RecgObject, Speak, Grasp, Release)"
                 )));
             }
         }
@@ -222,7 +256,8 @@ pub fn execute(world: &CheckedWorld, plan: &[Primitive]) -> Result<Executed, Exe
     Ok(st)
 }
 
-/// Whether `goal` holds after execution: `Reported(O)`, `Found(O)` or `At(N)`.
+/// Whether `goal` holds after execution: `Reported(O)`, `Found(O)`, `At(N)` or
+/// `Delivered(O, N)` (O put down at node N).
 pub fn goal_holds(world: &CheckedWorld, state: &Executed, goal: &str) -> Result<bool, String> {
     let goal = goal.trim();
     let (name, arg) = goal
@@ -230,6 +265,15 @@ pub fn goal_holds(world: &CheckedWorld, state: &Executed, goal: &str) -> Result<
         .and_then(|g| g.split_once('('))
         .ok_or_else(|| format!("goal `{goal}` is not of the form Name(argument)"))?;
     let arg = arg.trim();
+    if name.trim() == "Delivered" {
+        let (o, n) = arg
+            .split_once(',')
+            .ok_or_else(|| format!("goal `{goal}`: Delivered takes an object and a node"))?;
+        let n = world
+            .node(n.trim())
+            .ok_or_else(|| format!("goal `{goal}`: `{}` is not a node", n.trim()))?;
+        return Ok(state.released.get(o.trim()) == Some(&n));
+    }
     match name.trim() {
         "Reported" => Ok(state.reported.contains(arg)),
         "Found" => Ok(state.found.contains(arg)),
@@ -240,7 +284,7 @@ pub fn goal_holds(world: &CheckedWorld, state: &Executed, goal: &str) -> Result<
             Ok(state.node == n)
         }
         other => Err(format!(
-            "goal `{goal}`: `{other}` is not a goal validate knows (Reported, Found, At)"
+            "goal `{goal}`: `{other}` is not a goal validate knows (Reported, Found, At, Delivered)"
         )),
     }
 }

@@ -35,6 +35,7 @@ pub mod occupancy;
 pub mod picture;
 pub mod segmentation;
 pub mod semantics;
+pub mod synthetic;
 pub mod topology;
 pub mod world;
 

@@ -200,6 +200,11 @@ pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
     })
 }
 
+/// Checks a world made in memory (by a generator, say); `name` is used in messages.
+pub fn check_world(world: World, name: &str) -> Result<CheckedWorld, WorldError> {
+    check(world, "", Path::new(name))
+}
+
 fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldError> {
     let error_at = |section: &str, name: &str, message: String| {
         let (line, column) = locate_quoted(text, Some(section), name, 0);

@@ -1,0 +1,188 @@
+//! Golden tests: the paper's walk-throughs give exactly the expected plan trees.
+//!
+//! - Figure 4 (§5): At(n8) from n1, three levels. L2: [GotoRoom(r1, r2), GotoGoalSpace];
+//!   L1: GotoRoom(r1, r2) → GotoSpace(s1, s2), GotoGoalSpace → GotoSpace(s2, s3),
+//!   GotoGoalNode; L0: GotoSpace(s1, s2) → GoToNode n1→n2, n2→n4, n4→n6, GotoSpace(s2,
+//!   s3) → n6→n7, n7→n8, each a Turn and a Goto; GotoGoalNode refines to nothing.
+//! - Figure 6 (§6): Reported(cup) from n4, two levels. L1: [GotoSpace(s2, s3),
+//!   FindObject(cup), GotoSpace(s3, s2), Report(cup)]; the robot visits n4, n5, n7, n5, n4.
+//!
+//! The trees keep every decomposition the planner made, base cases of the recursions
+//! included (a `GotoEntryNode` with no children is the robot already at the entry node).
+
+use hipawo_refine::{Limits, PlanReport, PlannerKind, Status, parse_goal, plan};
+use jah_domain::{WorldModel, load_hierarchy};
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn run(domain: &str, levels: Option<usize>, world: &str, goal: &str) -> PlanReport {
+    let mut h = load_hierarchy(&root().join("domains").join(domain)).unwrap();
+    if let Some(n) = levels {
+        h = h.lowest(n).unwrap();
+    }
+    let w =
+        world_abstraction::world::load_world(&root().join("domains/worlds").join(world)).unwrap();
+    let model = WorldModel::new(w);
+    let goal = parse_goal(goal, &model).unwrap();
+    let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
+    assert_eq!(r.status, Status::Found, "{:?}", r.reason);
+    r
+}
+
+/// The level-`level` steps of a tree, in order.
+fn steps_at(
+    t: &hipawo_refine::TreeNode,
+    level: usize,
+    primitive_names: &[&str],
+    out: &mut Vec<String>,
+) {
+    for c in &t.children {
+        let name = c.action.functor().unwrap().0.as_str().to_owned();
+        if c.level == level && primitive_names.contains(&name.as_str()) {
+            out.push(c.action.to_string());
+        } else {
+            steps_at(c, level, primitive_names, out);
+        }
+    }
+}
+
+fn visited(r: &PlanReport, start: &str) -> Vec<String> {
+    let mut v = vec![start.to_owned()];
+    for p in &r.primitives {
+        if p.functor().unwrap().0.as_str() == "Goto" {
+            v.push(p.args()[0].to_string());
+        }
+    }
+    v
+}
+
+const FIGURE_4: &str = r#"Navigate(n8)  [L2]
+  TravelRooms(r2)  [L2]
+    GotoRoom(r1, r2)  [L2]
+      TravelSpaces(s2)  [L1]
+        GotoSpace(s1, s2)  [L1]
+          GoNearestNode(n1)  [L0]
+          GotoEntryNode(s1, n6, s2)  [L0]
+            GoToNode(n1, n2)  [L0]
+              Turn(n2, left, 18)  [L0]
+              Goto(n2, 158)  [L0]
+            GotoEntryNode(s1, n6, s2)  [L0]
+              GoToNode(n2, n4)  [L0]
+                Turn(n4, right, 36)  [L0]
+                Goto(n4, 158)  [L0]
+              GotoEntryNode(s1, n6, s2)  [L0]
+                GoToNode(n4, n6)  [L0]
+                  Turn(n6, left, 18)  [L0]
+                  Goto(n6, 150)  [L0]
+                GotoEntryNode(s1, n6, s2)  [L0]
+        TravelSpaces(s2)  [L1]
+    TravelRooms(r2)  [L2]
+  GotoGoalSpace(n8)  [L2]
+    TravelSpaces(s3)  [L1]
+      GotoSpace(s2, s3)  [L1]
+        GoNearestNode(n6)  [L0]
+        GotoEntryNode(s2, n8, s3)  [L0]
+          GoToNode(n6, n7)  [L0]
+            Turn(n7, left, 45)  [L0]
+            Goto(n7, 141)  [L0]
+          GotoEntryNode(s2, n8, s3)  [L0]
+            GoToNode(n7, n8)  [L0]
+              Turn(n8, left, 0)  [L0]
+              Goto(n8, 141)  [L0]
+            GotoEntryNode(s2, n8, s3)  [L0]
+      TravelSpaces(s3)  [L1]
+    GotoGoalNode(n8)  [L1]
+      TravelTo(n8)  [L0]
+"#;
+
+const FIGURE_6: &str = r#"FindObjandReport(cup)  [L1]
+  TravelSpaces(s3)  [L1]
+    GotoSpace(s2, s3)  [L1]
+      GoNearestNode(n4)  [L0]
+      GotoEntryNode(s2, n7, s3)  [L0]
+        GoToNode(n4, n5)  [L0]
+          Turn(n5, left, 0)  [L0]
+          Goto(n5, 150)  [L0]
+        GotoEntryNode(s2, n7, s3)  [L0]
+          GoToNode(n5, n7)  [L0]
+            Turn(n7, left, 0)  [L0]
+            Goto(n7, 150)  [L0]
+          GotoEntryNode(s2, n7, s3)  [L0]
+    TravelSpaces(s3)  [L1]
+  FindObject(cup)  [L1]
+    TravelTo(n7)  [L0]
+    RecgObject(cup)  [L0]
+  TravelSpaces(s2)  [L1]
+    GotoSpace(s3, s2)  [L1]
+      GoNearestNode(n7)  [L0]
+      GotoEntryNode(s3, n5, s2)  [L0]
+        GoToNode(n7, n5)  [L0]
+          Turn(n5, left, 180)  [L0]
+          Goto(n5, 150)  [L0]
+        GotoEntryNode(s3, n5, s2)  [L0]
+    TravelSpaces(s2)  [L1]
+  Report(cup)  [L1]
+    TravelTo(n4)  [L0]
+      GoToNode(n5, n4)  [L0]
+        Turn(n4, left, 0)  [L0]
+        Goto(n4, 150)  [L0]
+      TravelTo(n4)  [L0]
+    Speak(cup)  [L0]
+"#;
+
+#[test]
+fn figure_4_walk_through() {
+    let r = run("navigation", None, "figure4.ron", "At(n8)");
+    let tree = r.tree.as_ref().unwrap();
+    let mut l2 = Vec::new();
+    steps_at(tree, 2, &["GotoRoom", "GotoGoalSpace"], &mut l2);
+    assert_eq!(l2, ["GotoRoom(r1, r2)", "GotoGoalSpace(n8)"]);
+    let mut l1 = Vec::new();
+    steps_at(tree, 1, &["GotoSpace", "GotoGoalNode"], &mut l1);
+    assert_eq!(
+        l1,
+        ["GotoSpace(s1, s2)", "GotoSpace(s2, s3)", "GotoGoalNode(n8)"]
+    );
+    assert_eq!(visited(&r, "n1"), ["n1", "n2", "n4", "n6", "n7", "n8"]);
+    assert_eq!(tree.text(), FIGURE_4);
+}
+
+#[test]
+fn figure_6_plan() {
+    let r = run("fetch-report", Some(2), "figure6.ron", "Reported(cup)");
+    let tree = r.tree.as_ref().unwrap();
+    assert_eq!(tree.action.to_string(), "FindObjandReport(cup)");
+    assert_eq!(tree.level, 1);
+    let mut l1 = Vec::new();
+    steps_at(tree, 1, &["GotoSpace", "FindObject", "Report"], &mut l1);
+    assert_eq!(
+        l1,
+        [
+            "GotoSpace(s2, s3)",
+            "FindObject(cup)",
+            "GotoSpace(s3, s2)",
+            "Report(cup)"
+        ]
+    );
+    assert_eq!(visited(&r, "n4"), ["n4", "n5", "n7", "n5", "n4"]);
+    assert_eq!(tree.text(), FIGURE_6);
+}
+
+#[test]
+fn figure_6_with_rooms_above_gives_the_same_primitives() {
+    let two = run("fetch-report", Some(2), "figure6.ron", "Reported(cup)");
+    let three = run("fetch-report", None, "figure6.ron", "Reported(cup)");
+    assert_eq!(two.primitives, three.primitives);
+    assert_eq!(three.tree.as_ref().unwrap().level, 2);
+}
+
+#[test]
+fn expansions_are_deterministic() {
+    let a = run("fetch-report", None, "figure6.ron", "Reported(cup)");
+    let b = run("fetch-report", None, "figure6.ron", "Reported(cup)");
+    assert_eq!(a.stats.expansions, b.stats.expansions);
+    assert_eq!(a.primitives, b.primitives);
+}

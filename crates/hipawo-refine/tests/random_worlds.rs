@@ -1,0 +1,170 @@
+//! HiPAWO on generated buildings: every plan replays valid (the checks of `hipawo
+//! validate`), its distance is close to the shortest, and a plan is found exactly when
+//! the object is reachable.
+
+use hipawo_refine::{Limits, PlannerKind, Status, parse_goal, plan};
+use jah_domain::{Hierarchy, WorldModel, load_hierarchy};
+use petgraph::algo::dijkstra;
+use petgraph::graph::{NodeIndex, UnGraph};
+use std::path::Path;
+use world_abstraction::execution::{Arg, Primitive, execute, goal_holds};
+use world_abstraction::synthetic::{BuildingParams, building};
+use world_abstraction::world::{CheckedWorld, check_world};
+
+fn domain() -> Hierarchy {
+    load_hierarchy(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report"))
+        .unwrap()
+}
+
+fn params(seed: u64) -> BuildingParams {
+    // Sizes from tens to a few thousand nodes: every tenth seed a large building.
+    let s = seed as usize;
+    let large = s % 10 == 0;
+    BuildingParams {
+        rooms: if large {
+            (4 + s % 4, 3 + s % 3)
+        } else {
+            (1 + s % 5, 1 + (s / 5) % 4)
+        },
+        room_nodes: if large {
+            (8 + s % 5, 7 + s % 4)
+        } else {
+            (2 + s % 7, 2 + (s / 3) % 6)
+        },
+        spaces_per_room: 1 + s % 4,
+        seed,
+        ..BuildingParams::default()
+    }
+}
+
+/// The reference: shortest distances from the robot's start, by petgraph's Dijkstra.
+fn shortest_from_start(w: &CheckedWorld) -> Vec<f64> {
+    let n = w.world.nodes.len();
+    let mut g = UnGraph::<(), f64>::with_capacity(n, w.world.edges.len());
+    for _ in 0..n {
+        g.add_node(());
+    }
+    for (a, b) in &w.world.edges {
+        let (i, j) = (w.node(a).unwrap(), w.node(b).unwrap());
+        let (p, q) = (&w.world.nodes[i], &w.world.nodes[j]);
+        g.add_edge(
+            NodeIndex::new(i),
+            NodeIndex::new(j),
+            ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt(),
+        );
+    }
+    let start = w.node(&w.world.robot.node).unwrap();
+    let d = dijkstra(&g, NodeIndex::new(start), None, |e| *e.weight());
+    (0..n)
+        .map(|i| d.get(&NodeIndex::new(i)).copied().unwrap_or(f64::INFINITY))
+        .collect()
+}
+
+fn to_primitives(terms: &[ec_logic::Term]) -> Vec<Primitive> {
+    terms
+        .iter()
+        .map(|t| Primitive {
+            action: t.functor().unwrap().0.as_str().to_owned(),
+            args: t
+                .args()
+                .iter()
+                .map(|a| match a {
+                    ec_logic::Term::Int(i) => Arg::Number(*i as f64),
+                    other => Arg::Name(other.to_string()),
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+#[test]
+fn plans_are_valid_and_near_shortest() {
+    let h = domain();
+    let mut ratios = Vec::new();
+    let mut sizes = Vec::new();
+    for seed in 1..=120u64 {
+        let world = check_world(building(&params(seed)), "generated").unwrap();
+        let d = shortest_from_start(&world);
+        let cup = world.node(&world.world.objects[0].node).unwrap();
+        let model = WorldModel::new(world.clone());
+        sizes.push(model.node_count());
+        let goal = parse_goal("Reported(cup)", &model).unwrap();
+        let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
+        assert_eq!(r.status, Status::Found, "seed {seed}: {:?}", r.reason);
+        let done = execute(&world, &to_primitives(&r.primitives))
+            .unwrap_or_else(|e| panic!("seed {seed}: the plan does not execute: {e}"));
+        assert!(
+            goal_holds(&world, &done, "Reported(cup)").unwrap(),
+            "seed {seed}"
+        );
+        let best = 2.0 * d[cup];
+        let ratio = if best == 0.0 {
+            1.0
+        } else {
+            done.distance / best
+        };
+        assert!(
+            ratio >= 1.0 - 1e-9,
+            "seed {seed}: shorter than the shortest? {ratio}"
+        );
+        assert!(
+            ratio <= 1.10,
+            "seed {seed}: {:.2} m against the shortest {best:.2} m",
+            done.distance
+        );
+        ratios.push(ratio);
+    }
+    ratios.sort_by(f64::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    sizes.sort_unstable();
+    eprintln!(
+        "{} worlds of {}..{} nodes: distance / shortest median {median:.4}, max {:.4}",
+        ratios.len(),
+        sizes[0],
+        sizes[sizes.len() - 1],
+        ratios[ratios.len() - 1]
+    );
+    assert!(median <= 1.02, "median {median}");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(96))]
+
+    /// Buildings with rooms cut off: HiPAWO finds a plan exactly when the cup is
+    /// reachable from the robot's start, and otherwise proves there is none (`no_plan`,
+    /// not a budget).
+    #[test]
+    fn found_exactly_when_reachable(
+        seed in 0u64..1_000_000,
+        rooms in (1usize..5, 1usize..4),
+        nodes in (1usize..6, 1usize..6),
+        spaces in 1usize..5,
+        isolated in 0usize..3,
+        diagonals in 0.0f64..0.5,
+    ) {
+        let p = BuildingParams {
+            rooms,
+            room_nodes: nodes,
+            spaces_per_room: spaces,
+            isolated_rooms: isolated,
+            diagonals,
+            seed,
+            ..BuildingParams::default()
+        };
+        let world = check_world(building(&p), "generated").unwrap();
+        let reachable = shortest_from_start(&world)
+            [world.node(&world.world.objects[0].node).unwrap()]
+            .is_finite();
+        let model = WorldModel::new(world.clone());
+        let goal = parse_goal("Reported(cup)", &model).unwrap();
+        let h = domain();
+        let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
+        if reachable {
+            proptest::prop_assert_eq!(r.status, Status::Found, "{:?}", r.reason);
+            let done = execute(&world, &to_primitives(&r.primitives)).unwrap();
+            proptest::prop_assert!(goal_holds(&world, &done, "Reported(cup)").unwrap());
+        } else {
+            proptest::prop_assert_eq!(r.status, Status::NoPlan, "{:?}", r.reason);
+        }
+    }
+}

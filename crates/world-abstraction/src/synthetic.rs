@@ -1,0 +1,219 @@
+//! Generated buildings: rooms on a grid, each a jittered lattice of navigation nodes split
+//! into spaces, joined by doors. For tests, benchmarks and experiments at any size; the
+//! same parameters and seed give the same world on every machine (the generator has its
+//! own fixed pseudo-random sequence, SplitMix64, rather than a library's, whose streams
+//! may change between versions).
+
+use crate::world::{Node, Object, Robot, Space, World};
+
+/// Shape of a generated building.
+#[derive(Clone, Debug)]
+pub struct BuildingParams {
+    /// Rooms along x and y.
+    pub rooms: (usize, usize),
+    /// Nodes of each room along x and y (at least 1 each).
+    pub room_nodes: (usize, usize),
+    /// Spaces per room, 1 to 4 (the room's lattice cut into blocks).
+    pub spaces_per_room: usize,
+    /// Distance between lattice nodes, metres.
+    pub spacing: f64,
+    /// Largest random offset of a node from its lattice point, as a fraction of
+    /// `spacing` (0 to 0.3).
+    pub jitter: f64,
+    /// Probability of a diagonal edge in each lattice cell.
+    pub diagonals: f64,
+    /// Probability that a door joins two adjacent rooms beyond those that keep the
+    /// building connected.
+    pub extra_doors: f64,
+    /// Rooms cut off from the rest (their doors removed): the building is then not
+    /// connected.
+    pub isolated_rooms: usize,
+    /// Objects, placed at random nodes, named `cup`, `obj1`, `obj2`, ….
+    pub objects: usize,
+    /// The seed.
+    pub seed: u64,
+}
+
+impl Default for BuildingParams {
+    fn default() -> Self {
+        BuildingParams {
+            rooms: (3, 2),
+            room_nodes: (4, 4),
+            spaces_per_room: 2,
+            spacing: 1.0,
+            jitter: 0.2,
+            diagonals: 0.2,
+            extra_doors: 0.3,
+            isolated_rooms: 0,
+            objects: 3,
+            seed: 1,
+        }
+    }
+}
+
+/// SplitMix64.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in 0..n (n > 0).
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// Generates a building.
+pub fn building(p: &BuildingParams) -> World {
+    let mut rng = Rng(p.seed ^ 0x5EED_0F_B011D1);
+    let (rx, ry) = (p.rooms.0.max(1), p.rooms.1.max(1));
+    let (nx, ny) = (p.room_nodes.0.max(1), p.room_nodes.1.max(1));
+    let gap = 1.0; // metres between rooms (a wall and a door)
+    let room_w = nx as f64 * p.spacing + gap;
+    let room_h = ny as f64 * p.spacing + gap;
+    let jitter = p.jitter.clamp(0.0, 0.3) * p.spacing;
+    let mut rooms = Vec::new();
+    let mut spaces = Vec::new();
+    let mut nodes = Vec::new();
+    let mut edges = Vec::new();
+    let id = |room: usize, i: usize, j: usize| room * nx * ny + j * nx + i;
+    for r in 0..rx * ry {
+        let (cx, cy) = (r % rx, r / rx);
+        let room = format!("r{}", r + 1);
+        // Cut the lattice into blocks: 2 spaces split along the longer side, 3 or 4 in
+        // both directions.
+        let k = p.spaces_per_room.clamp(1, 4);
+        let cut_x = if k >= 2 { nx / 2 } else { nx };
+        let cut_y = if k >= 3 { ny / 2 } else { ny };
+        let space_of = |i: usize, j: usize| -> usize {
+            let a = usize::from(i >= cut_x && k >= 2);
+            let b = usize::from(j >= cut_y && k >= 3);
+            match (k, a, b) {
+                (3, 1, _) => 1,
+                (3, 0, b) => 2 * b,
+                _ => a + 2 * b,
+            }
+        };
+        let mut used = [false; 4];
+        for j in 0..ny {
+            for i in 0..nx {
+                used[space_of(i, j).min(3)] = true;
+            }
+        }
+        for (s, &u) in used.iter().enumerate() {
+            if u {
+                spaces.push(Space {
+                    name: format!("r{}s{}", r + 1, s + 1),
+                    room: room.clone(),
+                });
+            }
+        }
+        for j in 0..ny {
+            for i in 0..nx {
+                let x =
+                    cx as f64 * room_w + i as f64 * p.spacing + (rng.unit() * 2.0 - 1.0) * jitter;
+                let y =
+                    cy as f64 * room_h + j as f64 * p.spacing + (rng.unit() * 2.0 - 1.0) * jitter;
+                nodes.push(Node {
+                    name: format!("n{}", nodes.len() + 1),
+                    space: format!("r{}s{}", r + 1, space_of(i, j) + 1),
+                    x: (x * 1000.0).round() / 1000.0,
+                    y: (y * 1000.0).round() / 1000.0,
+                    clearance: None,
+                });
+                if i + 1 < nx {
+                    edges.push((id(r, i, j), id(r, i + 1, j)));
+                }
+                if j + 1 < ny {
+                    edges.push((id(r, i, j), id(r, i, j + 1)));
+                }
+                if i + 1 < nx && j + 1 < ny && rng.unit() < p.diagonals {
+                    if rng.unit() < 0.5 {
+                        edges.push((id(r, i, j), id(r, i + 1, j + 1)));
+                    } else {
+                        edges.push((id(r, i + 1, j), id(r, i, j + 1)));
+                    }
+                }
+            }
+        }
+        rooms.push(room);
+    }
+    // Doors: a random spanning tree of the room grid, then extra doors.
+    let mut walls = Vec::new();
+    for r in 0..rx * ry {
+        let (cx, cy) = (r % rx, r / rx);
+        if cx + 1 < rx {
+            walls.push((r, r + 1, true));
+        }
+        if cy + 1 < ry {
+            walls.push((r, r + rx, false));
+        }
+    }
+    for i in (1..walls.len()).rev() {
+        let j = rng.below(i + 1);
+        walls.swap(i, j);
+    }
+    let mut parent: Vec<usize> = (0..rx * ry).collect();
+    fn find(parent: &mut [usize], mut a: usize) -> usize {
+        while parent[a] != a {
+            parent[a] = parent[parent[a]];
+            a = parent[a];
+        }
+        a
+    }
+    let mut isolated = vec![false; rx * ry];
+    for _ in 0..p.isolated_rooms.min(rx * ry) {
+        isolated[rng.below(rx * ry)] = true;
+    }
+    for (a, b, horizontal) in walls {
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        let tree = ra != rb;
+        if !(tree || rng.unit() < p.extra_doors) || isolated[a] || isolated[b] {
+            continue;
+        }
+        parent[ra] = rb;
+        if horizontal {
+            let j = rng.below(ny);
+            edges.push((id(a, nx - 1, j), id(b, 0, j)));
+        } else {
+            let i = rng.below(nx);
+            edges.push((id(a, i, ny - 1), id(b, i, 0)));
+        }
+    }
+    let n = nodes.len();
+    let mut objects = Vec::new();
+    for o in 0..p.objects {
+        objects.push(Object {
+            name: if o == 0 {
+                "cup".into()
+            } else {
+                format!("obj{o}")
+            },
+            node: nodes[rng.below(n)].name.clone(),
+        });
+    }
+    let robot = Robot {
+        node: nodes[rng.below(n)].name.clone(),
+        heading: ((rng.unit() * 360.0 - 180.0) * 10.0).round() / 10.0,
+    };
+    World {
+        rooms,
+        spaces,
+        edges: edges
+            .into_iter()
+            .map(|(a, b)| (nodes[a].name.clone(), nodes[b].name.clone()))
+            .collect(),
+        nodes,
+        objects,
+        robot,
+    }
+}

@@ -19,7 +19,7 @@ fn domain() -> Hierarchy {
 fn params(seed: u64) -> BuildingParams {
     // Sizes from tens to a few thousand nodes: every tenth seed a large building.
     let s = seed as usize;
-    let large = s % 10 == 0;
+    let large = s.is_multiple_of(10);
     BuildingParams {
         rooms: if large {
             (4 + s % 4, 3 + s % 3)

@@ -74,7 +74,7 @@ impl Rng {
 
 /// Generates a building.
 pub fn building(p: &BuildingParams) -> World {
-    let mut rng = Rng(p.seed ^ 0x5EED_0F_B011D1);
+    let mut rng = Rng(p.seed ^ 0x5EED_0FB0_11D1);
     let (rx, ry) = (p.rooms.0.max(1), p.rooms.1.max(1));
     let (nx, ny) = (p.room_nodes.0.max(1), p.room_nodes.1.max(1));
     let gap = 1.0; // metres between rooms (a wall and a door)

@@ -1,0 +1,279 @@
+//! `hipawo plan` and `hipawo validate` as docs/contract.md §1, §3 and §4 say: the JSON
+//! fields, exit codes, every planner's plan replaying valid, budgets, errors.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use world_abstraction::synthetic::{BuildingParams, building};
+use world_abstraction::world::save_world;
+
+fn hipawo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hipawo"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn repo(rel: &str) -> String {
+    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel);
+    p.to_string_lossy().into_owned()
+}
+
+fn json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "not JSON ({e}): {}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hipawo-plan-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Writes a generated building; returns its path.
+fn generated(name: &str, p: &BuildingParams) -> String {
+    let path = temp_dir(name).join("world.ron");
+    save_world(&building(p), &path).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn default_plan_needs_no_files() {
+    let out = hipawo(&["plan", "--goal", "Reported(cup)"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    // The tree is printed indented, the L0 primitives numbered.
+    assert!(text.contains("FindObjandReport(cup)"), "{text}");
+    assert!(text.contains("\n      TravelSpaces(s3)"), "{text}");
+    assert!(text.contains("10. Speak(cup)"), "{text}");
+}
+
+#[test]
+fn json_has_the_contract_fields() {
+    let out = hipawo(&["plan", "--goal", "Reported(cup)", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    assert_eq!(v["status"], "found");
+    assert_eq!(v["planner"], "hipawo");
+    assert_eq!(v["goal"], "Reported(cup)");
+    let prims = v["primitives"].as_array().unwrap();
+    assert_eq!(prims[0]["action"], "Turn");
+    assert_eq!(prims[0]["args"], serde_json::json!(["n5", "left", 0]));
+    assert_eq!(prims[1]["args"], serde_json::json!(["n5", 150]));
+    assert_eq!(prims.last().unwrap()["action"], "Speak");
+    assert_eq!(v["tree"]["action"], "FindObjandReport(cup)");
+    assert_eq!(v["tree"]["level"], 2);
+    assert!(v["tree"]["children"].as_array().unwrap().len() >= 4);
+    assert!(v["stats"]["wall_ms"].as_f64().unwrap() >= 0.0);
+    assert!(v["stats"]["expansions"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn same_input_same_json_but_wall_time() {
+    let run = || {
+        let mut v = json(&hipawo(&[
+            "plan",
+            "--goal",
+            "Reported(cup)",
+            "--format",
+            "json",
+            "--planner",
+            "ca",
+        ]));
+        v["stats"]["wall_ms"] = Value::Null;
+        serde_json::to_string(&v).unwrap()
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn every_planner_gives_a_plan_validate_accepts() {
+    let world = repo("domains/worlds/figure6.ron");
+    let dir = temp_dir("planners");
+    for (domain, goal) in [
+        ("fetch-report", "Reported(cup)"),
+        ("deliver", "Delivered(book, n9)"),
+    ] {
+        for planner in ["hipawo", "hp", "ca", "flat"] {
+            // Delivery takes 14 primitives: beyond flat iterative deepening in 300 ms.
+            let beyond = planner == "flat" && domain == "deliver";
+            let timeout = if beyond { "300" } else { "20000" };
+            let out = hipawo(&[
+                "plan",
+                "--world",
+                &world,
+                "--domain",
+                domain,
+                "--goal",
+                goal,
+                "--planner",
+                planner,
+                "--format",
+                "json",
+                "--timeout-ms",
+                timeout,
+            ]);
+            let v = json(&out);
+            assert_eq!(v["planner"], planner);
+            if beyond {
+                assert_eq!(v["status"], "budget_exhausted");
+                continue;
+            }
+            assert_eq!(out.status.code(), Some(0), "{planner} {goal}: {v}");
+            let file = dir.join(format!("{domain}-{planner}.json"));
+            std::fs::write(&file, &out.stdout).unwrap();
+            let check = hipawo(&[
+                "validate",
+                "--world",
+                &world,
+                "--plan",
+                file.to_str().unwrap(),
+            ]);
+            assert_eq!(
+                check.status.code(),
+                Some(0),
+                "{planner} {goal}: {}",
+                String::from_utf8_lossy(&check.stdout)
+            );
+        }
+    }
+}
+
+#[test]
+fn budgets_end_in_budget_exhausted_with_exit_1() {
+    // A building of 600 nodes: HiPAWO plans it, flat's iterative deepening cannot.
+    let world = generated(
+        "budget",
+        &BuildingParams {
+            rooms: (5, 4),
+            room_nodes: (6, 5),
+            seed: 7,
+            ..BuildingParams::default()
+        },
+    );
+    let ok = hipawo(&[
+        "plan",
+        "--world",
+        &world,
+        "--goal",
+        "Reported(cup)",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
+    for (planner, budget, value) in [
+        ("flat", "--timeout-ms", "300"),
+        ("flat", "--max-depth", "4"),
+        ("hp", "--max-depth", "3"),
+    ] {
+        let out = hipawo(&[
+            "plan",
+            "--world",
+            &world,
+            "--goal",
+            "Reported(cup)",
+            "--planner",
+            planner,
+            budget,
+            value,
+            "--format",
+            "json",
+        ]);
+        let v = json(&out);
+        assert_eq!(out.status.code(), Some(1), "{planner} {budget}: {v}");
+        assert_eq!(v["status"], "budget_exhausted", "{planner} {budget}");
+        assert_eq!(v["primitives"], serde_json::json!([]));
+        assert!(v["stats"]["expansions"].as_u64().unwrap() > 0);
+    }
+}
+
+#[test]
+fn unreachable_object_is_no_plan_with_exit_1() {
+    let dir = temp_dir("unreachable");
+    let path = dir.join("world.ron");
+    std::fs::write(
+        &path,
+        r#"(rooms: ["r1", "r2"],
+            spaces: [(name: "a", room: "r1"), (name: "b", room: "r2")],
+            nodes: [(name: "n1", space: "a", x: 0.0, y: 0.0), (name: "n2", space: "a", x: 1.0, y: 0.0),
+                    (name: "n3", space: "b", x: 5.0, y: 0.0)],
+            edges: [("n1", "n2")],
+            objects: [(name: "cup", node: "n3")],
+            robot: (node: "n1", heading: 0.0))"#,
+    )
+    .unwrap();
+    let out = hipawo(&[
+        "plan",
+        "--world",
+        path.to_str().unwrap(),
+        "--goal",
+        "Reported(cup)",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v = json(&out);
+    assert_eq!(v["status"], "no_plan");
+    assert_eq!(v["tree"], Value::Null);
+}
+
+#[test]
+fn bad_requests_exit_2_with_one_message() {
+    let world = repo("domains/worlds/figure6.ron");
+    let dir = temp_dir("bad");
+    let broken = dir.join("broken.ron");
+    std::fs::write(&broken, "(rooms: [\"r1\"],\n spaces: [(name: \"s\", room: \"r9\")], nodes: [], edges: [], robot: (node: \"n1\", heading: 0.0))").unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["--goal", "Reported(teapot)"],
+            "`teapot` is not an object, node, space or room",
+        ),
+        (vec!["--goal", "Reported(cup"], "closing `)`"),
+        (vec!["--goal", "Flying(cup)"], "`Flying/1` is not a fluent"),
+        (
+            vec!["--goal", "Reported(cup)", "--world", "/nonexistent/w.ron"],
+            "/nonexistent/w.ron",
+        ),
+        (
+            vec![
+                "--goal",
+                "Reported(cup)",
+                "--world",
+                broken.to_str().unwrap(),
+            ],
+            "broken.ron:2:",
+        ),
+        (
+            vec!["--goal", "Reported(cup)", "--domain", "/nonexistent-domain"],
+            "no such domain",
+        ),
+        (
+            vec!["--goal", "Reported(cup)", "--levels", "4"],
+            "--levels 4",
+        ),
+    ];
+    for (args, expect) in cases {
+        let mut all = vec!["plan"];
+        if !args.contains(&"--world") {
+            all.extend(["--world", world.as_str()]);
+        }
+        all.extend(args.iter().copied());
+        let out = hipawo(&all);
+        assert_eq!(out.status.code(), Some(2), "{all:?}");
+        assert!(out.stdout.is_empty(), "{all:?}");
+        let e = stderr(&out);
+        assert!(e.contains(expect), "{all:?}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{all:?}: {e}");
+    }
+}

@@ -237,3 +237,63 @@ GotoSpace(s1, s2)
 ";
     assert_eq!(p.tree_text(), expected);
 }
+
+#[test]
+fn a_task_is_decomposed_without_a_goal() {
+    // Refinement in HiPAWO: the problem is an action to perform, not a fluent to reach.
+    let mut d = domain("paper-navigation.ron");
+    d.problem.goal.clear();
+    d.problem.tasks = vec![d.theory.parse_ground_term("GotoSpace(s1, s2)").unwrap()];
+    let (outcome, stats) = Planner::new(&d.theory, Config::default()).plan(&d.problem);
+    let plan = outcome.plan().expect("a plan");
+    assert_eq!(
+        texts(plan),
+        [
+            "Turn(n2, left, 0)",
+            "Goto(n2, 100)",
+            "Turn(n3, left, 90)",
+            "Goto(n3, 100)",
+            "Turn(n4, right, 90)",
+            "Goto(n4, 100)"
+        ]
+    );
+    // The task is the plan's one root; nothing was abduced to establish a fluent.
+    assert_eq!(plan.roots().len(), 1);
+    assert_eq!(stats.abduced_events, 0);
+    // An impossible task: there is no space s3 to go to, so no decomposition applies.
+    // Abducing compound actions only (as HiPAWO does), the search is finite and proves
+    // it; abducing primitives too, it would deepen until its budget.
+    d.problem.tasks = vec![d.theory.parse_ground_term("GotoSpace(s1, s3)").unwrap()];
+    let config = Config {
+        abduce: aec_planner::Abduce::Compounds,
+        ..Config::default()
+    };
+    let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+    assert_eq!(outcome.status(), "no_plan");
+}
+
+#[test]
+fn abduction_restricted_to_compounds_or_primitives() {
+    use aec_planner::Abduce;
+    let d = domain("paper-navigation.ron");
+    // Compounds only: GotoSpace is abduced by its abstract effect and decomposed.
+    let config = Config {
+        abduce: Abduce::Compounds,
+        ..Config::default()
+    };
+    let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+    assert!(texts(outcome.plan().expect("a plan")).len() == 6);
+    // Primitives only: the same goal by regression over Turn and Goto.
+    let config = Config {
+        abduce: Abduce::Primitives,
+        ..Config::default()
+    };
+    let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
+    let plan = outcome.plan().expect("a plan");
+    assert!(
+        plan.events
+            .iter()
+            .all(|e| e.kind == ec_logic::ActionKind::Primitive)
+    );
+    assert!(stats.abduced_events > 0);
+}

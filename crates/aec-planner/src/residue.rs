@@ -83,6 +83,7 @@ enum Change {
     Primitive(TimePoint),
     LoopKey(EventId),
     Support(EventId),
+    Instance(EventId),
     Action(EventId, Term),
     Fluent(LinkId, Term),
 }
@@ -103,6 +104,10 @@ pub struct Residue {
     refined: Vec<bool>,
     loop_keys: Vec<Option<(Term, Vec<Term>)>>,
     support: Vec<bool>,
+    /// For events whose preconditions are proved: the fluent each of their `Initiates`
+    /// axioms establishes, as instantiated when the preconditions were proved (its
+    /// variables bound by that proof).
+    instances: Vec<Vec<(usize, Term)>>,
     log: Vec<Change>,
     abduced: usize,
     stamp: Vec<u32>,
@@ -128,6 +133,7 @@ impl Residue {
         self.refined.clear();
         self.loop_keys.clear();
         self.support.clear();
+        self.instances.clear();
         self.log.clear();
         self.abduced = 0;
         self.head.resize(2, NONE);
@@ -158,6 +164,9 @@ impl Residue {
                 Change::Primitive(t) => self.primitive_at[t.0 as usize] = None,
                 Change::LoopKey(e) => self.loop_keys[e as usize] = None,
                 Change::Support(e) => self.support[e as usize] = false,
+                Change::Instance(e) => {
+                    self.instances[e as usize].pop();
+                }
                 Change::Action(e, old) => {
                     if let Some(ev) = self.events.get_mut(e as usize) {
                         ev.action = old;
@@ -178,6 +187,7 @@ impl Residue {
         self.loop_keys.truncate(m.events);
         self.support.truncate(m.events);
         self.links.truncate(m.links);
+        self.instances.truncate(m.events);
         self.head.truncate(m.times);
         self.primitive_at.truncate(m.times);
         self.abduced = m.abduced;
@@ -220,6 +230,7 @@ impl Residue {
         self.refined.push(false);
         self.loop_keys.push(None);
         self.support.push(false);
+        self.instances.push(Vec::new());
         Some(id)
     }
 
@@ -254,6 +265,21 @@ impl Residue {
     /// can be complete).
     pub fn supported(&self, e: EventId) -> bool {
         self.support[e as usize]
+    }
+
+    /// Records the fluent that event `e`'s effect axiom `ax` establishes, once its
+    /// preconditions are proved or queued.
+    pub fn add_instance(&mut self, e: EventId, ax: usize, fluent: Term) {
+        self.instances[e as usize].push((ax, fluent));
+        self.log.push(Change::Instance(e));
+    }
+
+    /// The fluent event `e`'s effect axiom `ax` establishes, if recorded.
+    pub fn instance(&self, e: EventId, ax: usize) -> Option<&Term> {
+        self.instances[e as usize]
+            .iter()
+            .find(|(a, _)| *a == ax)
+            .map(|(_, f)| f)
     }
 
     /// Records that event `e`'s preconditions are proved or queued.

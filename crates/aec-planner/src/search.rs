@@ -678,6 +678,8 @@ impl<'a> Search<'a> {
                         self.b.undo(mark);
                         continue;
                     }
+                    let fluent = self.b.instantiate(&ax.fluent, &mut env);
+                    self.r.add_instance(*e, ax_id, fluent);
                     goals.extend(self.body_goals(&ax.body, &mut env, None));
                 }
                 self.r.set_supported(*e);
@@ -800,8 +802,20 @@ impl<'a> Search<'a> {
                     return None;
                 }
                 // The event's preconditions for this axiom are proved (and protected)
-                // already: do not prove them again.
-                let proved = self.r.supported(e) && self.determined[ax_id];
+                // already: do not prove them again. When the fluent's variables are not
+                // all in the action (`Heading(H2)` of `Turn(N, LR, R)`), the proof bound
+                // them: the fluent must be the instance it recorded.
+                let proved = self.r.supported(e)
+                    && (self.determined[ax_id]
+                        || match self.r.instance(e, ax_id).cloned() {
+                            Some(f) => {
+                                if !self.b.unify(&f, fluent) {
+                                    return None;
+                                }
+                                true
+                            }
+                            None => false,
+                        });
                 let mut goals = if proved {
                     Vec::new()
                 } else {

@@ -6,9 +6,14 @@
 //! - `cargo xtask world-pictures [--out DIR]`: the GVD and node graph of each shared map,
 //!   and the world `hipawo world build` makes of it, as SVG (default `docs/images/`), with
 //!   a line of figures per map.
+//! - `cargo xtask reproduce-experiments [--quick] [--out DIR]`: the paper's Figures 9 and
+//!   11 and Table 1 from real runs, and the sweep continued past the paper; CSV, SVG and
+//!   PNG plots and a report checking each claim (default `target/experiments/`).
 //! - `cargo xtask gen-world --out W.ron [--seed S] [--rooms 3x2] [--room-nodes 4x4]
 //!   [--spaces 2] [--objects 3] [--isolated 0]`: a generated building
 //!   (`world_abstraction::synthetic`) as a world file.
+
+mod experiments;
 
 use aec_planner::{Config, Outcome, Planner};
 use hipawo_benches::rooms_chain;
@@ -45,6 +50,13 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("reproduce-experiments") => match experiments::reproduce(&args[1..]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask reproduce-experiments: {e}");
+                ExitCode::from(1)
+            }
+        },
         Some("gen-world") => match gen_world(&args[1..]) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -61,7 +73,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
+                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores | reproduce-experiments [--quick] [--out DIR] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
             );
             ExitCode::from(2)
         }

@@ -118,6 +118,7 @@ impl<'t> Planner<'t> {
                 .map(fluent_determined_by_action)
                 .collect(),
             establishers: Default::default(),
+            work: 0,
         };
         let outcome = search.iterate();
         search.stats.wall_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -239,7 +240,13 @@ struct Search<'a> {
     /// Per effect axiom: whether its fluent's variables all occur in its action.
     determined: Vec<bool>,
     establishers: rustc_hash::FxHashMap<EstablisherKey, Rc<[usize]>>,
+    /// Work done since the clock was last read (threat scans, candidate scans): a step
+    /// can be long in a large residue, so the clock is read by work as well as by steps.
+    work: u64,
 }
+
+/// Units of scan work between two readings of the clock.
+const WORK_PER_CLOCK_READING: u64 = 1 << 16;
 
 /// A fluent's functor, and whether it is to be initiated (else terminated).
 type EstablisherKey = (Option<(ec_logic::Sym, usize)>, bool);
@@ -298,11 +305,13 @@ impl<'a> Search<'a> {
         {
             return Err(Stop::Budget(Budget::Steps));
         }
-        if self.stats.resolution_steps.is_multiple_of(256)
+        if (self.stats.resolution_steps.is_multiple_of(256) || self.work >= WORK_PER_CLOCK_READING)
             && let Some(d) = self.deadline
-            && Instant::now() >= d
         {
-            return Err(Stop::Budget(Budget::Time));
+            self.work = 0;
+            if Instant::now() >= d {
+                return Err(Stop::Budget(Budget::Time));
+            }
         }
         Ok(())
     }
@@ -417,6 +426,7 @@ impl<'a> Search<'a> {
         if let Some(e) = self.r.first_unrefined() {
             return Some(Goal::Refine(e));
         }
+        self.work += (self.r.links.len() * self.r.events.len()) as u64;
         for l in 0..self.r.links.len() as LinkId {
             for e in 0..self.r.events.len() as EventId {
                 if self.threat(e, l) != Threat::No {
@@ -457,6 +467,7 @@ impl<'a> Search<'a> {
                     self.establishers(&fluent, *positive)
                 };
                 let goal_time = self.b.deref(time).clone();
+                self.work += self.r.events.len() as u64;
                 // Reuse first, the most recent event first: it is the likeliest not to
                 // be clipped before the goal's time. Reuse adds no event, so the order
                 // among these alternatives does not change a plan's length.
@@ -686,6 +697,7 @@ impl<'a> Search<'a> {
                 Some(prepend(goals, rest))
             }
             (Goal::CheckEvent(e), _) => {
+                self.work += self.r.links.len() as u64;
                 let mut goals = Vec::new();
                 for l in 0..self.r.links.len() as LinkId {
                     if self.threat(*e, l) == Threat::Yes {
@@ -695,6 +707,7 @@ impl<'a> Search<'a> {
                 Some(prepend(goals, rest))
             }
             (Goal::CheckLink(l), _) => {
+                self.work += self.r.events.len() as u64;
                 let mut goals = Vec::new();
                 for e in 0..self.r.events.len() as EventId {
                     if self.threat(e, *l) == Threat::Yes {

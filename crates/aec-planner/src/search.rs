@@ -555,6 +555,7 @@ impl<'a> Search<'a> {
                     },
                 );
                 self.stats.resolution_steps += steps;
+                self.work += steps;
                 if r.is_err() {
                     sols.clear();
                 }

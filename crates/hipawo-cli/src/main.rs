@@ -21,8 +21,28 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
+/// Prints a line to stdout. When stdout is a closed pipe (`hipawo plan … | head`) the
+/// program ends quietly rather than panicking; another write error is reported (exit 2).
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($t)*) {
+            $crate::stdout_failed(e);
+        }
+    }};
+}
+
 mod plan_command;
 mod shipped;
+
+/// Ends the program after a failed write to stdout.
+pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("hipawo: cannot write the output: {e}");
+    std::process::exit(2);
+}
 
 /// The domain `hipawo aec` plans when given no file.
 const DEFAULT_DOMAIN: &str = include_str!("../../../domains/aec/paper-navigation.ron");
@@ -219,7 +239,7 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
     match args.format {
         Format::Json => {
             let out = plan_json(&outcome, &stats, &goal_text);
-            println!(
+            out!(
                 "{}",
                 serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
             );
@@ -370,19 +390,19 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
     let goal = v["goal"].as_str().ok_or_else(|| bad("no `goal`".into()))?;
     match execute(&world, &plan) {
         Err(e) => {
-            println!("invalid: {e}");
+            out!("invalid: {e}");
             Ok(ExitCode::from(1))
         }
         Ok(state) => {
             if goal_holds(&world, &state, goal).map_err(bad)? {
-                println!(
+                out!(
                     "valid: {} primitives, {:.2} m driven, {goal} holds",
                     plan.len(),
                     state.distance
                 );
                 Ok(ExitCode::SUCCESS)
             } else {
-                println!("invalid: the plan executes but {goal} does not hold at its end");
+                out!("invalid: the plan executes but {goal} does not hold at its end");
                 Ok(ExitCode::from(1))
             }
         }
@@ -434,7 +454,7 @@ fn render(args: &RenderArgs) -> Result<ExitCode, String> {
 fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
     let WorldFormat::Json = args.format;
     let w = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
-    println!(
+    out!(
         "{}",
         serde_json::to_string_pretty(&w.world).map_err(|e| e.to_string())?
     );
@@ -531,24 +551,27 @@ fn plan_json(outcome: &Outcome, stats: &Stats, goal: &str) -> Value {
 fn print_text(outcome: &Outcome, stats: &Stats, goal: &str, name: &str) {
     match outcome {
         Outcome::Found(p) => {
-            println!("plan for {goal} in domain {name}:");
+            out!("plan for {goal} in domain {name}:");
             for line in p.tree_text().lines() {
-                println!("  {line}");
+                out!("  {line}");
             }
-            println!("primitives:");
+            out!("primitives:");
             for (i, a) in p.primitives().iter().enumerate() {
-                println!("  {:>3}. {a}", i + 1);
+                out!("  {:>3}. {a}", i + 1);
             }
         }
         Outcome::NoPlan => {
-            println!("no plan for {goal} in domain {name}: the search space is exhausted")
+            out!("no plan for {goal} in domain {name}: the search space is exhausted")
         }
         Outcome::BudgetExhausted(b) => {
-            println!("no plan for {goal} in domain {name}: the {b} budget ran out")
+            out!("no plan for {goal} in domain {name}: the {b} budget ran out")
         }
     }
-    println!(
+    out!(
         "{} resolution steps, {} refinements, {} deepening rounds, {:.3} ms",
-        stats.resolution_steps, stats.refinements, stats.deepening_rounds, stats.wall_ms
+        stats.resolution_steps,
+        stats.refinements,
+        stats.deepening_rounds,
+        stats.wall_ms
     );
 }

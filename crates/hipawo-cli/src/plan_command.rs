@@ -102,11 +102,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
     let report = plan(&hierarchy, &model, &goal, args.planner.kind(), &limits)
         .map_err(|e| format!("--goal: {e}"))?;
     match args.format {
-        crate::Format::Json => println!(
+        crate::Format::Json => out!(
             "{}",
             serde_json::to_string_pretty(&report_json(&report)).map_err(|e| e.to_string())?
         ),
-        crate::Format::Text => print!("{}", report_text(&report, &hierarchy.name)),
+        crate::Format::Text => out!("{}", report_text(&report, &hierarchy.name).trim_end()),
     }
     Ok(if report.status == Status::Found {
         ExitCode::SUCCESS

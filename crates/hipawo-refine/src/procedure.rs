@@ -576,9 +576,10 @@ impl Run<'_> {
                 refined.insert(e, node);
             }
         }
+        let kids = children_index(plan);
         let mut out = Vec::new();
         for r in plan.roots() {
-            out.push(tree_of(plan, r, level, &mut refined));
+            out.push(tree_of(plan, &kids, r, level, &mut refined));
         }
         Ok(out)
     }
@@ -770,8 +771,27 @@ fn budget_fail(name: &str) -> Fail {
     }
 }
 
+/// Each event's sub-events in execution order.
+fn children_index(plan: &Plan) -> Vec<Vec<usize>> {
+    let mut kids: Vec<Vec<usize>> = vec![Vec::new(); plan.events.len()];
+    for (i, ev) in plan.events.iter().enumerate() {
+        if let Some(p) = ev.parent {
+            kids[p as usize].push(i);
+        }
+    }
+    for k in &mut kids {
+        k.sort_by_key(|&i| (plan.time_rank[plan.events[i].start.0 as usize], i));
+    }
+    kids
+}
+
+/// The tree of event `e`. A recursive decomposition is shown flat: when a compound
+/// action's last sub-action is the same action again (`TravelTo(n8)` → `GoToNode(n6,
+/// n7)`, `TravelTo(n8)`), that sub-action's children take its place, so a route of many
+/// steps is one list, not a nest as deep as the route is long.
 fn tree_of(
     plan: &Plan,
+    kids: &[Vec<usize>],
     e: usize,
     level: usize,
     refined: &mut FxHashMap<usize, TreeNode>,
@@ -779,13 +799,21 @@ fn tree_of(
     if let Some(t) = refined.remove(&e) {
         return t;
     }
+    let action = plan.events[e].action.clone();
+    let mut children: Vec<TreeNode> = kids[e]
+        .iter()
+        .map(|&c| tree_of(plan, kids, c, level, refined))
+        .collect();
+    if children
+        .last()
+        .is_some_and(|c| c.action == action && c.level == level)
+    {
+        let last = children.pop().expect("a last child");
+        children.extend(last.children);
+    }
     TreeNode {
-        action: plan.events[e].action.clone(),
+        action,
         level,
-        children: plan
-            .children(e)
-            .into_iter()
-            .map(|c| tree_of(plan, c, level, refined))
-            .collect(),
+        children,
     }
 }

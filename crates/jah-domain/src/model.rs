@@ -97,6 +97,8 @@ pub struct WorldModel {
     /// Each node's neighbours with the edge length in metres, ascending by node, without
     /// duplicates or self-loops.
     pub edges: Vec<Vec<(u32, f64)>>,
+    /// For each edge of `edges`, `heading_toward` along it (computed once).
+    pub edge_headings: Vec<Vec<i64>>,
     /// The robot's start node.
     pub start: u32,
     /// The robot's start heading, degrees.
@@ -225,7 +227,18 @@ impl WorldModel {
             .collect();
         let start = world.node(&w.robot.node).expect("checked world") as u32;
         let heading = w.robot.heading;
+        let quantise = |a: usize, b: usize| {
+            let (p, q) = (xy[a], xy[b]);
+            let bearing = (q.1 - p.1).atan2(q.0 - p.0).to_degrees();
+            ((bearing - heading).round() as i64).rem_euclid(360)
+        };
+        let edge_headings = edges
+            .iter()
+            .enumerate()
+            .map(|(a, l)| l.iter().map(|&(b, _)| quantise(a, b as usize)).collect())
+            .collect();
         WorldModel {
+            edge_headings,
             objects: object_list.iter().cloned().collect(),
             object_list,
             levels,
@@ -259,7 +272,10 @@ impl WorldModel {
     /// the robot's heading is always its start heading plus a whole number, and the turn
     /// toward `b` ends at the one of those nearest to the bearing (`Bearing(a, b, K)`).
     pub fn heading_toward(&self, a: u32, b: u32) -> i64 {
-        ((self.bearing(a, b) - self.heading).round() as i64).rem_euclid(360)
+        match self.edges[a as usize].binary_search_by_key(&b, |e| e.0) {
+            Ok(i) => self.edge_headings[a as usize][i],
+            Err(_) => ((self.bearing(a, b) - self.heading).round() as i64).rem_euclid(360),
+        }
     }
 }
 

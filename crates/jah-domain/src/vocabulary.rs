@@ -29,6 +29,12 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::rc::Rc;
+use std::sync::Arc;
+
+/// `f(args…)` for an interned functor.
+fn app<const N: usize>(f: Sym, args: [Term; N]) -> Term {
+    Term::App(f, Arc::from(args))
+}
 
 /// What a (sub-)problem's facts are generated for.
 #[derive(Clone, Debug)]
@@ -87,6 +93,7 @@ pub fn update_domain_theory(
 pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
     let k = scope.level.index();
     let noun = scope.level.noun();
+    let sym = Sym::new;
     let parent_noun = WorldLevel::from_index(k + 1).map(WorldLevel::noun);
     let wants =
         |name: &str, arity: usize| theory.kind_of(Sym::new(name), arity) == Some(NameKind::Static);
@@ -98,11 +105,12 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
 
     // Next<K>(A, B).
     let next = format!("Next{noun}");
+    let next_s = Sym::new(&next);
     if wants(&next, 2) {
         for &a in &scope.elements {
             for &b in &lv.neighbours[a as usize] {
                 if in_scope.contains(&b) {
-                    out.push(Term::app(&next, [term(a), term(b)]));
+                    out.push(app(next_s, [term(a), term(b)]));
                 }
             }
         }
@@ -113,6 +121,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
 
     // Next<K>Toward(A, B, T).
     let toward = format!("Next{noun}Toward");
+    let toward_s = Sym::new(&toward);
     if wants(&toward, 3) {
         for &t in &scope.targets {
             if !in_scope.contains(&t) {
@@ -178,7 +187,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
                 }
                 choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
                 for (_, b) in choices {
-                    out.push(Term::app(&toward, [term(a), term(b), term(t)]));
+                    out.push(app(toward_s, [term(a), term(b), term(t)]));
                 }
             }
         }
@@ -219,11 +228,12 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
             }
             entries.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
             for (_, p1, e, p2) in entries {
-                out.push(Term::app(&entry, [pterm(p1), term(e), pterm(p2)]));
+                out.push(app(Sym::new(&entry), [pterm(p1), term(e), pterm(p2)]));
             }
         }
         // Next<P>(P1, P2) between the parents of the region.
         let next_parent = format!("Next{pn}");
+        let next_parent_s = Sym::new(&next_parent);
         if wants(&next_parent, 2) {
             let mut parents: Vec<u32> = scope.elements.iter().map(|&e| parent(e)).collect();
             parents.sort_unstable();
@@ -231,35 +241,36 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
             for &p in &parents {
                 for &q in &up.neighbours[p as usize] {
                     if parents.binary_search(&q).is_ok() {
-                        out.push(Term::app(&next_parent, [pterm(p), pterm(q)]));
+                        out.push(app(next_parent_s, [pterm(p), pterm(q)]));
                     }
                 }
             }
         }
         // In<P>(E, P).
         let in_parent = format!("In{pn}");
+        let in_parent_s = Sym::new(&in_parent);
         if wants(&in_parent, 2) {
             for &e in &scope.elements {
-                out.push(Term::app(&in_parent, [term(e), pterm(parent(e))]));
+                out.push(app(in_parent_s, [term(e), pterm(parent(e))]));
             }
         }
     }
 
     if wants("ObjectAt", 2) {
         for (name, node) in &model.object_list {
-            out.push(Term::app(
-                "ObjectAt",
+            out.push(app(
+                sym("ObjectAt"),
                 [Term::sym(name), term(lv.of_node[*node as usize])],
             ));
         }
     }
     if wants("Home", 1) {
-        out.push(Term::app("Home", [term(lv.of_node[model.start as usize])]));
+        out.push(app(sym("Home"), [term(lv.of_node[model.start as usize])]));
     }
     if wants("NodeIn", 2) {
         for &n in &scope.goal_nodes {
-            out.push(Term::app(
-                "NodeIn",
+            out.push(app(
+                sym("NodeIn"),
                 [
                     model.levels[0].terms[n as usize].clone(),
                     term(lv.of_node[n as usize]),
@@ -274,14 +285,16 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
             } else {
                 model.levels[1].parent[s as usize]
             };
-            out.push(Term::app(
-                "SpaceIn",
+            out.push(app(
+                sym("SpaceIn"),
                 [model.levels[1].terms[s as usize].clone(), term(e)],
             ));
         }
     }
 
     if k == 0 {
+        let (dist_s, bearing_s, rotation_s) = (sym("Dist"), sym("Bearing"), sym("Rotation"));
+        let (left, right) = (Term::Sym(sym("left")), Term::Sym(sym("right")));
         let (dist, bearing, rotation) =
             (wants("Dist", 3), wants("Bearing", 3), wants("Rotation", 5));
         for &a in &scope.elements {
@@ -291,11 +304,11 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
                 }
                 if dist {
                     let cm = (w * 100.0).round() as i64;
-                    out.push(Term::app("Dist", [term(a), term(b), Term::Int(cm)]));
+                    out.push(app(dist_s, [term(a), term(b), Term::Int(cm)]));
                 }
                 if bearing {
                     let h = model.heading_toward(a, b);
-                    out.push(Term::app("Bearing", [term(a), term(b), Term::Int(h)]));
+                    out.push(app(bearing_s, [term(a), term(b), Term::Int(h)]));
                 }
             }
             if rotation {
@@ -316,9 +329,10 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
                             continue;
                         }
                         let (lr, r) = turn_between(h, model.heading_toward(a, b));
-                        out.push(Term::app(
-                            "Rotation",
-                            [Term::Int(h), term(a), term(b), Term::sym(lr), Term::Int(r)],
+                        let lr = if lr == "left" { &left } else { &right };
+                        out.push(app(
+                            rotation_s,
+                            [Term::Int(h), term(a), term(b), lr.clone(), Term::Int(r)],
                         ));
                     }
                 }

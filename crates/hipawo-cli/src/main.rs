@@ -271,12 +271,6 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
     use world_abstraction::{
         build, gvd::GvdParams, occupancy, picture, segmentation::SegmentationParams, world,
     };
-    if let Some(s) = &args.semantics {
-        return Err(format!(
-            "{}: semantics files are not supported yet",
-            s.display()
-        ));
-    }
     if world::Format::of(&args.out).is_none() {
         return Err(format!(
             "{}: the world file must end in .ron or .json",

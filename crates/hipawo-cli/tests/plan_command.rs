@@ -277,3 +277,73 @@ fn bad_requests_exit_2_with_one_message() {
         assert_eq!(e.trim_end().lines().count(), 1, "{all:?}: {e}");
     }
 }
+
+#[test]
+fn from_a_real_map_to_a_valid_plan() {
+    // A ROS map_server map → world file → plan to the reachable node farthest from the
+    // start → validate.
+    let dir = temp_dir("real-map");
+    let world = dir.join("world.json");
+    let built = hipawo(&[
+        "world",
+        "build",
+        "--map",
+        &repo("maps/ipa_freiburg79/map.yaml"),
+        "--out",
+        world.to_str().unwrap(),
+    ]);
+    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+    let w: Value = serde_json::from_str(&std::fs::read_to_string(&world).unwrap()).unwrap();
+    let mut adj: std::collections::HashMap<&str, Vec<&str>> = Default::default();
+    for e in w["edges"].as_array().unwrap() {
+        let (a, b) = (e[0].as_str().unwrap(), e[1].as_str().unwrap());
+        adj.entry(a).or_default().push(b);
+        adj.entry(b).or_default().push(a);
+    }
+    let start = w["robot"]["node"].as_str().unwrap();
+    let mut hops = std::collections::HashMap::from([(start, 0usize)]);
+    let mut queue = std::collections::VecDeque::from([start]);
+    while let Some(x) = queue.pop_front() {
+        for &y in adj.get(x).map(Vec::as_slice).unwrap_or(&[]) {
+            if !hops.contains_key(y) {
+                hops.insert(y, hops[x] + 1);
+                queue.push_back(y);
+            }
+        }
+    }
+    assert!(
+        hops.len() * 2 > w["nodes"].as_array().unwrap().len(),
+        "the start is in the main piece"
+    );
+    let (&far, &k) = hops
+        .iter()
+        .max_by_key(|(n, h)| (**h, std::cmp::Reverse(**n)))
+        .unwrap();
+    assert!(k >= 10);
+    let goal = format!("At({far})");
+    let out = hipawo(&[
+        "plan",
+        "--world",
+        world.to_str().unwrap(),
+        "--goal",
+        &goal,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let plan = dir.join("plan.json");
+    std::fs::write(&plan, &out.stdout).unwrap();
+    let check = hipawo(&[
+        "validate",
+        "--world",
+        world.to_str().unwrap(),
+        "--plan",
+        plan.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&check.stdout)
+    );
+}

@@ -4,8 +4,9 @@
 //! Names: rooms `r1…`, nodes `n1…` in the node graph's order; a node inside a semantics
 //! region is in the space named by the region (whose room is the one holding most of the
 //! region's nodes), any other node in its room's space `sK` (for room `rK`). Objects and
-//! the robot go to their nearest node; without a semantics file the robot starts at `n1`,
-//! heading 0°.
+//! the robot go to their nearest node; without a semantics file the robot starts at the
+//! node with the most clearance in the largest connected piece of the node graph, heading
+//! 0°.
 
 use crate::distance::DistanceField;
 use crate::gvd::{self, CellSet, GvdParams};
@@ -154,7 +155,7 @@ pub fn build_world(
             heading: start.heading,
         },
         None => Robot {
-            node: "n1".into(),
+            node: default_start(&nodes, &edges),
             heading: 0.0,
         },
     };
@@ -194,6 +195,37 @@ pub fn build_world(
         rooms: labels,
         space_of_cell,
     })
+}
+
+/// Where the robot starts when nothing says: the node with the most clearance in the
+/// largest connected piece of the node graph (a map often has small unreachable pockets;
+/// starting in one, nothing could be planned).
+fn default_start(nodes: &[Node], edges: &[(String, String)]) -> String {
+    let index: std::collections::HashMap<&str, usize> = nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.name.as_str(), i))
+        .collect();
+    let mut uf = petgraph::unionfind::UnionFind::<usize>::new(nodes.len());
+    for (a, b) in edges {
+        if let (Some(&i), Some(&j)) = (index.get(a.as_str()), index.get(b.as_str())) {
+            uf.union(i, j);
+        }
+    }
+    let mut size = vec![0usize; nodes.len()];
+    for i in 0..nodes.len() {
+        size[uf.find(i)] += 1;
+    }
+    let best = (0..nodes.len())
+        .max_by(|&i, &j| {
+            let key = |k: usize| (size[uf.find(k)], nodes[k].clearance.unwrap_or(0.0));
+            let (a, b) = (key(i), key(j));
+            a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(j.cmp(&i))
+        })
+        .unwrap_or(0);
+    nodes
+        .get(best)
+        .map_or_else(|| "n1".into(), |n| n.name.clone())
 }
 
 fn round_mm(v: f64) -> f64 {

@@ -327,61 +327,33 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Reads a plan JSON file; errors give line:column.
-fn read_plan_json(plan: &Path) -> Result<Value, String> {
-    let text = std::fs::read_to_string(plan)
-        .map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
-    serde_json::from_str(&text).map_err(|e| {
-        let m = e.to_string();
-        let m = m
-            .rsplit_once(" at line ")
-            .map_or(m.clone(), |(head, _)| head.to_owned());
-        format!("{}:{}:{}: {m}", plan.display(), e.line(), e.column())
-    })
-}
-
-/// The plan JSON's `primitives`, and the JSON itself (for its other fields).
+/// Reads a plan JSON file: its goal and primitives (errors give line:column).
 fn read_primitives(
     plan: &Path,
-) -> Result<(Value, Vec<world_abstraction::execution::Primitive>), String> {
-    use world_abstraction::execution::{Arg, Primitive};
-    let v = read_plan_json(plan)?;
-    let bad = |m: String| format!("{}: {m}", plan.display());
-    let list = v["primitives"]
-        .as_array()
-        .ok_or_else(|| bad("no `primitives` array".into()))?;
-    let mut primitives = Vec::with_capacity(list.len());
-    for (i, p) in list.iter().enumerate() {
-        let action = p["action"]
-            .as_str()
-            .ok_or_else(|| bad(format!("primitive {i}: no `action` name")))?;
-        let raw = p["args"]
-            .as_array()
-            .ok_or_else(|| bad(format!("primitive {i}: no `args` array")))?;
-        let args = raw
-            .iter()
-            .map(|a| match a {
-                Value::String(s) => Ok(Arg::Name(s.clone())),
-                Value::Number(n) => Ok(Arg::Number(n.as_f64().unwrap_or(f64::NAN))),
-                other => Err(bad(format!(
-                    "primitive {i}: argument `{other}` is neither a name nor a number"
-                ))),
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        primitives.push(Primitive {
-            action: action.to_owned(),
-            args,
-        });
+) -> Result<(Option<String>, Vec<world_abstraction::execution::Primitive>), String> {
+    use world_abstraction::execution::{MAX_PLAN_BYTES, parse_plan};
+    let meta =
+        std::fs::metadata(plan).map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
+    if meta.len() > MAX_PLAN_BYTES {
+        return Err(format!(
+            "{}: {} bytes is more than a plan file may have ({MAX_PLAN_BYTES})",
+            plan.display(),
+            meta.len()
+        ));
     }
-    Ok((v, primitives))
+    let text = std::fs::read_to_string(plan)
+        .map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
+    let p = parse_plan(&text, plan).map_err(|e| e.to_string())?;
+    Ok((p.goal, p.primitives))
 }
 
 fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
     use world_abstraction::execution::{execute, goal_holds};
     let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
-    let (v, plan) = read_primitives(&args.plan)?;
+    let (goal, plan) = read_primitives(&args.plan)?;
     let bad = |m: String| format!("{}: {m}", args.plan.display());
-    let goal = v["goal"].as_str().ok_or_else(|| bad("no `goal`".into()))?;
+    let goal = goal.ok_or_else(|| bad("no `goal`".into()))?;
+    let goal = goal.as_str();
     match execute(&world, &plan) {
         Err(e) => {
             out!("invalid: {e}");

@@ -288,3 +288,63 @@ pub fn goal_holds(world: &CheckedWorld, state: &Executed, goal: &str) -> Result<
         )),
     }
 }
+
+/// What `hipawo validate` reads from a plan JSON (contract §3): its goal and primitives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanFile {
+    /// The `goal` field, if there is one.
+    pub goal: Option<String>,
+    /// The `primitives`, in order.
+    pub primitives: Vec<Primitive>,
+}
+
+/// Plan JSON files larger than this are refused.
+pub const MAX_PLAN_BYTES: u64 = 256 * 1024 * 1024;
+
+/// Parses a plan JSON's text; `path` is used in messages (with line:column for syntax).
+pub fn parse_plan(text: &str, path: &std::path::Path) -> Result<PlanFile, crate::error::FileError> {
+    use crate::error::FileError;
+    use serde_json::Value;
+    let v: Value = serde_json::from_str(text).map_err(|e| {
+        let m = e.to_string();
+        FileError {
+            file: path.to_owned(),
+            line: e.line(),
+            column: e.column(),
+            message: m
+                .rsplit_once(" at line ")
+                .map_or(m.clone(), |(head, _)| head.to_owned()),
+        }
+    })?;
+    let bad = |m: String| FileError::whole(path, m);
+    let list = v["primitives"]
+        .as_array()
+        .ok_or_else(|| bad("no `primitives` array".into()))?;
+    let mut primitives = Vec::with_capacity(list.len());
+    for (i, p) in list.iter().enumerate() {
+        let action = p["action"]
+            .as_str()
+            .ok_or_else(|| bad(format!("primitive {i}: no `action` name")))?;
+        let raw = p["args"]
+            .as_array()
+            .ok_or_else(|| bad(format!("primitive {i}: no `args` array")))?;
+        let args = raw
+            .iter()
+            .map(|a| match a {
+                Value::String(s) => Ok(Arg::Name(s.clone())),
+                Value::Number(n) => Ok(Arg::Number(n.as_f64().unwrap_or(f64::NAN))),
+                other => Err(bad(format!(
+                    "primitive {i}: argument `{other}` is neither a name nor a number"
+                ))),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        primitives.push(Primitive {
+            action: action.to_owned(),
+            args,
+        });
+    }
+    Ok(PlanFile {
+        goal: v["goal"].as_str().map(str::to_owned),
+        primitives,
+    })
+}

@@ -17,6 +17,8 @@ use std::path::Path;
 pub const MAX_CELLS: u64 = 1 << 28;
 /// Map YAML files larger than this are refused.
 pub const MAX_YAML_BYTES: u64 = 1 << 20;
+/// Map images larger than this (bytes) are refused.
+pub const MAX_IMAGE_BYTES: u64 = 1 << 30;
 
 /// Occupancy of one cell, as in ROS `nav_msgs/OccupancyGrid`: −1 unknown, 0 free,
 /// 1–100 occupied with increasing certainty.
@@ -172,7 +174,48 @@ pub fn load_map(yaml_path: &Path) -> Result<OccupancyGrid, MapError> {
     }
     let text = std::fs::read_to_string(yaml_path)
         .map_err(|e| whole(yaml_path, format!("cannot read: {e}")))?;
-    let yaml: MapYaml = serde_saphyr::from_str(&text).map_err(|e| {
+    let spec = parse_map_yaml(&text, yaml_path)?;
+    let image_path = yaml_path
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join(&spec.image);
+    let mut grid = load_image(
+        &image_path,
+        spec.mode,
+        spec.negate,
+        spec.occupied_thresh,
+        spec.free_thresh,
+    )?;
+    grid.resolution = spec.resolution;
+    grid.origin = spec.origin;
+    if grid.free_count() == 0 {
+        return Err(whole(&image_path, "the map has no free cell"));
+    }
+    Ok(grid)
+}
+
+/// The settings of a `map_server` YAML file, checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapSpec {
+    /// The image, relative to the YAML file's folder.
+    pub image: String,
+    /// Metres per pixel.
+    pub resolution: f64,
+    /// The pose of the lower-left pixel: x, y (metres), yaw (radians).
+    pub origin: [f64; 3],
+    /// Whether white means occupied.
+    pub negate: bool,
+    /// Occupancy above which a pixel is occupied.
+    pub occupied_thresh: f64,
+    /// Occupancy below which a pixel is free.
+    pub free_thresh: f64,
+    /// How pixel values become occupancies.
+    pub mode: Mode,
+}
+
+/// Parses and checks a map YAML's text; `yaml_path` is used in messages.
+pub fn parse_map_yaml(text: &str, yaml_path: &Path) -> Result<MapSpec, MapError> {
+    let yaml: MapYaml = serde_saphyr::from_str(text).map_err(|e| {
         let (line, column) = e
             .location()
             .map_or((0, 0), |l| (l.line() as usize, l.column() as usize));
@@ -186,7 +229,7 @@ pub fn load_map(yaml_path: &Path) -> Result<OccupancyGrid, MapError> {
         }
     })?;
     let at = |key: &str, message: String| {
-        let (line, column) = key_position(&text, key);
+        let (line, column) = key_position(text, key);
         MapError {
             file: yaml_path.to_owned(),
             line,
@@ -244,27 +287,19 @@ pub fn load_map(yaml_path: &Path) -> Result<OccupancyGrid, MapError> {
             ));
         }
     };
-    let image_path = yaml_path
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join(&yaml.image);
-    let mut grid = load_image(
-        &image_path,
-        mode,
+    Ok(MapSpec {
+        image: yaml.image,
+        resolution: yaml.resolution,
+        origin: [
+            yaml.origin[0],
+            yaml.origin[1],
+            yaml.origin.get(2).copied().unwrap_or(0.0),
+        ],
         negate,
-        yaml.occupied_thresh,
-        yaml.free_thresh,
-    )?;
-    grid.resolution = yaml.resolution;
-    grid.origin = [
-        yaml.origin[0],
-        yaml.origin[1],
-        yaml.origin.get(2).copied().unwrap_or(0.0),
-    ];
-    if grid.free_count() == 0 {
-        return Err(whole(&image_path, "the map has no free cell"));
-    }
-    Ok(grid)
+        occupied_thresh: yaml.occupied_thresh,
+        free_thresh: yaml.free_thresh,
+        mode,
+    })
 }
 
 /// Reads an occupancy image with `map_server`'s rules (see the module doc).
@@ -275,14 +310,49 @@ pub fn load_image(
     occupied_thresh: f64,
     free_thresh: f64,
 ) -> Result<OccupancyGrid, MapError> {
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| whole(path, format!("cannot read the map image: {e}")))?
-        .with_guessed_format()
+    let meta = std::fs::metadata(path)
         .map_err(|e| whole(path, format!("cannot read the map image: {e}")))?;
-    if reader.format().is_none() {
+    if meta.len() > MAX_IMAGE_BYTES {
+        return Err(whole(
+            path,
+            format!(
+                "{} bytes is more than a map image may have ({MAX_IMAGE_BYTES})",
+                meta.len()
+            ),
+        ));
+    }
+    let bytes =
+        std::fs::read(path).map_err(|e| whole(path, format!("cannot read the map image: {e}")))?;
+    decode_image(&bytes, path, mode, negate, occupied_thresh, free_thresh)
+}
+
+/// Decodes an occupancy image's bytes with `map_server`'s rules; `path` is used in
+/// messages. Images of more than [`MAX_CELLS`] pixels are refused before decoding.
+pub fn decode_image(
+    bytes: &[u8],
+    path: &Path,
+    mode: Mode,
+    negate: bool,
+    occupied_thresh: f64,
+    free_thresh: f64,
+) -> Result<OccupancyGrid, MapError> {
+    // The format from the bytes, else from the file's extension.
+    let reader = || {
+        let mut r = image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| whole(path, format!("cannot read the map image: {e}")))?;
+        if r.format().is_none()
+            && let Ok(f) = image::ImageFormat::from_path(path)
+        {
+            r.set_format(f);
+        }
+        Ok::<_, MapError>(r)
+    };
+    let probe = reader()?;
+    if probe.format().is_none() {
         return Err(whole(path, "not a PGM or PNG image"));
     }
-    let (w, h) = reader
+    let (w, h) = probe
         .into_dimensions()
         .map_err(|e| whole(path, format!("not a readable PGM or PNG image: {e}")))?;
     if u64::from(w) * u64::from(h) > MAX_CELLS {
@@ -294,11 +364,13 @@ pub fn load_image(
     if w == 0 || h == 0 {
         return Err(whole(path, "the map image is empty"));
     }
-    let img = image::ImageReader::open(path)
-        .and_then(|r| r.with_guessed_format())
-        .map_err(|e| whole(path, format!("cannot read the map image: {e}")))?
+    // Decoding keeps the image crate's memory limits (512 MiB per allocation).
+    let img = reader()?
         .decode()
         .map_err(|e| whole(path, format!("not a readable PGM or PNG image: {e}")))?;
+    if (img.width(), img.height()) != (w, h) {
+        return Err(whole(path, "the map image's size changed while decoding"));
+    }
     let has_alpha = img.color().has_alpha();
     let channels = usize::from(img.color().channel_count());
     let colour = channels - usize::from(has_alpha);

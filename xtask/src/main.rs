@@ -9,6 +9,9 @@
 //! - `cargo xtask reproduce-experiments [--quick] [--out DIR]`: the paper's Figures 9 and
 //!   11 and Table 1 from real runs, and the sweep continued past the paper; CSV, SVG and
 //!   PNG plots and a report checking each claim (default `target/experiments/`).
+//! - `cargo xtask fuzz [--seconds N] [--target T]`: runs each cargo-fuzz target of
+//!   `fuzz/` for N seconds (default 20) from its regression corpus, on the stable
+//!   toolchain (no sanitizer); fails on a crash. Needs `cargo install cargo-fuzz`.
 //! - `cargo xtask gen-world --out W.ron [--seed S] [--rooms 3x2] [--room-nodes 4x4]
 //!   [--spaces 2] [--objects 3] [--isolated 0]`: a generated building
 //!   (`world_abstraction::synthetic`) as a world file.
@@ -57,6 +60,13 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
+        Some("fuzz") => match fuzz(&args[1..]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask fuzz: {e}");
+                ExitCode::from(1)
+            }
+        },
         Some("gen-world") => match gen_world(&args[1..]) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -73,7 +83,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores | reproduce-experiments [--quick] [--out DIR] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
+                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
             );
             ExitCode::from(2)
         }
@@ -329,4 +339,110 @@ fn gen_world(args: &[String]) -> Result<(), String> {
         world.edges.len()
     );
     Ok(())
+}
+
+/// The fuzz targets of `fuzz/Cargo.toml`.
+const FUZZ_TARGETS: [&str; 8] = [
+    "domain_file",
+    "world_file",
+    "hierarchy",
+    "map_yaml",
+    "map_image",
+    "semantics",
+    "plan_json",
+    "plan_request",
+];
+
+/// `fuzz`: each target for a while, from its corpus; a table of executions.
+fn fuzz(args: &[String]) -> Result<(), String> {
+    use std::process::Command;
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1))
+    };
+    let seconds: u64 = value("--seconds").map_or(Ok(20), |v| {
+        v.parse()
+            .map_err(|_| format!("--seconds {v}: not a number"))
+    })?;
+    let only = value("--target");
+    if let Some(t) = only
+        && !FUZZ_TARGETS.contains(&t.as_str())
+    {
+        return Err(format!(
+            "--target {t}: not one of {}",
+            FUZZ_TARGETS.join(", ")
+        ));
+    }
+    let ok = Command::new("cargo")
+        .args(["fuzz", "--version"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        return Err("cargo-fuzz is not installed: cargo install cargo-fuzz --locked".into());
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz");
+    let build = Command::new("cargo")
+        .current_dir(&dir)
+        .args(["fuzz", "build", "-s", "none"])
+        .status()
+        .map_err(|e| e.to_string())?;
+    if !build.success() {
+        return Err("the fuzz targets do not build".into());
+    }
+    println!("| target | executions | seconds | result |\n|---|---:|---:|---|");
+    let mut failed = Vec::new();
+    for t in FUZZ_TARGETS.iter().filter(|t| only.is_none_or(|o| o == *t)) {
+        let work = dir.join("target/corpus").join(t);
+        std::fs::create_dir_all(&work).map_err(|e| e.to_string())?;
+        let seeds = dir.join("corpus").join(t);
+        let started = Instant::now();
+        let out = Command::new("cargo")
+            .current_dir(&dir)
+            .args(["fuzz", "run", "-s", "none", t])
+            .arg(&work)
+            .arg(&seeds)
+            .args([
+                "--",
+                &format!("-max_total_time={seconds}"),
+                "-rss_limit_mb=3072",
+                "-timeout=20",
+            ])
+            .output()
+            .map_err(|e| e.to_string())?;
+        let log = String::from_utf8_lossy(&out.stderr);
+        let runs = log
+            .lines()
+            .rev()
+            .find_map(|l| {
+                l.strip_prefix("Done ")
+                    .and_then(|r| r.split_whitespace().next())
+            })
+            .unwrap_or("?")
+            .to_owned();
+        let result = if out.status.success() {
+            "no crash".to_string()
+        } else {
+            failed.push(*t);
+            let artifact = log
+                .lines()
+                .find_map(|l| l.split("Test unit written to ").nth(1))
+                .unwrap_or("see the log");
+            let tail: Vec<&str> = log.lines().rev().take(30).collect();
+            eprintln!(
+                "{t}: {}",
+                tail.into_iter().rev().collect::<Vec<_>>().join("\n")
+            );
+            format!("CRASH: {artifact}")
+        };
+        println!(
+            "| {t} | {runs} | {:.0} | {result} |",
+            started.elapsed().as_secs_f64()
+        );
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("crashes in {}", failed.join(", ")))
+    }
 }

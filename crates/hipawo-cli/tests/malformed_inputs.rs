@@ -1,0 +1,365 @@
+//! Malformed inputs of every format the CLI reads — world files (RON, JSON), domain
+//! folders (manifest and theories), goal strings, map YAML and images, semantics files,
+//! plan JSON, arguments — each with the exit status the contract gives and a message that
+//! names the file (line:column where the format has them) and the problem.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn hipawo(args: &[String]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hipawo"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn repo(rel: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+        .to_string_lossy()
+        .into_owned()
+}
+
+const WORLD: &str = r#"(
+    rooms: ["r1"],
+    spaces: [(name: "s1", room: "r1")],
+    nodes: [
+        (name: "n1", space: "s1", x: 0.0, y: 0.0),
+        (name: "n2", space: "s1", x: 1.0, y: 0.0),
+    ],
+    edges: [("n1", "n2")],
+    objects: [(name: "cup", node: "n2")],
+    robot: (node: "n1", heading: 0.0),
+)"#;
+
+const MANIFEST: &str = r#"(
+    name: "t",
+    levels: [
+        (world: spaces, theories: ["NAV/spaces.ron", "FR/spaces.ron"]),
+        (world: nodes, theories: ["NAV/nodes.ron", "FR/nodes.ron"]),
+    ],
+)"#;
+
+/// One malformed input: files to write (`{dir}` in contents and arguments is the test's
+/// folder, `NAV` / `FR` the shipped navigation / fetch-report folders), the arguments,
+/// the exit status, and fragments the message must hold.
+struct Case {
+    name: &'static str,
+    files: Vec<(&'static str, String)>,
+    args: Vec<String>,
+    code: i32,
+    expect: Vec<String>,
+}
+
+fn dir_of(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hipawo-malformed-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn fill(s: &str, dir: &Path) -> String {
+    s.replace("{dir}", &dir.to_string_lossy())
+        .replace("NAV", &repo("domains/navigation"))
+        .replace("FR", &repo("domains/fetch-report"))
+}
+
+fn world_with(from: &str, to: &str) -> String {
+    assert!(WORLD.contains(from), "{from}");
+    WORLD.replacen(from, to, 1)
+}
+
+fn plan_args(world: &str, goal: &str, extra: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = ["plan", "--world", world, "--goal", goal]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    v.extend(extra.iter().map(|s| s.to_string()));
+    v
+}
+
+fn s(v: &[&str]) -> Vec<String> {
+    v.iter().map(|x| x.to_string()).collect()
+}
+
+/// A map YAML with `line` appended (or replacing the defaults' key).
+fn map_yaml(extra: &str) -> String {
+    let mut y = String::from(
+        "image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+    );
+    for line in extra.lines() {
+        let key = line.split(':').next().unwrap();
+        y = y
+            .lines()
+            .filter(|l| !l.starts_with(&format!("{key}:")))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        y.push_str(line);
+        y.push('\n');
+    }
+    y
+}
+
+fn pgm(w: usize, h: usize, value: u8) -> String {
+    // Only ASCII-safe bytes are written through `String`: plain PGM (P2).
+    let px: Vec<String> = (0..w * h).map(|_| value.to_string()).collect();
+    format!("P2\n{w} {h}\n255\n{}\n", px.join(" "))
+}
+
+fn cases() -> Vec<Case> {
+    let w = "{dir}/w.ron";
+    let wj = "{dir}/w.json";
+    let world_case = |name, from: &str, to: &str, expect: &[&str]| Case {
+        name,
+        files: vec![("w.ron", world_with(from, to))],
+        args: plan_args(w, "Reported(cup)", &[]),
+        code: 2,
+        expect: expect.iter().map(|e| e.to_string()).collect(),
+    };
+    let domain_case =
+        |name, manifest: String, extra: Vec<(&'static str, String)>, expect: &[&str]| {
+            let mut files = vec![("w.ron", WORLD.to_string()), ("d/hierarchy.ron", manifest)];
+            files.extend(extra);
+            Case {
+                name,
+                files,
+                args: plan_args(w, "Reported(cup)", &["--domain", "{dir}/d"]),
+                code: 2,
+                expect: expect.iter().map(|e| e.to_string()).collect(),
+            }
+        };
+    let goal_case = |name, goal: &'static str, expect: &[&str]| Case {
+        name,
+        files: vec![("w.ron", WORLD.to_string())],
+        args: plan_args(w, goal, &[]),
+        code: 2,
+        expect: expect.iter().map(|e| e.to_string()).collect(),
+    };
+    let map_case = |name, yaml: String, image: Option<String>, expect: &[&str]| {
+        let mut files = vec![("m.yaml", yaml)];
+        if let Some(i) = image {
+            files.push(("m.pgm", i));
+        }
+        Case {
+            name,
+            files,
+            args: s(&[
+                "world",
+                "build",
+                "--map",
+                "{dir}/m.yaml",
+                "--out",
+                "{dir}/out.ron",
+            ]),
+            code: 2,
+            expect: expect.iter().map(|e| e.to_string()).collect(),
+        }
+    };
+    let plan_case = |name, json: &str, code, expect: &[&str]| Case {
+        name,
+        files: vec![("w.ron", WORLD.to_string()), ("p.json", json.to_string())],
+        args: s(&["validate", "--world", w, "--plan", "{dir}/p.json"]),
+        code,
+        expect: expect.iter().map(|e| e.to_string()).collect(),
+    };
+    let room = pgm(40, 30, 254).replacen("254", "0", 0);
+    vec![
+        // World files, RON.
+        world_case("world: RON syntax", "edges: [(\"n1\", \"n2\")],", "edges: [(\"n1\" \"n2\")],", &["w.ron:8:"]),
+        world_case("world: heading not a number", "heading: 0.0", "heading: north", &["w.ron:10:"]),
+        world_case("world: duplicate node", "(name: \"n2\", space", "(name: \"n1\", space", &["w.ron:6:", "defined twice"]),
+        world_case("world: edge to no node", "(\"n1\", \"n2\")", "(\"n1\", \"n9\")", &["w.ron:8:", "n9", "not in `nodes`"]),
+        world_case("world: node in no space", "space: \"s1\", x: 1.0", "space: \"s7\", x: 1.0", &["w.ron:6:", "s7", "not in `spaces`"]),
+        world_case("world: space in no room", "room: \"r1\"", "room: \"r5\"", &["w.ron:3:", "r5"]),
+        world_case("world: object at no node", "node: \"n2\")]", "node: \"n3\")]", &["w.ron:9:", "n3"]),
+        world_case("world: robot at no node", "robot: (node: \"n1\"", "robot: (node: \"n0\"", &["w.ron:10:", "n0"]),
+        world_case("world: number expected", "x: 1.0, y: 0.0", "x: one, y: 0.0", &["w.ron:6:", "Expected float"]),
+        Case {
+            name: "world: not .ron or .json",
+            files: vec![("w.txt", WORLD.to_string())],
+            args: plan_args("{dir}/w.txt", "Reported(cup)", &[]),
+            code: 2,
+            expect: s(&["w.txt", ".ron or .json"]),
+        },
+        Case {
+            name: "world: missing file",
+            files: vec![],
+            args: plan_args("{dir}/none.ron", "Reported(cup)", &[]),
+            code: 2,
+            expect: s(&["none.ron", "cannot read"]),
+        },
+        // World files, JSON.
+        Case {
+            name: "world: JSON syntax",
+            files: vec![("w.json", "{\n  \"rooms\": [\"r1\",,]\n}".into())],
+            args: plan_args(wj, "Reported(cup)", &[]),
+            code: 2,
+            expect: s(&["w.json:2:"]),
+        },
+        Case {
+            name: "world: JSON wrong type",
+            files: vec![("w.json", "{\n  \"rooms\": 7\n}".into())],
+            args: plan_args(wj, "Reported(cup)", &[]),
+            code: 2,
+            expect: s(&["w.json:2:", "sequence"]),
+        },
+        // Domain folders.
+        domain_case("domain: manifest syntax", MANIFEST.replace("levels: [", "levels: [[").to_string(), vec![], &["hierarchy.ron:3:"]),
+        domain_case("domain: no levels", "(name: \"t\", levels: [])".into(), vec![], &["hierarchy.ron", "levels"]),
+        domain_case(
+            "domain: levels out of order",
+            MANIFEST.replace("world: spaces", "world: rooms"),
+            vec![],
+            &["hierarchy.ron:4:", "highest first"],
+        ),
+        domain_case(
+            "domain: missing theory file",
+            MANIFEST.replace("FR/nodes.ron", "FR/nodez.ron"),
+            vec![],
+            &["hierarchy.ron:5:", "nodez.ron"],
+        ),
+        domain_case(
+            "domain: unknown manifest field",
+            MANIFEST.replace("name: \"t\",", "name: \"t\", colour: 1,"),
+            vec![],
+            &["hierarchy.ron:2:", "colour"],
+        ),
+        domain_case(
+            "domain: clause syntax in a theory",
+            MANIFEST.replace("FR/nodes.ron", "{dir}/d/bad.ron"),
+            vec![(
+                "d/bad.ron",
+                "(\n    fluents: [\"Found(object)\"],\n    axioms: [\"Initiates(X, Found(O) T)\"],\n)".into(),
+            )],
+            &["bad.ron:3:"],
+        ),
+        domain_case(
+            "domain: JAH violated",
+            MANIFEST.replace(", \"FR/nodes.ron\"", ""),
+            vec![],
+            &["spaces.ron:", "JAH", "FindObject/1"],
+        ),
+        domain_case(
+            "domain: leg rule for no action",
+            MANIFEST.replace("name: \"t\",", "name: \"t\", legs: [(action: \"Fly\", target: Home)],"),
+            vec![],
+            &["hierarchy.ron:2:", "Fly"],
+        ),
+        // Goals.
+        goal_case("goal: unknown object", "Reported(teapot)", &["teapot", "not an object"]),
+        goal_case("goal: unbalanced", "Reported(cup", &["closing `)`"]),
+        goal_case("goal: unknown fluent", "Flying(cup)", &["Flying/1", "not a fluent"]),
+        goal_case("goal: not a name", "Reported(c!p)", &["c!p", "not a name"]),
+        goal_case("goal: empty", "", &["not a fluent name"]),
+        // Map YAML and images.
+        map_case("map: YAML syntax", "image: m.pgm\nresolution: [0.05\n".into(), None, &["m.yaml:"]),
+        map_case("map: negative resolution", map_yaml("resolution: -1"), Some(room.clone()), &["m.yaml:6:", "resolution must be a positive number"]),
+        map_case("map: bad mode", map_yaml("mode: fancy"), Some(room.clone()), &["m.yaml:7:", "mode"]),
+        map_case("map: missing image", map_yaml(""), None, &["m.pgm", "cannot read"]),
+        map_case("map: image not an image", map_yaml(""), Some("hello".into()), &["m.pgm", "PGM or PNG"]),
+        map_case("map: no free cell", map_yaml(""), Some(pgm(8, 8, 0)), &["m.pgm", "no free cell"]),
+        // Semantics.
+        Case {
+            name: "semantics: RON syntax",
+            files: vec![("m.yaml", map_yaml("")), ("m.pgm", room.clone()), ("s.ron", "(\n  regions: [(name: \"a\" polygon: [])],\n)".into())],
+            args: s(&["world", "build", "--map", "{dir}/m.yaml", "--semantics", "{dir}/s.ron", "--out", "{dir}/out.ron"]),
+            code: 2,
+            expect: s(&["s.ron:2:"]),
+        },
+        // Plan JSON.
+        plan_case("plan: JSON syntax", "{\n  \"goal\": \"At(n2)\",\n  \"primitives\": [,]\n}", 2, &["p.json:3:"]),
+        plan_case("plan: no primitives", "{\"goal\": \"At(n2)\"}", 2, &["p.json", "primitives"]),
+        plan_case(
+            "plan: argument neither name nor number",
+            "{\"goal\": \"At(n2)\", \"primitives\": [{\"action\": \"Goto\", \"args\": [true, 100]}]}",
+            2,
+            &["p.json", "primitive 0", "neither a name nor a number"],
+        ),
+        plan_case("plan: no goal", "{\"primitives\": []}", 2, &["p.json", "goal"]),
+        plan_case(
+            "plan: unknown goal form",
+            "{\"goal\": \"Happy(n2)\", \"primitives\": []}",
+            2,
+            &["p.json", "Happy"],
+        ),
+        plan_case(
+            "plan: not executable",
+            "{\"goal\": \"At(n2)\", \"primitives\": [{\"action\": \"Goto\", \"args\": [\"n2\", 100]}, {\"action\": \"Fly\", \"args\": []}]}",
+            1,
+            &["primitive 1", "Fly"],
+        ),
+        // Arguments.
+        Case {
+            name: "args: --levels 0",
+            files: vec![("w.ron", WORLD.to_string())],
+            args: plan_args(w, "Reported(cup)", &["--levels", "0"]),
+            code: 2,
+            expect: s(&["--levels 0"]),
+        },
+        Case {
+            name: "args: unknown planner",
+            files: vec![("w.ron", WORLD.to_string())],
+            args: plan_args(w, "Reported(cup)", &["--planner", "magic"]),
+            code: 2,
+            expect: s(&["magic", "hipawo"]),
+        },
+    ]
+}
+
+#[test]
+fn every_malformed_input_is_refused_with_a_clear_message() {
+    let all = cases();
+    assert!(all.len() >= 30, "{} cases", all.len());
+    let mut failures = Vec::new();
+    for (i, c) in all.iter().enumerate() {
+        let dir = dir_of(&i.to_string());
+        for (rel, content) in &c.files {
+            let p = dir.join(rel);
+            std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+            std::fs::write(&p, fill(content, &dir)).unwrap();
+        }
+        let args: Vec<String> = c.args.iter().map(|a| fill(a, &dir)).collect();
+        let out = hipawo(&args);
+        let text = if c.code == 2 {
+            String::from_utf8_lossy(&out.stderr).into_owned()
+        } else {
+            String::from_utf8_lossy(&out.stdout).into_owned()
+        };
+        let mut problems = Vec::new();
+        if out.status.code() != Some(c.code) {
+            problems.push(format!("exit {:?}, not {}", out.status.code(), c.code));
+        }
+        for e in &c.expect {
+            let e = fill(e, &dir);
+            if !text.contains(&e) {
+                problems.push(format!("message lacks `{e}`"));
+            }
+        }
+        if c.code == 2 && !c.name.starts_with("args: unknown") {
+            if !out.stdout.is_empty() {
+                problems.push("something on stdout".into());
+            }
+            if text.trim_end().lines().count() != 1 {
+                problems.push("not one line".into());
+            }
+        }
+        if c.args.iter().any(|a| a.contains("out.ron")) && dir.join("out.ron").exists() {
+            problems.push("an output file was written".into());
+        }
+        if !problems.is_empty() {
+            failures.push(format!(
+                "{}: {}\n    {}",
+                c.name,
+                problems.join("; "),
+                text.trim_end()
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases:\n{}",
+        failures.len(),
+        all.len(),
+        failures.join("\n")
+    );
+}

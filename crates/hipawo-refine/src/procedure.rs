@@ -387,6 +387,7 @@ impl Run<'_> {
         leg: Option<Rc<Vec<f64>>>,
     ) -> Scope {
         Scope {
+            deadline: self.deadline,
             sources: Vec::new(),
             level: self.world_level(level),
             elements,
@@ -462,11 +463,12 @@ impl Run<'_> {
         }
     }
 
-    fn theory_for(&mut self, level: usize, scope: &Scope) -> Theory {
+    fn theory_for(&mut self, level: usize, scope: &Scope) -> Result<Theory, Fail> {
         let (theory, generated) =
-            update_domain_theory(&self.h.levels[level].theory, self.model, scope);
+            update_domain_theory(&self.h.levels[level].theory, self.model, scope)
+                .ok_or_else(|| budget_fail("time"))?;
         self.stats.facts += generated.facts as u64;
-        theory
+        Ok(theory)
     }
 
     /// Distance from every node to the end of a leg.
@@ -510,7 +512,7 @@ impl Run<'_> {
         let targets = self.task_elements(top);
         let mut scope = self.scope(top, all, targets, None);
         scope.sources = self.site_sources(top);
-        let theory = self.theory_for(top, &scope);
+        let theory = self.theory_for(top, &scope)?;
         let problem = Problem {
             initially: self.abstract_state(top),
             goal: vec![GoalLiteral {
@@ -633,7 +635,7 @@ impl Run<'_> {
         targets.dedup();
         let leg_potential = leg.as_ref().map(|l| self.potential(l));
         let scope = self.scope(lower, elements, targets, leg_potential);
-        let sub_theory = self.theory_for(lower, &scope);
+        let sub_theory = self.theory_for(lower, &scope)?;
         let initially = self.abstract_state(lower);
         let what = format!("`{step}` at level L{lower}");
         let (problem, abduce) = if self.planner == PlannerKind::Hipawo {
@@ -732,7 +734,7 @@ impl Run<'_> {
         let leg = None;
         let mut scope = self.scope(0, all, targets, leg);
         scope.sources = self.site_sources(0);
-        let theory = self.theory_for(0, &scope);
+        let theory = self.theory_for(0, &scope)?;
         let initially = self.abstract_state(0);
         let problem = Problem {
             initially: initially.clone(),

@@ -62,6 +62,8 @@ pub struct Scope {
     /// The L0 nodes the task is about (the goal's objects and nodes, the robot's start):
     /// with no leg known, `Next…Toward` facts lead to these inside a target element.
     pub task_nodes: Vec<u32>,
+    /// When to give up: generation stops (and returns `None`) once it has passed.
+    pub deadline: Option<std::time::Instant>,
 }
 
 /// Counts of what was generated, for the statistics.
@@ -71,26 +73,42 @@ pub struct Generated {
     pub facts: usize,
 }
 
-/// Returns `base` with the static facts of `scope` added.
+/// Returns `base` with the static facts of `scope` added; `None` if the scope's deadline
+/// passed first.
 pub fn update_domain_theory(
     base: &Theory,
     model: &WorldModel,
     scope: &Scope,
-) -> (Theory, Generated) {
+) -> Option<(Theory, Generated)> {
     let mut theory = base.clone();
-    let facts = facts(&theory, model, scope);
+    let facts = facts(&theory, model, scope)?;
     let count = facts.len();
-    for f in facts {
+    for (i, f) in facts.into_iter().enumerate() {
+        if i % 4096 == 4095
+            && scope
+                .deadline
+                .is_some_and(|d| std::time::Instant::now() >= d)
+        {
+            return None;
+        }
         theory
             .add_fact(f)
             .expect("vocabulary facts are declared statics");
     }
-    (theory, Generated { facts: count })
+    Some((theory, Generated { facts: count }))
 }
 
 /// The facts of `scope`, for the predicates `theory` declares, in the order they are to
-/// be tried.
-pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
+/// be tried; `None` if the scope's deadline passed first.
+pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<Term>> {
+    let mut ticks = 0u32;
+    let mut late = || {
+        ticks = ticks.wrapping_add(1);
+        ticks % 512 == 0
+            && scope
+                .deadline
+                .is_some_and(|d| std::time::Instant::now() >= d)
+    };
     let k = scope.level.index();
     let noun = scope.level.noun();
     let sym = Sym::new;
@@ -165,6 +183,9 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
             };
             let base = |x: u32| region.get(ds.as_ref().unwrap_or(&from_robot), x);
             for &a in &scope.elements {
+                if late() {
+                    return None;
+                }
                 if a == t {
                     continue;
                 }
@@ -298,6 +319,9 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
         let (dist, bearing, rotation) =
             (wants("Dist", 3), wants("Bearing", 3), wants("Rotation", 5));
         for &a in &scope.elements {
+            if late() {
+                return None;
+            }
             for &(b, w) in &model.edges[a as usize] {
                 if !in_scope.contains(&b) {
                     continue;
@@ -339,7 +363,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Vec<Term> {
             }
         }
     }
-    out
+    Some(out)
 }
 
 /// The L0 nodes of a region, with shortest-path distances computed inside it.

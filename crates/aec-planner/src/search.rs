@@ -100,8 +100,10 @@ impl<'t> Planner<'t> {
             theory: self.theory,
             config: &self.config,
             initially,
-            goal: problem.goal.clone(),
-            tasks: problem.tasks.clone(),
+            problem_goal: problem.goal.clone(),
+            problem_tasks: problem.tasks.clone(),
+            goal: Vec::new(),
+            tasks: Vec::new(),
             b: Bindings::new(),
             r: Residue::new(),
             choices: Vec::new(),
@@ -226,6 +228,10 @@ struct Search<'a> {
     theory: &'a Theory,
     config: &'a Config,
     initially: Vec<Term>,
+    /// The goal and tasks as given (their variables are clause-local).
+    problem_goal: Vec<GoalLiteral>,
+    problem_tasks: Vec<Term>,
+    /// The goal and tasks of the current round, with run-time variables.
     goal: Vec<GoalLiteral>,
     tasks: Vec<Term>,
     b: Bindings,
@@ -321,6 +327,31 @@ impl<'a> Search<'a> {
         self.b.clear();
         self.r.reset();
         self.choices.clear();
+        // The problem's variables (`At(X)`) become run-time variables of this round, one
+        // per name, shared between the goal and the tasks.
+        let mut nvars = 0u32;
+        for t in self
+            .problem_goal
+            .iter()
+            .map(|g| &g.fluent)
+            .chain(&self.problem_tasks)
+        {
+            t.for_each_var(&mut |v| nvars = nvars.max(v.0 + 1));
+        }
+        let mut env = Env::new(nvars as usize);
+        self.goal = self
+            .problem_goal
+            .iter()
+            .map(|g| GoalLiteral {
+                fluent: self.b.instantiate(&g.fluent, &mut env),
+                positive: g.positive,
+            })
+            .collect();
+        self.tasks = self
+            .problem_tasks
+            .iter()
+            .map(|t| self.b.instantiate(t, &mut env))
+            .collect();
         let goals: Vec<Goal> = self
             .goal
             .clone()
@@ -1235,7 +1266,10 @@ impl<'a> Search<'a> {
                 positive: g.positive,
             })
             .collect();
-        ec_logic::narrative::replay(self.theory, &self.initially, &actions, &goal).ok()?;
+        // The goal as given: a negated goal's variables are checked by negation as
+        // failure (no instance holds), whatever the search bound them to.
+        ec_logic::narrative::replay(self.theory, &self.initially, &actions, &self.problem_goal)
+            .ok()?;
         Some(Plan {
             events,
             orderings: self.r.orderings(),

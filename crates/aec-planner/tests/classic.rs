@@ -297,3 +297,23 @@ fn abduction_restricted_to_compounds_or_primitives() {
     );
     assert!(stats.abduced_events > 0);
 }
+
+#[test]
+fn a_goal_with_a_variable_is_any_instance() {
+    // Found by fuzzing: a goal's variables were used as run-time variables without being
+    // allocated (an index out of bounds). `At(X)` holds initially, for X = n1.
+    let mut d = domain("rooms-chain.ron");
+    d.problem.goal = vec![d.theory.parse_goal("At(X)").unwrap().0];
+    let (plan, _) = solve(&d);
+    assert!(plan.primitives().is_empty());
+    assert_eq!(plan.goal[0].fluent.to_string(), "At(n1)");
+    // `not At(X)` means, by negation as failure, that the robot is nowhere at the end:
+    // no plan does that (every Go puts it somewhere), and none is returned.
+    d.problem.goal = vec![d.theory.parse_goal("not At(X)").unwrap().0];
+    let config = Config {
+        max_depth: 3,
+        ..Config::default()
+    };
+    let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+    assert!(outcome.plan().is_none(), "{}", outcome.status());
+}

@@ -240,9 +240,14 @@ pub fn replay(
     }
     let mut b = Bindings::new();
     for g in goal {
+        // A goal's variables (`At(X)`) are its own: any instance will do.
+        let mut nvars = 0;
+        g.fluent
+            .for_each_var(&mut |v| nvars = nvars.max(v.0 as usize + 1));
+        let fluent = b.instantiate(&g.fluent, &mut Env::new(nvars));
         let holds = state.fluents.iter().any(|s| {
             let m = b.mark();
-            let u = b.unify(&g.fluent, s);
+            let u = b.unify(&fluent, s);
             b.undo(m);
             u
         });

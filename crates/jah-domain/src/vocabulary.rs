@@ -104,7 +104,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
     let mut ticks = 0u32;
     let mut late = || {
         ticks = ticks.wrapping_add(1);
-        ticks % 512 == 0
+        ticks.is_multiple_of(512)
             && scope
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d)

@@ -62,6 +62,8 @@ struct Cli {
 enum Command {
     /// Plan a goal in a world with a hierarchical domain (HiPAWO, or a baseline).
     Plan(plan_command::PlanArgs),
+    /// Write the task as flat PDDL (domain.pddl, problem.pddl) for other planners.
+    ExportPddl(ExportPddlArgs),
     /// Plan the problem of a single-level event-calculus domain file with the abductive
     /// planner (AEC).
     Aec(AecArgs),
@@ -73,6 +75,23 @@ enum Command {
     /// Replay a plan's primitives on a world: exit 0 only if it is executable and reaches
     /// its goal.
     Validate(ValidateArgs),
+}
+
+#[derive(clap::Args)]
+struct ExportPddlArgs {
+    /// The world file.
+    #[arg(long)]
+    world: PathBuf,
+    /// The goal: Reported(O), Found(O), At(N) or Delivered(O, N).
+    #[arg(long)]
+    goal: String,
+    /// The folder to write domain.pddl and problem.pddl into (made if missing).
+    #[arg(long)]
+    out: PathBuf,
+    /// Moves cost their length in centimetres (`:action-costs`); default: unit costs,
+    /// plain STRIPS.
+    #[arg(long)]
+    action_costs: bool,
 }
 
 #[derive(clap::Args)]
@@ -176,6 +195,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Plan(args) => plan_command::run(&args),
+        Command::ExportPddl(args) => export_pddl(&args),
         Command::Aec(args) => aec(&args),
         Command::World(WorldCommand::Show(args)) => world_show(&args),
         Command::World(WorldCommand::Build(args)) => world_build(&args),
@@ -265,6 +285,24 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
         let _ = std::fs::remove_file(&tmp);
         format!("{}: cannot write: {e}", path.display())
     })
+}
+
+fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, String> {
+    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let model = jah_domain::WorldModel::new(world);
+    let goal = hipawo_refine::parse_goal(&args.goal, &model).map_err(|e| format!("--goal: {e}"))?;
+    let task = hipawo_refine::pddl::export(&model, &goal, args.action_costs)
+        .map_err(|e| format!("--goal: {e}"))?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("{}: cannot make the folder: {e}", args.out.display()))?;
+    write_atomically(&args.out.join("domain.pddl"), task.domain.as_bytes())?;
+    write_atomically(&args.out.join("problem.pddl"), task.problem.as_bytes())?;
+    eprintln!(
+        "{}: domain.pddl, problem.pddl ({} nodes)",
+        args.out.display(),
+        model.node_count()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {

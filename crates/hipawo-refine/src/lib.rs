@@ -6,6 +6,7 @@
 //! only L0 primitives remain. The baselines of the paper's experiments (§6) share the
 //! code: `hp` (world abstraction, each refinement a fresh search), `ca` (compound actions
 //! on the L0 world at once) and `flat` (the AEC on L0 primitives). See [`procedure`].
+//! [`pddl`] writes the same task as flat PDDL for other planners.
 //!
 //! ```
 //! use hipawo_refine::{Limits, PlannerKind, Status, parse_goal, plan};
@@ -26,6 +27,7 @@
 #![forbid(unsafe_code)]
 
 pub mod goal;
+pub mod pddl;
 pub mod procedure;
 
 pub use goal::{Goal, parse_goal};

@@ -17,7 +17,7 @@
 //! | `SpaceIn(S, E)` | space S, named in the goal, is (in) E |
 //! | `Dist(A, B, D)` | L0: the edge A–B is D whole centimetres long |
 //! | `Bearing(A, B, H)` | L0: facing B from A is heading H (whole degrees from the start heading) |
-//! | `Rotation(H, A, B, LR, R)` | L0: at A with heading H, facing B takes a turn of R degrees LR |
+//! | `Rotation(A, H, B, LR, R)` | L0: at A with heading H, facing B takes a turn of R degrees LR |
 //!
 //! Only the predicates a theory declares are generated. The orderings are heuristic
 //! knowledge from the world model (distances to a target); they decide which choice the
@@ -356,7 +356,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
                         let lr = if lr == "left" { &left } else { &right };
                         out.push(app(
                             rotation_s,
-                            [Term::Int(h), term(a), term(b), lr.clone(), Term::Int(r)],
+                            [term(a), Term::Int(h), term(b), lr.clone(), Term::Int(r)],
                         ));
                     }
                 }

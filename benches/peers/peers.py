@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Side-by-side benchmark: hipawo against Fast Downward (lama-first) and pyperplan on the
+same tasks, whole-process wall times and plan lengths, in one run.
+
+    benches/peers/run.sh            # makes the virtual environment, then runs this
+
+Each task is a generated building (`cargo xtask gen-world`), goal Reported(cup). hipawo
+plans the world file; the peers plan the same task exported by `hipawo export-pddl`
+(flat STRIPS, turns folded into moves, unit costs). Times are whole processes (start to
+exit, parsing included), the median of --reps runs; a run over --timeout seconds counts
+as a timeout. Writes a Markdown table to stdout (and --out).
+"""
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import json
+
+SIZES = [  # (label, rooms, nodes per room)
+    ("400 nodes", "4x4", "5x5"),
+    ("1,600 nodes", "4x4", "10x10"),
+    ("10,000 nodes", "10x10", "10x10"),
+]
+
+
+def run(cmd, timeout, cwd=None):
+    t = time.perf_counter()
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=cwd)
+        return time.perf_counter() - t, p
+    except subprocess.TimeoutExpired:
+        return None, None
+
+
+def fd_driver():
+    import up_fast_downward
+
+    base = os.path.dirname(up_fast_downward.__file__)
+    for root, _, files in os.walk(base):
+        if "fast-downward.py" in files:
+            return os.path.join(root, "fast-downward.py")
+    raise SystemExit("fast-downward.py not found in " + base)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--hipawo", required=True)
+    ap.add_argument("--xtask", default="cargo xtask")
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--out")
+    ap.add_argument("--seed", default="3")
+    a = ap.parse_args()
+    fd = fd_driver()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, rooms, nodes in SIZES:
+            world = os.path.join(tmp, f"w-{rooms}-{nodes}.json")
+            subprocess.run(a.xtask.split() + ["gen-world", "--rooms", rooms, "--room-nodes", nodes,
+                                              "--seed", a.seed, "--out", world], check=True, capture_output=True)
+            pddl = os.path.join(tmp, f"pddl-{rooms}-{nodes}")
+            subprocess.run([a.hipawo, "export-pddl", "--world", world, "--goal", "Reported(cup)", "--out", pddl],
+                           check=True, capture_output=True)
+            dom, prob = os.path.join(pddl, "domain.pddl"), os.path.join(pddl, "problem.pddl")
+            planners = {
+                "hipawo": ([a.hipawo, "plan", "--world", world, "--goal", "Reported(cup)", "--format", "json"], None),
+                "fast-downward lama-first": ([sys.executable, fd, "--alias", "lama-first", dom, prob], "fd"),
+                "pyperplan gbf hff": ([os.path.join(os.path.dirname(sys.executable), "pyperplan"), "-s", "gbf", "-H", "hff", dom, prob], "pp"),
+            }
+            for name, (cmd, kind) in planners.items():
+                times, length = [], None
+                for _ in range(a.reps):
+                    cwd = tempfile.mkdtemp(dir=tmp)
+                    t, p = run(cmd, a.timeout, cwd=cwd)
+                    if t is None or p.returncode not in (0,):
+                        times = None
+                        break
+                    times.append(t)
+                    if kind is None:
+                        prims = json.loads(p.stdout)["primitives"]
+                        length = sum(1 for x in prims if x["action"] != "Turn")
+                    elif kind == "fd":
+                        with open(os.path.join(cwd, "sas_plan")) as f:
+                            length = sum(1 for l in f if l.startswith("("))
+                    else:
+                        with open(prob + ".soln") as f:
+                            length = sum(1 for l in f if l.startswith("("))
+                        os.remove(prob + ".soln")
+                rows.append((label, name, None if times is None else statistics.median(times), length))
+                print(f"{label:>14} {name:<26} {'timeout' if times is None else f'{statistics.median(times):.3f} s'} {length}",
+                      file=sys.stderr)
+    out = ["| task | planner | whole process (s, median) | plan length (moves + recognise + speak) | × hipawo |",
+           "|---|---|---:|---:|---:|"]
+    base = {r[0]: r[2] for r in rows if r[1] == "hipawo"}
+    for label, name, t, length in rows:
+        ratio = "" if t is None or not base.get(label) else f"{t / base[label]:.0f}"
+        out.append(f"| {label} | {name} | {'timeout' if t is None else f'{t:.3f}'} | {length if length is not None else '–'} | {ratio} |")
+    text = "\n".join(out) + "\n"
+    print(text)
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write(text)
+
+
+if __name__ == "__main__":
+    main()

@@ -143,6 +143,16 @@ impl StaticDb {
         });
     }
 
+    /// Number of clauses, all predicates together.
+    pub fn len(&self) -> usize {
+        self.preds.values().map(|p| p.clauses.len()).sum()
+    }
+
+    /// Whether there is no clause.
+    pub fn is_empty(&self) -> bool {
+        self.preds.values().all(|p| p.clauses.is_empty())
+    }
+
     /// Number of clauses of `name/arity`.
     pub fn count(&self, name: Sym, arity: usize) -> usize {
         self.preds

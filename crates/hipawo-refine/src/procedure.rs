@@ -750,9 +750,17 @@ impl Run<'_> {
             Abduce::Primitives
         };
         let what = format!("`{}` on the L0 world", self.goal.text);
-        let plan = self.solve(&theory, &problem, abduce, &what)?;
+        let result = self.solve(&theory, &problem, abduce, &what);
+        let plan = match result {
+            Ok(plan) => plan,
+            Err(fail) => {
+                drop_in_background(theory);
+                return Err(fail);
+            }
+        };
         self.advance(&theory, &initially, &plan)?;
         let mut roots = self.build(&plan, 0, &theory, None)?;
+        drop_in_background(theory);
         Ok(if roots.len() == 1 {
             roots.pop().expect("one root")
         } else {
@@ -762,6 +770,17 @@ impl Run<'_> {
                 children: roots,
             }
         })
+    }
+}
+
+/// Frees a theory of the whole L0 world (hundreds of thousands of facts, tens of
+/// milliseconds to free) on another thread, so that the answer, and a budget's end, do
+/// not wait for it.
+fn drop_in_background(theory: Theory) {
+    if theory.statics.len() > 50_000 {
+        let _ = std::thread::Builder::new()
+            .name("drop-theory".into())
+            .spawn(move || drop(theory));
     }
 }
 

@@ -83,12 +83,20 @@ pub fn update_domain_theory(
     let mut theory = base.clone();
     let facts = facts(&theory, model, scope)?;
     let count = facts.len();
-    for (i, f) in facts.into_iter().enumerate() {
-        if i % 4096 == 4095
+    let mut rest = facts.into_iter();
+    let mut i = 0usize;
+    while let Some(f) = rest.next() {
+        i += 1;
+        if i % 4096 == 0
             && scope
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d)
         {
+            // Freeing hundreds of thousands of terms takes tens of milliseconds: not on
+            // the caller's time.
+            let _ = std::thread::Builder::new()
+                .name("drop-facts".into())
+                .spawn(move || drop((rest, theory)));
             return None;
         }
         theory

@@ -87,7 +87,7 @@ pub fn update_domain_theory(
     let mut i = 0usize;
     while let Some(f) = rest.next() {
         i += 1;
-        if i % 4096 == 0
+        if i.is_multiple_of(4096)
             && scope
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d)

@@ -114,6 +114,9 @@ pub struct Plan {
     pub time_rank: Vec<usize>,
     /// The goal as proved (variables bound).
     pub goal: Vec<GoalLiteral>,
+    /// The fluents that hold after the primitives, from the validating replay (no
+    /// particular order).
+    pub final_state: Vec<Term>,
 }
 
 impl Plan {

@@ -1268,14 +1268,16 @@ impl<'a> Search<'a> {
             .collect();
         // The goal as given: a negated goal's variables are checked by negation as
         // failure (no instance holds), whatever the search bound them to.
-        ec_logic::narrative::replay(self.theory, &self.initially, &actions, &self.problem_goal)
-            .ok()?;
+        let end =
+            ec_logic::narrative::replay(self.theory, &self.initially, &actions, &self.problem_goal)
+                .ok()?;
         Some(Plan {
             events,
             orderings: self.r.orderings(),
             order: primitives,
             time_rank: rank,
             goal,
+            final_state: end.into_fluents(),
         })
     }
 }

@@ -55,6 +55,11 @@ impl State {
         self.fluents.contains(f)
     }
 
+    /// The fluents, in no particular order.
+    pub fn into_fluents(self) -> Vec<Term> {
+        self.fluents.into_iter().collect()
+    }
+
     /// The fluents, sorted by their text.
     pub fn sorted(&self) -> Vec<Term> {
         let mut v: Vec<Term> = self.fluents.iter().cloned().collect();

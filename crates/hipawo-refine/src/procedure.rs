@@ -677,7 +677,7 @@ impl Run<'_> {
         };
         let plan = self.solve(&sub_theory, &problem, abduce, &what)?;
         if lower == 0 {
-            self.advance(&sub_theory, &initially, &plan)?;
+            self.advance(&plan)?;
         }
         let mut children = self.build(&plan, lower, &sub_theory, leg)?;
         // HiPAWO's sub-plan has one root, the step's own decomposition: show its
@@ -695,16 +695,15 @@ impl Run<'_> {
 
     /// Executes an L0 sub-plan: its primitives join the plan, and the robot's state
     /// becomes the replayed final state.
-    fn advance(&mut self, theory: &Theory, initially: &[Term], plan: &Plan) -> Result<(), Fail> {
+    fn advance(&mut self, plan: &Plan) -> Result<(), Fail> {
+        // The planner replayed the sub-plan before returning it: its final state is the
+        // robot's state now.
         let actions = plan.primitives();
-        let end = narrative::replay(theory, initially, &actions, &[]).map_err(|e| Fail {
-            status: Status::NoPlan,
-            budget: None,
-            reason: format!("internal: a sub-plan does not replay: {e}"),
-        })?;
         self.primitives.extend(actions);
         let mut task = Vec::new();
-        for f in end.sorted() {
+        let mut end = plan.final_state.clone();
+        end.sort_by_cached_key(|t| t.to_string());
+        for f in end {
             match f.functor().map(|(s, _)| s.as_str()) {
                 Some("AtNode") => {
                     if let Some(n) = f.args()[0]
@@ -758,7 +757,7 @@ impl Run<'_> {
                 return Err(fail);
             }
         };
-        self.advance(&theory, &initially, &plan)?;
+        self.advance(&plan)?;
         let mut roots = self.build(&plan, 0, &theory, None)?;
         drop_in_background(theory);
         Ok(if roots.len() == 1 {

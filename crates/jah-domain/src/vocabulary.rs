@@ -376,8 +376,24 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
 
 /// The L0 nodes of a region, with shortest-path distances computed inside it.
 struct Region {
-    local: FxHashMap<u32, u32>,
+    local: LocalIndex,
     nodes: Vec<u32>,
+}
+
+/// Node → position in the region: a table when the region is most of the world, a map
+/// when it is a small part of it.
+enum LocalIndex {
+    Dense(Vec<u32>),
+    Sparse(FxHashMap<u32, u32>),
+}
+
+impl LocalIndex {
+    fn get(&self, n: u32) -> Option<u32> {
+        match self {
+            LocalIndex::Dense(v) => v.get(n as usize).copied().filter(|&i| i != u32::MAX),
+            LocalIndex::Sparse(m) => m.get(&n).copied(),
+        }
+    }
 }
 
 impl Region {
@@ -388,20 +404,30 @@ impl Region {
         }
         nodes.sort_unstable();
         nodes.dedup();
-        let local = nodes
-            .iter()
-            .enumerate()
-            .map(|(i, &n)| (n, i as u32))
-            .collect();
+        let local = if nodes.len() * 8 >= model.node_count() {
+            let mut v = vec![u32::MAX; model.node_count()];
+            for (i, &n) in nodes.iter().enumerate() {
+                v[n as usize] = i as u32;
+            }
+            LocalIndex::Dense(v)
+        } else {
+            LocalIndex::Sparse(
+                nodes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &n)| (n, i as u32))
+                    .collect(),
+            )
+        };
         Region { local, nodes }
     }
 
     fn contains(&self, n: u32) -> bool {
-        self.local.contains_key(&n)
+        self.local.get(n).is_some()
     }
 
     fn get(&self, d: &[f64], n: u32) -> f64 {
-        self.local.get(&n).map_or(f64::INFINITY, |&i| d[i as usize])
+        self.local.get(n).map_or(f64::INFINITY, |i| d[i as usize])
     }
 
     /// Distances from the nearest of `sources`, moving only inside the region.
@@ -415,7 +441,7 @@ impl Region {
         let mut d = vec![f64::INFINITY; self.nodes.len()];
         let mut heap = BinaryHeap::new();
         for &(s, c) in seeds {
-            if let Some(&i) = self.local.get(&s)
+            if let Some(i) = self.local.get(s)
                 && c < d[i as usize]
             {
                 d[i as usize] = c;
@@ -427,7 +453,7 @@ impl Region {
                 continue;
             }
             for &(m, w) in &model.edges[self.nodes[i as usize] as usize] {
-                if let Some(&j) = self.local.get(&m) {
+                if let Some(j) = self.local.get(m) {
                     let nd = dist + w;
                     if nd < d[j as usize] {
                         d[j as usize] = nd;

@@ -677,7 +677,7 @@ impl Run<'_> {
         };
         let plan = self.solve(&sub_theory, &problem, abduce, &what)?;
         if lower == 0 {
-            self.advance(&plan)?;
+            self.advance(&plan);
         }
         let mut children = self.build(&plan, lower, &sub_theory, leg)?;
         // HiPAWO's sub-plan has one root, the step's own decomposition: show its
@@ -695,11 +695,10 @@ impl Run<'_> {
 
     /// Executes an L0 sub-plan: its primitives join the plan, and the robot's state
     /// becomes the replayed final state.
-    fn advance(&mut self, plan: &Plan) -> Result<(), Fail> {
+    fn advance(&mut self, plan: &Plan) {
         // The planner replayed the sub-plan before returning it: its final state is the
         // robot's state now.
-        let actions = plan.primitives();
-        self.primitives.extend(actions);
+        self.primitives.extend(plan.primitives());
         let mut task = Vec::new();
         let mut end = plan.final_state.clone();
         end.sort_by_cached_key(|t| t.to_string());
@@ -723,7 +722,6 @@ impl Run<'_> {
             }
         }
         self.task_fluents = task;
-        Ok(())
     }
 
     /// CA and flat: one search on the L0 world.
@@ -757,7 +755,7 @@ impl Run<'_> {
                 return Err(fail);
             }
         };
-        self.advance(&plan)?;
+        self.advance(&plan);
         let mut roots = self.build(&plan, 0, &theory, None)?;
         drop_in_background(theory);
         Ok(if roots.len() == 1 {

@@ -347,3 +347,49 @@ fn from_a_real_map_to_a_valid_plan() {
         String::from_utf8_lossy(&check.stdout)
     );
 }
+
+#[test]
+fn one_level_and_goals_without_a_compound_root() {
+    // `--levels 1` plans on L0 alone; `Found(cup)` has no compound action that
+    // establishes it, so HiPAWO and CA abduce primitives for it too. Each plan validates.
+    let world = repo("domains/worlds/figure6.ron");
+    let dir = temp_dir("one-level");
+    for (goal, extra) in [
+        ("Reported(cup)", vec!["--levels", "1"]),
+        ("Found(cup)", vec![]),
+        ("Found(cup)", vec!["--planner", "ca"]),
+        ("At(n9)", vec!["--levels", "2"]),
+    ] {
+        let mut args = vec![
+            "plan", "--world", &world, "--goal", goal, "--format", "json",
+        ];
+        args.extend(extra.iter().copied());
+        let out = hipawo(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{goal} {extra:?}: {}",
+            stderr(&out)
+        );
+        let v = json(&out);
+        assert!(
+            !v["primitives"].as_array().unwrap().is_empty(),
+            "{goal} {extra:?}"
+        );
+        let file = dir.join("p.json");
+        std::fs::write(&file, &out.stdout).unwrap();
+        let check = hipawo(&[
+            "validate",
+            "--world",
+            &world,
+            "--plan",
+            file.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            check.status.code(),
+            Some(0),
+            "{goal} {extra:?}: {}",
+            String::from_utf8_lossy(&check.stdout)
+        );
+    }
+}

@@ -521,13 +521,13 @@ impl Run<'_> {
             }],
             tasks: Vec::new(),
         };
-        let abduce = if self.planner == PlannerKind::Hipawo {
-            Abduce::Compounds
-        } else {
-            Abduce::Primitives
-        };
+        let abduce = abduction(&theory, &self.goal.fluent, self.planner);
         let what = format!("`{}` at level L{top}", self.goal.text);
         let plan = self.solve(&theory, &problem, abduce, &what)?;
+        if top == 0 {
+            // One level only: the plan is already executable.
+            self.advance(&plan);
+        }
         let mut roots = self.build(&plan, top, &theory, None)?;
         Ok(if roots.len() == 1 {
             roots.pop().expect("one root")
@@ -741,11 +741,7 @@ impl Run<'_> {
             }],
             tasks: Vec::new(),
         };
-        let abduce = if self.planner == PlannerKind::Ca {
-            Abduce::Compounds
-        } else {
-            Abduce::Primitives
-        };
+        let abduce = abduction(&theory, &self.goal.fluent, self.planner);
         let what = format!("`{}` on the L0 world", self.goal.text);
         let result = self.solve(&theory, &problem, abduce, &what);
         let plan = match result {
@@ -778,6 +774,21 @@ fn drop_in_background(theory: Theory) {
         let _ = std::thread::Builder::new()
             .name("drop-theory".into())
             .spawn(move || drop(theory));
+    }
+}
+
+/// What a planner abduces for the goal: HiPAWO and CA compound actions only (every
+/// primitive then comes from a decomposition, and a failure is a proof), unless no
+/// compound action establishes the goal (`Found(cup)` in fetch-report, whose root is
+/// `FindObjandReport`) — then primitives too; HP and flat primitives only.
+fn abduction(theory: &Theory, goal: &Term, planner: PlannerKind) -> Abduce {
+    let compound_root = theory.initiators_of(goal).iter().any(|&ax| {
+        theory.action_kind(&theory.effects[ax].action) == Some(ec_logic::ActionKind::Compound)
+    });
+    match planner {
+        PlannerKind::Hipawo | PlannerKind::Ca if compound_root => Abduce::Compounds,
+        PlannerKind::Hipawo | PlannerKind::Ca => Abduce::Any,
+        PlannerKind::Hp | PlannerKind::Flat => Abduce::Primitives,
     }
 }
 

@@ -11,6 +11,7 @@
 //!
 //! - `hipawo plan --world W --goal G [--domain D] [--planner P]` plans a task with a
 //!   hierarchical domain (contract §1, §3).
+//! - `hipawo export-pddl --world W --goal G --out DIR` writes the task as flat PDDL.
 
 use aec_planner::{Config, Outcome, Plan, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};

@@ -234,6 +234,13 @@ pub fn plan(
         node: model.start,
         heading: 0,
         task_fluents: Vec::new(),
+        task_nodes: goal
+            .objects
+            .iter()
+            .chain(&goal.nodes)
+            .chain([&model.start])
+            .copied()
+            .collect(),
         potentials: FxHashMap::default(),
     };
     let result = match planner {
@@ -289,6 +296,8 @@ struct Run<'a> {
     heading: i64,
     /// Fluents other than the robot's pose that hold after the primitives so far.
     task_fluents: Vec<Term>,
+    /// The L0 nodes the task is about: the goal's objects and nodes, the robot's start.
+    task_nodes: Vec<u32>,
     potentials: FxHashMap<Vec<u32>, Rc<Vec<f64>>>,
 }
 
@@ -344,13 +353,7 @@ impl Run<'_> {
         let m = self.model;
         let w = self.world_level(level).index();
         let mut out: Vec<u32> = Vec::new();
-        for &n in self
-            .goal
-            .objects
-            .iter()
-            .chain(&self.goal.nodes)
-            .chain([&m.start])
-        {
+        for &n in &self.task_nodes {
             out.push(m.element_of(w, n));
         }
         for &s in &self.goal.spaces {
@@ -397,14 +400,7 @@ impl Run<'_> {
             targets,
             goal_nodes: self.goal.nodes.clone(),
             goal_spaces: self.goal.spaces.clone(),
-            task_nodes: self
-                .goal
-                .objects
-                .iter()
-                .chain(&self.goal.nodes)
-                .chain([&self.model.start])
-                .copied()
-                .collect(),
+            task_nodes: self.task_nodes.clone(),
         }
     }
 

@@ -767,9 +767,7 @@ impl Run<'_> {
 /// not wait for it.
 fn drop_in_background(theory: Theory) {
     if theory.statics.len() > 50_000 {
-        let _ = std::thread::Builder::new()
-            .name("drop-theory".into())
-            .spawn(move || drop(theory));
+        jah_domain::vocabulary::free_later(theory);
     }
 }
 

@@ -73,6 +73,14 @@ pub struct Generated {
     pub facts: usize,
 }
 
+/// Frees `value` on another thread: freeing the hundreds of thousands of terms of a
+/// whole-world theory takes tens of milliseconds, which should not be the caller's.
+pub fn free_later<T: Send + 'static>(value: T) {
+    let _ = std::thread::Builder::new()
+        .name("free-later".into())
+        .spawn(move || drop(value));
+}
+
 /// Returns `base` with the static facts of `scope` added; `None` if the scope's deadline
 /// passed first.
 pub fn update_domain_theory(
@@ -92,11 +100,7 @@ pub fn update_domain_theory(
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d)
         {
-            // Freeing hundreds of thousands of terms takes tens of milliseconds: not on
-            // the caller's time.
-            let _ = std::thread::Builder::new()
-                .name("drop-facts".into())
-                .spawn(move || drop((rest, theory)));
+            free_later((rest, theory));
             return None;
         }
         theory

@@ -41,6 +41,24 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
+/// Writes a plan's JSON to `file` and asserts `hipawo validate` accepts it on `world`.
+fn assert_validates(world: &str, plan_json: &[u8], file: &Path, context: &str) {
+    std::fs::write(file, plan_json).unwrap();
+    let check = hipawo(&[
+        "validate",
+        "--world",
+        world,
+        "--plan",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{context}: {}",
+        String::from_utf8_lossy(&check.stdout)
+    );
+}
+
 /// Writes a generated building; returns its path.
 fn generated(name: &str, p: &BuildingParams) -> String {
     let path = temp_dir(name).join("world.ron");
@@ -132,20 +150,7 @@ fn every_planner_gives_a_plan_validate_accepts() {
             }
             assert_eq!(out.status.code(), Some(0), "{planner} {goal}: {v}");
             let file = dir.join(format!("{domain}-{planner}.json"));
-            std::fs::write(&file, &out.stdout).unwrap();
-            let check = hipawo(&[
-                "validate",
-                "--world",
-                &world,
-                "--plan",
-                file.to_str().unwrap(),
-            ]);
-            assert_eq!(
-                check.status.code(),
-                Some(0),
-                "{planner} {goal}: {}",
-                String::from_utf8_lossy(&check.stdout)
-            );
+            assert_validates(&world, &out.stdout, &file, &format!("{planner} {goal}"));
         }
     }
 }
@@ -331,20 +336,11 @@ fn from_a_real_map_to_a_valid_plan() {
         "json",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let plan = dir.join("plan.json");
-    std::fs::write(&plan, &out.stdout).unwrap();
-    let check = hipawo(&[
-        "validate",
-        "--world",
+    assert_validates(
         world.to_str().unwrap(),
-        "--plan",
-        plan.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        check.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&check.stdout)
+        &out.stdout,
+        &dir.join("plan.json"),
+        &goal,
     );
 }
 
@@ -376,20 +372,11 @@ fn one_level_and_goals_without_a_compound_root() {
             !v["primitives"].as_array().unwrap().is_empty(),
             "{goal} {extra:?}"
         );
-        let file = dir.join("p.json");
-        std::fs::write(&file, &out.stdout).unwrap();
-        let check = hipawo(&[
-            "validate",
-            "--world",
+        assert_validates(
             &world,
-            "--plan",
-            file.to_str().unwrap(),
-        ]);
-        assert_eq!(
-            check.status.code(),
-            Some(0),
-            "{goal} {extra:?}: {}",
-            String::from_utf8_lossy(&check.stdout)
+            &out.stdout,
+            &dir.join("p.json"),
+            &format!("{goal} {extra:?}"),
         );
     }
 }

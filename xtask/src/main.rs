@@ -74,7 +74,7 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             }
         },
-        Some("segmentation-scores") => match segmentation_scores() {
+        Some("segmentation-scores") => match segmentation_scores(&args[1..]) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("xtask: {e}");
@@ -83,7 +83,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
+                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
             );
             ExitCode::from(2)
         }
@@ -92,8 +92,16 @@ fn main() -> ExitCode {
 
 /// Scores the room segmentation of each ipa map (and its furnished variant) against its
 /// ground truth, as `maps/README.md` describes.
-fn segmentation_scores() -> Result<(), String> {
+fn segmentation_scores(args: &[String]) -> Result<(), String> {
     use world_abstraction::occupancy::{Mode, load_image, load_map};
+    let pictures = match args {
+        [] => None,
+        [flag, dir] if flag == "--pictures" => Some(std::path::PathBuf::from(dir)),
+        _ => return Err("usage: cargo xtask segmentation-scores [--pictures DIR]".into()),
+    };
+    if let Some(dir) = &pictures {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
     use world_abstraction::{distance::DistanceField, gvd, segmentation as seg};
     let maps = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps");
     println!(
@@ -126,6 +134,17 @@ fn segmentation_scores() -> Result<(), String> {
                 &seg::SegmentationParams::default(),
             );
             let s = seg::score(&labels, &truth);
+            if let Some(dir) = &pictures {
+                let file = dir.join(format!(
+                    "segmentation-{name}{}.png",
+                    if variant.is_empty() { "" } else { "-furnished" }
+                ));
+                std::fs::write(
+                    &file,
+                    world_abstraction::picture::labels_png(&grid, &labels),
+                )
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            }
             println!(
                 "| {name}{variant} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} |",
                 s.segments,

@@ -27,6 +27,53 @@ pub fn map_png(grid: &OccupancyGrid) -> Vec<u8> {
     out.into_inner()
 }
 
+/// A room segmentation as a colour PNG: each region its own colour (the same label gives
+/// the same colour on every run), occupied cells black, unknown grey, free cells outside
+/// every region white; image row 0 at the top.
+pub fn labels_png(grid: &OccupancyGrid, labels: &crate::segmentation::Labels) -> Vec<u8> {
+    let (w, h) = (grid.width(), grid.height());
+    let mut img = image::RgbImage::new(w as u32, h as u32);
+    for y in 0..h {
+        for x in 0..w {
+            let l = if x < labels.width() && y < labels.height() {
+                labels.get(x, y)
+            } else {
+                0
+            };
+            let rgb = match (l, grid.get(x, y)) {
+                (0, 0) => [255, 255, 255],
+                (0, -1) => [205, 205, 205],
+                (0, _) => [0, 0, 0],
+                (l, _) => {
+                    // Golden-angle hues, fully saturated, light enough to see walls on.
+                    let hue = (f64::from(l) * 137.507_764) % 360.0;
+                    hsv_to_rgb(hue, 0.55, 0.95)
+                }
+            };
+            img.put_pixel(x as u32, (h - 1 - y) as u32, image::Rgb(rgb));
+        }
+    }
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png)
+        .expect("encoding a PNG in memory does not fail");
+    out.into_inner()
+}
+
+fn hsv_to_rgb(h: f64, s: f64, v: f64) -> [u8; 3] {
+    let c = v * s;
+    let x = c * (1.0 - ((h / 60.0) % 2.0 - 1.0).abs());
+    let (r, g, b) = match (h / 60.0) as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let m = v - c;
+    [r, g, b].map(|t| ((t + m) * 255.0).round() as u8)
+}
+
 /// The start of an SVG document one unit per cell, with the map drawn in it.
 fn svg_over_map(grid: &OccupancyGrid) -> String {
     let (w, h) = (grid.width(), grid.height());

@@ -361,13 +361,14 @@ fn gen_world(args: &[String]) -> Result<(), String> {
 }
 
 /// The fuzz targets of `fuzz/Cargo.toml`.
-const FUZZ_TARGETS: [&str; 8] = [
+const FUZZ_TARGETS: [&str; 9] = [
     "domain_file",
     "world_file",
     "hierarchy",
     "map_yaml",
     "map_image",
     "semantics",
+    "scene",
     "plan_json",
     "plan_request",
 ];

@@ -2,8 +2,8 @@
 //!
 //! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain
 //!   with the abductive planner (default: the shipped paper-navigation domain).
-//! - `hipawo world build --map M.yaml --out W.ron|W.json [--svg F.svg] [--labels F.png]`
-//!   builds a world file from a map; `hipawo world show --world W --format json` prints one.
+//! - `hipawo world build --map M.yaml|--scene S.ron --out W.ron|W.json [--svg F.svg]
+//!   [--labels F.png]` builds a world file from a map or an obstacle scene; `hipawo world show --world W --format json` prints one.
 //!
 //! - `hipawo render --world W [--plan P.json] --out F.svg` draws a world and a plan's path.
 //!
@@ -129,10 +129,15 @@ enum WorldCommand {
 }
 
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("input").required(true).args(["map", "scene"])))]
 struct BuildArgs {
-    /// The map's YAML file.
+    /// The map's YAML file (ROS map_server form).
     #[arg(long)]
-    map: PathBuf,
+    map: Option<PathBuf>,
+    /// Or an obstacle scene (RON: walls, boxes, discs, polygons), rasterised at its
+    /// resolution.
+    #[arg(long)]
+    scene: Option<PathBuf>,
     /// The world file to write (.ron or .json).
     #[arg(long)]
     out: PathBuf,
@@ -328,7 +333,17 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
         }
         None => None,
     };
-    let grid = occupancy::load_map(&args.map).map_err(|e| e.to_string())?;
+    let (grid, input) = match (&args.map, &args.scene) {
+        (Some(map), _) => (occupancy::load_map(map).map_err(|e| e.to_string())?, map),
+        (None, Some(scene)) => (
+            world_abstraction::scene::load_scene(scene).map_err(|e| e.to_string())?,
+            scene,
+        ),
+        (None, None) => return Err("give --map or --scene".into()),
+    };
+    if grid.free_count() == 0 {
+        return Err(format!("{}: no free cell", input.display()));
+    }
     let params = GvdParams {
         robot_radius: args.robot_radius,
         ..GvdParams::default()
@@ -341,7 +356,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
     )
     .map_err(|e| match &args.semantics {
         Some(s) if e.starts_with("region") => format!("{}: {e}", s.display()),
-        _ => format!("{}: {e}", args.map.display()),
+        _ => format!("{}: {e}", input.display()),
     })?;
     // Render everything first, write after: a failure leaves no partial output.
     let svg = args.svg.as_ref().map(|_| picture::world_svg(&grid, &built));

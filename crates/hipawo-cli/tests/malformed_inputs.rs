@@ -1,5 +1,6 @@
 //! Malformed inputs of every format the CLI reads — world files (RON, JSON), domain
-//! folders (manifest and theories), goal strings, map YAML and images, semantics files,
+//! folders (manifest and theories), goal strings, map YAML and images, obstacle scenes,
+//! semantics files,
 //! plan JSON, arguments — each with the exit status the contract gives and a message that
 //! names the file (line:column where the format has them) and the problem.
 
@@ -83,6 +84,26 @@ fn s(v: &[&str]) -> Vec<String> {
 }
 
 /// A map YAML with `line` appended (or replacing the defaults' key).
+fn scene_case(name: &'static str, scene: &str, expect: &[&str]) -> Case {
+    Case {
+        name,
+        files: vec![("s.ron", scene.to_string())],
+        args: [
+            "world",
+            "build",
+            "--scene",
+            "{dir}/s.ron",
+            "--out",
+            "{dir}/out.ron",
+        ]
+        .iter()
+        .map(|a| a.to_string())
+        .collect(),
+        code: 2,
+        expect: expect.iter().map(|e| e.to_string()).collect(),
+    }
+}
+
 fn map_yaml(extra: &str) -> String {
     let mut y = String::from(
         "image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
@@ -266,6 +287,13 @@ fn cases() -> Vec<Case> {
             code: 2,
             expect: s(&["s.ron:2:"]),
         },
+        // Obstacle scenes.
+        scene_case("scene: RON syntax", "(\n  resolution: 0.05,\n  size: (2.0, 1.0),\n  obstacles: [Circle(r: 1.0)],\n)", &["s.ron:4:"]),
+        scene_case("scene: negative radius", "(\n  resolution: 0.05,\n  size: (2.0, 1.0),\n  obstacles: [\n    Disc(centre: (1.0, 0.5), radius: -1.0),\n  ],\n)", &["s.ron:5:5:", "obstacle 1 (Disc)", "radius must be positive"]),
+        scene_case("scene: polygon of two corners", "(resolution: 0.05, size: (2.0, 1.0), obstacles: [Polygon([(0.0, 0.0), (1.0, 1.0)])])", &["s.ron:1:", "at least 3 corners"]),
+        scene_case("scene: too many cells", "(resolution: 0.0001, size: (100000.0, 100000.0))", &["s.ron", "cells"]),
+        scene_case("scene: zero resolution", "(resolution: 0.0, size: (2.0, 1.0))", &["s.ron", "resolution"]),
+        scene_case("scene: no free cell", "(resolution: 0.1, size: (1.0, 1.0), obstacles: [Box(centre: (0.5, 0.5), size: (2.0, 2.0))])", &["s.ron", "no free cell"]),
         // Plan JSON.
         plan_case("plan: JSON syntax", "{\n  \"goal\": \"At(n2)\",\n  \"primitives\": [,]\n}", 2, &["p.json:3:"]),
         plan_case("plan: no primitives", "{\"goal\": \"At(n2)\"}", 2, &["p.json", "primitives"]),

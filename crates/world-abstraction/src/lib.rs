@@ -1,8 +1,15 @@
 //! # world-abstraction — from an occupancy map to the hierarchy of places
 //!
-//! Today: [`occupancy`] reads ROS `map_server` maps (YAML + PGM/PNG) exactly as
+//! The pipeline: [`occupancy`] reads ROS `map_server` maps (YAML + PGM/PNG) exactly as
 //! `map_server` does, into an [`OccupancyGrid`] with the origin at the lower-left cell and
-//! y up.
+//! y up, or [`scene`] rasterises a building drawn as parry2d shapes; [`distance`] is the
+//! exact Euclidean distance transform; [`gvd`] the generalized Voronoi diagram with the
+//! robot radius as clearance; [`topology`] the L0 node graph (junctions, dead ends, nodes
+//! along long edges; edges with length, bearing and clearance); [`segmentation`] rooms by
+//! Voronoi critical points; [`semantics`] spaces and objects from a named-regions file;
+//! [`build`] the world model with entry nodes; [`world`] the world file of
+//! `docs/contract.md` §2; [`picture`] SVG and PNG pictures; [`execution`] the replay of a
+//! plan's primitives that `hipawo validate` runs; [`synthetic`] generated buildings.
 //!
 //! ```
 //! use world_abstraction::occupancy::load_map;
@@ -13,13 +20,20 @@
 //! assert_eq!((grid.width(), grid.height()), (864, 768));
 //! assert_eq!(grid.resolution, 0.05);
 //! assert!(grid.free_count() > 100_000);
-//! ```
 //!
-//! To come (issue "World abstraction"): obstacle scenes; the generalized Voronoi diagram of
-//! the free space (distance transform, skeleton with the robot radius as clearance, pruned
-//! spurs); the L0 node graph (junctions, dead ends, nodes along long edges; edges with
-//! length and bearing); spaces and rooms, from a semantics file or by room segmentation;
-//! entry nodes; the world file of `docs/contract.md` §2 and its pictures.
+//! // A scene: one wall with a door, rasterised at 5 cm.
+//! let scene = world_abstraction::scene::parse_scene(
+//!     "(resolution: 0.05, size: (4.0, 2.0), obstacles: [
+//!         Wall(from: (2.0, 0.0), to: (2.0, 0.8), thickness: 0.1),
+//!         Wall(from: (2.0, 1.6), to: (2.0, 2.0), thickness: 0.1),
+//!     ])",
+//!     Path::new("door.ron"),
+//! )
+//! .unwrap();
+//! let grid = world_abstraction::scene::rasterise(&scene);
+//! assert_eq!((grid.width(), grid.height()), (80, 40));
+//! assert!(!grid.is_free(40, 5) && grid.is_free(40, 24) && grid.is_free(10, 10));
+//! ```
 //!
 //! Architecture invariant: this crate knows nothing of the event calculus or planning.
 //! It builds and exports world models; the planner never sees a map.
@@ -33,6 +47,7 @@ pub mod execution;
 pub mod gvd;
 pub mod occupancy;
 pub mod picture;
+pub mod scene;
 pub mod segmentation;
 pub mod semantics;
 pub mod synthetic;

@@ -41,23 +41,40 @@ impl DistanceField {
         let is_site = |px: usize, py: usize| {
             px == 0 || py == 0 || px == pw - 1 || py == ph - 1 || obstacle(px - 1, py - 1)
         };
-        // Pass 1, along each column: distance to the nearest site in the column.
-        let mut col_d = vec![FAR; pw * ph];
+        // Pass 1, along each column: the nearest site in the column, by one sweep down and
+        // one up over whole rows (row-major: the sites are binary, so no envelope is
+        // needed here). Every column has a site in the padding's first and last rows.
         let mut col_arg = vec![0u32; pw * ph];
+        for y in 0..ph {
+            for x in 0..pw {
+                col_arg[y * pw + x] = if is_site(x, y) {
+                    y as u32
+                } else {
+                    col_arg[(y - 1) * pw + x]
+                };
+            }
+        }
+        for y in (0..ph - 1).rev() {
+            let (row, below) = col_arg[y * pw..(y + 2) * pw].split_at_mut(pw);
+            for (here, &next) in row.iter_mut().zip(below.iter()) {
+                // `next` is the nearest site at or after row y + 1 (or before it).
+                if next as usize > y && (next as usize - y) < (y - *here as usize) {
+                    *here = next;
+                }
+            }
+        }
+        let col_d: Vec<u64> = col_arg
+            .iter()
+            .enumerate()
+            .map(|(i, &sy)| {
+                let d = (i / pw).abs_diff(sy as usize) as u64;
+                d * d
+            })
+            .collect();
         let mut f = vec![FAR; ph.max(pw)];
         let mut d = vec![0u64; ph.max(pw)];
         let mut arg = vec![0usize; ph.max(pw)];
         let mut env = Envelope::new(ph.max(pw));
-        for x in 0..pw {
-            for (y, fy) in f[..ph].iter_mut().enumerate() {
-                *fy = if is_site(x, y) { 0 } else { FAR };
-            }
-            env.transform(&f[..ph], &mut d[..ph], &mut arg[..ph]);
-            for y in 0..ph {
-                col_d[y * pw + x] = d[y];
-                col_arg[y * pw + x] = arg[y] as u32;
-            }
-        }
         // Pass 2, along each row, over the column distances.
         let mut squared = vec![FAR; width * height];
         let mut nearest = vec![(0, 0); width * height];
@@ -100,6 +117,16 @@ impl DistanceField {
     /// Distance (cells) from cell `(x, y)` to the nearest obstacle.
     pub fn distance(&self, x: usize, y: usize) -> f64 {
         (self.squared(x, y) as f64).sqrt()
+    }
+
+    /// Squared distances of all cells, row-major from the bottom row.
+    pub fn squared_cells(&self) -> &[u64] {
+        &self.squared
+    }
+
+    /// Nearest obstacles of all cells, row-major from the bottom row.
+    pub fn nearest_cells(&self) -> &[(i32, i32)] {
+        &self.nearest
     }
 
     /// The nearest obstacle cell of `(x, y)`.

@@ -128,29 +128,25 @@ pub fn skeleton(field: &DistanceField, resolution: f64, params: &GvdParams) -> C
     let min_sq = (min_clearance * min_clearance).ceil() as u64;
     let sep_sq = (params.min_site_separation * params.min_site_separation).ceil() as i64;
     let mut band = CellSet::new(w, h);
+    let (sq, near) = (field.squared_cells(), field.nearest_cells());
+    // Whether cell `j` is clear and its nearest obstacle is far from `o`.
+    let apart = |j: usize, o: (i32, i32)| {
+        sq[j] >= min_sq && {
+            let (dx, dy) = (i64::from(near[j].0 - o.0), i64::from(near[j].1 - o.1));
+            dx * dx + dy * dy >= sep_sq
+        }
+    };
     for y in 0..h {
         for x in 0..w {
-            if field.squared(x, y) < min_sq {
+            let i = y * w + x;
+            if sq[i] < min_sq {
                 continue;
             }
-            let (ox, oy) = field.nearest(x, y);
-            let on_gvd = [(1i64, 0i64), (0, 1), (-1, 0), (0, -1)]
-                .iter()
-                .any(|&(dx, dy)| {
-                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                    if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
-                        return false;
-                    }
-                    if field.squared(nx as usize, ny as usize) < min_sq {
-                        return false;
-                    }
-                    let (px, py) = field.nearest(nx as usize, ny as usize);
-                    let (dx, dy) = (i64::from(px - ox), i64::from(py - oy));
-                    dx * dx + dy * dy >= sep_sq
-                });
-            if on_gvd {
-                band.set(x, y, true);
-            }
+            let o = near[i];
+            band.cells[i] = (x + 1 < w && apart(i + 1, o))
+                || (y + 1 < h && apart(i + w, o))
+                || (x > 0 && apart(i - 1, o))
+                || (y > 0 && apart(i - w, o));
         }
     }
     thin(&mut band);
@@ -169,22 +165,41 @@ pub fn skeleton(field: &DistanceField, resolution: f64, params: &GvdParams) -> C
 /// leaving the cells the robot fits in. Returns whether it added any cell.
 pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) -> bool {
     let (w, h) = (skel.width, skel.height);
-    let n = w * h;
+    // Padded by one ring of cells that are neither clear nor skeleton, so neighbour
+    // lookups need no bounds checks; indices are u32 to halve the memory traffic.
+    let pw = w + 2;
+    let pn = pw * (h + 2);
+    const NONE: u32 = u32::MAX;
+    let mut open = vec![false; pn];
+    let mut on = vec![false; pn];
+    for y in 0..h {
+        for x in 0..w {
+            open[(y + 1) * pw + x + 1] = clear(x, y);
+            on[(y + 1) * pw + x + 1] = skel.cells[y * w + x];
+        }
+    }
+    // NEIGHBOURS8's order.
+    let offsets: [isize; 8] = {
+        let pw = pw as isize;
+        [1, pw + 1, pw, pw - 1, -1, -pw - 1, -pw, 1 - pw]
+    };
+    let step = |i: u32, o: isize| (i as isize + o) as usize;
     // Component of each skeleton cell.
-    let mut comp = vec![usize::MAX; n];
-    let mut count = 0;
-    for start in 0..n {
-        if !skel.cells[start] || comp[start] != usize::MAX {
+    let mut owner = vec![NONE; pn];
+    let mut count = 0u32;
+    let mut stack = Vec::new();
+    for start in 0..pn {
+        if !on[start] || owner[start] != NONE {
             continue;
         }
-        comp[start] = count;
-        let mut stack = vec![start];
+        owner[start] = count;
+        stack.push(start as u32);
         while let Some(i) = stack.pop() {
-            for q in skel.neighbours8(i % w, i / w) {
-                let j = q.1 * w + q.0;
-                if comp[j] == usize::MAX {
-                    comp[j] = count;
-                    stack.push(j);
+            for &o in &offsets {
+                let j = step(i, o);
+                if on[j] && owner[j] == NONE {
+                    owner[j] = count;
+                    stack.push(j as u32);
                 }
             }
         }
@@ -195,39 +210,36 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) -> bo
     }
     // Breadth-first wavefronts from all components; `owner` is the component a cell was
     // reached from, `from` the cell it was reached from.
-    let mut owner = comp.clone();
-    let mut from = vec![usize::MAX; n];
-    let mut queue: std::collections::VecDeque<usize> =
-        (0..n).filter(|&i| comp[i] != usize::MAX).collect();
-    let mut sets: Vec<usize> = (0..count).collect();
-    fn find(sets: &mut [usize], mut a: usize) -> usize {
-        while sets[a] != a {
-            sets[a] = sets[sets[a]];
-            a = sets[a];
+    let mut from = vec![NONE; pn];
+    let mut queue: Vec<u32> = (0..pn as u32).filter(|&i| on[i as usize]).collect();
+    let mut sets: Vec<u32> = (0..count).collect();
+    fn find(sets: &mut [u32], mut a: u32) -> u32 {
+        while sets[a as usize] != a {
+            sets[a as usize] = sets[sets[a as usize] as usize];
+            a = sets[a as usize];
         }
         a
     }
     let mut bridges = Vec::new();
-    while let Some(i) = queue.pop_front() {
-        let (x, y) = (i % w, i / w);
-        for &(dx, dy) in &NEIGHBOURS8 {
-            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-            if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+    let mut head = 0;
+    while head < queue.len() {
+        let i = queue[head];
+        head += 1;
+        let oi = owner[i as usize];
+        for &o in &offsets {
+            let j = step(i, o);
+            if !open[j] {
                 continue;
             }
-            let j = ny as usize * w + nx as usize;
-            if !clear(nx as usize, ny as usize) {
-                continue;
-            }
-            if owner[j] == usize::MAX {
-                owner[j] = owner[i];
+            if owner[j] == NONE {
+                owner[j] = oi;
                 from[j] = i;
-                queue.push_back(j);
-            } else if owner[j] != owner[i] {
-                let (a, b) = (find(&mut sets, owner[i]), find(&mut sets, owner[j]));
+                queue.push(j as u32);
+            } else if owner[j] != oi {
+                let (a, b) = (find(&mut sets, oi), find(&mut sets, owner[j]));
                 if a != b {
-                    sets[a] = b;
-                    bridges.push((i, j));
+                    sets[a as usize] = b;
+                    bridges.push((i, j as u32));
                 }
             }
         }
@@ -236,9 +248,11 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) -> bo
     for (i, j) in bridges {
         for start in [i, j] {
             let mut k = start;
-            while k != usize::MAX && !skel.cells[k] {
-                skel.cells[k] = true;
-                k = from[k];
+            while k != NONE && !on[k as usize] {
+                on[k as usize] = true;
+                let (x, y) = (k as usize % pw - 1, k as usize / pw - 1);
+                skel.cells[y * w + x] = true;
+                k = from[k as usize];
             }
         }
     }
@@ -263,28 +277,34 @@ pub fn thin(set: &mut CellSet) {
         let pw = pw as isize;
         [pw, pw + 1, 1, 1 - pw, -pw, -pw - 1, -1, pw - 1]
     };
-    let mut to_clear = Vec::new();
-    loop {
-        let mut changed = false;
-        for pass in 0..2 {
-            to_clear.clear();
-            for &i in &live {
-                let n = offsets.map(|o| grid[(i as isize + o) as usize]);
-                let b: u8 = n.iter().sum();
-                if !(2..=6).contains(&b) {
-                    continue;
-                }
-                let a = (0..8).filter(|&k| n[k] == 0 && n[(k + 1) % 8] == 1).count();
-                if a != 1 {
-                    continue;
-                }
-                let (p2, p4, p6, p8) = (n[0], n[2], n[4], n[6]);
-                let ok = if pass == 0 {
+    // Whether a cell with neighbourhood byte `m` (bit k = P(k+2)) may be removed in each
+    // sub-pass: the Zhang–Suen conditions, tabulated once.
+    let removable: [[bool; 256]; 2] = std::array::from_fn(|pass| {
+        std::array::from_fn(|m| {
+            let n: [u8; 8] = std::array::from_fn(|k| ((m >> k) & 1) as u8);
+            let b: u8 = n.iter().sum();
+            let a = (0..8).filter(|&k| n[k] == 0 && n[(k + 1) % 8] == 1).count();
+            let (p2, p4, p6, p8) = (n[0], n[2], n[4], n[6]);
+            (2..=6).contains(&b)
+                && a == 1
+                && if pass == 0 {
                     p2 * p4 * p6 == 0 && p4 * p6 * p8 == 0
                 } else {
                     p2 * p4 * p8 == 0 && p2 * p6 * p8 == 0
-                };
-                if ok {
+                }
+        })
+    });
+    let mut to_clear = Vec::new();
+    loop {
+        let mut changed = false;
+        for table in &removable {
+            to_clear.clear();
+            for &i in &live {
+                let mut m = 0usize;
+                for (k, &o) in offsets.iter().enumerate() {
+                    m |= usize::from(grid[(i as isize + o) as usize]) << k;
+                }
+                if table[m] {
                     to_clear.push(i);
                 }
             }

@@ -70,18 +70,37 @@ impl Labels {
     /// From a raw row-major array (row 0 at the bottom); labels are renumbered 1.. in
     /// order of first appearance.
     pub fn from_raw(width: usize, height: usize, raw: &[u32]) -> Labels {
-        let mut map = HashMap::new();
+        // A table from raw label to new one when the raw labels are small (they count
+        // regions), a hash map otherwise.
+        let top = raw.iter().copied().max().unwrap_or(0) as usize;
         let mut labels = vec![0; width * height];
-        for (i, &r) in raw.iter().enumerate() {
-            if r != 0 {
-                let next = map.len() as u32 + 1;
-                labels[i] = *map.entry(r).or_insert(next);
+        let mut count = 0u32;
+        if top <= 4 * raw.len() + 1024 {
+            let mut table = vec![0u32; top + 1];
+            for (l, &r) in labels.iter_mut().zip(raw) {
+                if r != 0 {
+                    let t = &mut table[r as usize];
+                    if *t == 0 {
+                        count += 1;
+                        *t = count;
+                    }
+                    *l = *t;
+                }
             }
+        } else {
+            let mut map = HashMap::new();
+            for (l, &r) in labels.iter_mut().zip(raw) {
+                if r != 0 {
+                    let next = map.len() as u32 + 1;
+                    *l = *map.entry(r).or_insert(next);
+                }
+            }
+            count = map.len() as u32;
         }
         Labels {
             width,
             height,
-            count: map.len() as u32,
+            count,
             labels,
         }
     }

@@ -1,18 +1,21 @@
 #!/usr/bin/env python3
 """Side-by-side benchmark: hipawo against Fast Downward (lama-first) and pyperplan on the
-same tasks, whole-process wall times and plan lengths, in one run.
+same tasks as flat PDDL, and Aries (an HTN planner) on them as HDDL: whole-process wall
+times and plan lengths, in one run.
 
     benches/peers/run.sh            # makes the virtual environment, then runs this
 
 Each task is a generated building (`cargo xtask gen-world`), goal Reported(cup). hipawo
 plans the world file; the peers plan the same task exported by `hipawo export-pddl`
-(flat STRIPS, turns folded into moves, unit costs). Times are whole processes (start to
+(flat STRIPS, turns folded into moves, unit costs), and Aries its HDDL form (rooms >
+spaces > nodes as compound tasks, `benches/peers/htn.py`). Times are whole processes (start to
 exit, parsing included), the median of --reps runs; a run over --timeout seconds counts
 as a timeout. Writes a Markdown table to stdout (and --out).
 """
 
 import argparse
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -28,11 +31,16 @@ SIZES = [  # (label, rooms, nodes per room)
 
 
 def run(cmd, timeout, cwd=None):
+    """Runs cmd in its own process group (a timeout kills the planner's children too)."""
     t = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=cwd, start_new_session=True)
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=cwd)
-        return time.perf_counter() - t, p
+        out, err = proc.communicate(timeout=timeout)
+        return time.perf_counter() - t, subprocess.CompletedProcess(cmd, proc.returncode, out, err)
     except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
         return None, None
 
 
@@ -54,6 +62,7 @@ def main():
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--out")
     ap.add_argument("--seed", default="3")
+    ap.add_argument("--only", help="comma-separated planner names (substrings) to run")
     a = ap.parse_args()
     fd = fd_driver()
     rows = []
@@ -70,7 +79,12 @@ def main():
                 "hipawo": ([a.hipawo, "plan", "--world", world, "--goal", "Reported(cup)", "--format", "json"], None),
                 "fast-downward lama-first": ([sys.executable, fd, "--alias", "lama-first", dom, prob], "fd"),
                 "pyperplan gbf hff": ([os.path.join(os.path.dirname(sys.executable), "pyperplan"), "-s", "gbf", "-H", "hff", dom, prob], "pp"),
+                "aries (HDDL)": ([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "htn.py"),
+                                  os.path.join(pddl, "domain.hddl"), os.path.join(pddl, "problem.hddl")], "htn"),
             }
+            if a.only:
+                keep = [k.strip() for k in a.only.split(",")]
+                planners = {n: v for n, v in planners.items() if n == "hipawo" or any(k in n for k in keep)}
             for name, (cmd, kind) in planners.items():
                 times, length = [], None
                 for _ in range(a.reps):
@@ -83,6 +97,8 @@ def main():
                     if kind is None:
                         prims = json.loads(p.stdout)["primitives"]
                         length = sum(1 for x in prims if x["action"] != "Turn")
+                    elif kind == "htn":
+                        length = sum(1 for l in p.stdout.splitlines() if l.strip())
                     elif kind == "fd":
                         with open(os.path.join(cwd, "sas_plan")) as f:
                             length = sum(1 for l in f if l.startswith("("))

@@ -299,12 +299,15 @@ fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, String> {
     let goal = hipawo_refine::parse_goal(&args.goal, &model).map_err(|e| format!("--goal: {e}"))?;
     let task = hipawo_refine::pddl::export(&model, &goal, args.action_costs)
         .map_err(|e| format!("--goal: {e}"))?;
+    let htn = hipawo_refine::hddl::export(&model, &goal).map_err(|e| format!("--goal: {e}"))?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("{}: cannot make the folder: {e}", args.out.display()))?;
     write_atomically(&args.out.join("domain.pddl"), task.domain.as_bytes())?;
     write_atomically(&args.out.join("problem.pddl"), task.problem.as_bytes())?;
+    write_atomically(&args.out.join("domain.hddl"), htn.domain.as_bytes())?;
+    write_atomically(&args.out.join("problem.hddl"), htn.problem.as_bytes())?;
     eprintln!(
-        "{}: domain.pddl, problem.pddl ({} nodes)",
+        "{}: domain.pddl, problem.pddl, domain.hddl, problem.hddl ({} nodes)",
         args.out.display(),
         model.node_count()
     );

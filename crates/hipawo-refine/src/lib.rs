@@ -6,7 +6,8 @@
 //! only L0 primitives remain. The baselines of the paper's experiments (§6) share the
 //! code: `hp` (world abstraction, each refinement a fresh search), `ca` (compound actions
 //! on the L0 world at once) and `flat` (the AEC on L0 primitives). See [`procedure`].
-//! [`pddl`] writes the same task as flat PDDL for other planners.
+//! [`pddl`] writes the same task as flat PDDL for other planners, [`hddl`] as HDDL (the
+//! world's hierarchy as compound tasks) for HTN planners.
 //!
 //! ```
 //! use hipawo_refine::{Limits, PlannerKind, Status, parse_goal, plan};
@@ -27,6 +28,7 @@
 #![forbid(unsafe_code)]
 
 pub mod goal;
+pub mod hddl;
 pub mod pddl;
 pub mod procedure;
 

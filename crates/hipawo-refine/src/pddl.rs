@@ -22,7 +22,11 @@ pub struct PddlTask {
 }
 
 /// PDDL names for a list of names: valid, unique, stable.
-fn pddl_names(names: &[String], prefix: &str, taken: &mut HashSet<String>) -> Vec<String> {
+pub(crate) fn pddl_names(
+    names: &[String],
+    prefix: &str,
+    taken: &mut HashSet<String>,
+) -> Vec<String> {
     names
         .iter()
         .map(|n| {

@@ -140,6 +140,7 @@ pub mod experiments {
             nodes,
             edges,
             objects,
+            floors: Vec::new(),
         };
         WorldModel::new(check_world(world, "serpentine").expect("generated world"))
     }

@@ -83,7 +83,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K]"
+                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
             );
             ExitCode::from(2)
         }
@@ -344,6 +344,7 @@ fn gen_world(args: &[String]) -> Result<(), String> {
         spaces_per_room: number("--spaces", d.spaces_per_room as u64)? as usize,
         objects: number("--objects", d.objects as u64)? as usize,
         isolated_rooms: number("--isolated", 0)? as usize,
+        floors: number("--floors", 1)?.max(1) as usize,
         seed: number("--seed", d.seed)?,
         ..d
     };
@@ -351,7 +352,8 @@ fn gen_world(args: &[String]) -> Result<(), String> {
     world_abstraction::world::save_world(&world, std::path::Path::new(&out))
         .map_err(|e| e.to_string())?;
     eprintln!(
-        "{out}: {} rooms, {} spaces, {} nodes, {} edges",
+        "{out}: {} floors, {} rooms, {} spaces, {} nodes, {} edges",
+        world.floors.len().max(1),
         world.rooms.len(),
         world.spaces.len(),
         world.nodes.len(),

@@ -19,7 +19,7 @@ pub struct PlanArgs {
     #[arg(long)]
     pub goal: String,
     /// A hierarchical domain folder (with hierarchy.ron), or the name of a shipped one
-    /// (fetch-report, navigation, deliver); default: fetch-report.
+    /// (fetch-report, navigation, deliver, fetch-report-floors); default: fetch-report.
     #[arg(long)]
     pub domain: Option<String>,
     /// The planner.
@@ -67,7 +67,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
         load_hierarchy_with(&manifest, &shipped::read).map_err(|e| e.to_string())?
     } else {
         return Err(format!(
-            "{name}: no such domain folder (shipped domains: fetch-report, navigation, deliver)"
+            "{name}: no such domain folder (shipped domains: fetch-report, navigation, deliver, fetch-report-floors)"
         ));
     };
     if let Some(n) = args.levels {

@@ -27,6 +27,9 @@ pub const FILES: &[(&str, &str)] = shipped![
     "deliver/rooms.ron",
     "deliver/spaces.ron",
     "deliver/nodes.ron",
+    "fetch-report-floors/hierarchy.ron",
+    "fetch-report-floors/floors.ron",
+    "fetch-report-floors/rooms.ron",
     "worlds/figure4.ron",
     "worlds/figure6.ron",
 ];

@@ -242,7 +242,7 @@ fn bad_requests_exit_2_with_one_message() {
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (
             vec!["--goal", "Reported(teapot)"],
-            "`teapot` is not an object, node, space or room",
+            "`teapot` is not an object, node, space, room or floor",
         ),
         (vec!["--goal", "Reported(cup"], "closing `)`"),
         (vec!["--goal", "Flying(cup)"], "`Flying/1` is not a fluent"),

@@ -82,12 +82,12 @@ pub fn parse_goal(text: &str, model: &WorldModel) -> Result<Goal, String> {
             goal.spaces.push(s);
             known = true;
         }
-        if model.levels[2].index.contains_key(*a) {
+        if model.levels[2].index.contains_key(*a) || model.levels[3].index.contains_key(*a) {
             known = true;
         }
         if !known {
             return Err(format!(
-                "goal `{t}`: `{a}` is not an object, node, space or room of the world"
+                "goal `{t}`: `{a}` is not an object, node, space, room or floor of the world"
             ));
         }
         terms.push(Term::sym(a));

@@ -334,6 +334,12 @@ impl Run<'_> {
                 [m.levels[2].terms[m.element_of(2, node) as usize].clone()],
             ));
         }
+        if declared("AtFloor") {
+            s.push(Term::app(
+                "AtFloor",
+                [m.levels[3].terms[m.element_of(3, node) as usize].clone()],
+            ));
+        }
         if self.world_level(level) == WorldLevel::Nodes && declared("At") {
             s.push(Term::app("At", [m.levels[0].terms[node as usize].clone()]));
         }

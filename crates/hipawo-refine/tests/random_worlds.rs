@@ -168,3 +168,70 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn buildings_of_floors_plan_valid_and_near_shortest_with_four_levels() {
+    let floors = load_hierarchy(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report-floors"),
+    )
+    .unwrap();
+    assert_eq!(floors.levels.len(), 4);
+    let mut ratios = Vec::new();
+    for seed in 1..=24u64 {
+        let p = BuildingParams {
+            floors: 2 + seed as usize % 4,
+            ..params(seed)
+        };
+        let world = check_world(building(&p), "generated").unwrap();
+        assert_eq!(world.world.floors.len(), p.floors, "seed {seed}");
+        let d = shortest_from_start(&world);
+        let cup = world.node(&world.world.objects[0].node).unwrap();
+        let model = WorldModel::new(world.clone());
+        assert_eq!(
+            model.levels[3].len(),
+            p.floors,
+            "seed {seed}: {:?}",
+            model.splits
+        );
+        let goal = parse_goal("Reported(cup)", &model).unwrap();
+        let r = plan(
+            &floors,
+            &model,
+            &goal,
+            PlannerKind::Hipawo,
+            &Limits::default(),
+        )
+        .unwrap();
+        assert_eq!(r.status, Status::Found, "seed {seed}: {:?}", r.reason);
+        assert!(
+            r.tree
+                .as_ref()
+                .is_some_and(|t| t.level == 3 && t.children.iter().any(|c| c.level == 3)),
+            "seed {seed}: no L3 step"
+        );
+        let done = execute(&world, &to_primitives(&r.primitives))
+            .unwrap_or_else(|e| panic!("seed {seed}: the plan does not execute: {e}"));
+        assert!(
+            goal_holds(&world, &done, "Reported(cup)").unwrap(),
+            "seed {seed}"
+        );
+        let best = 2.0 * d[cup];
+        let ratio = if best == 0.0 {
+            1.0
+        } else {
+            done.distance / best
+        };
+        assert!(
+            (1.0 - 1e-9..=1.10).contains(&ratio),
+            "seed {seed}: ratio {ratio}"
+        );
+        ratios.push(ratio);
+    }
+    ratios.sort_by(f64::total_cmp);
+    eprintln!(
+        "{} buildings of 2–5 floors: distance / shortest median {:.4}, max {:.4}",
+        ratios.len(),
+        ratios[ratios.len() / 2],
+        ratios[ratios.len() - 1]
+    );
+}

@@ -181,7 +181,7 @@ pub fn load_hierarchy_with(
                 message: format!(
                     "level {i} of the list plans over {:?}, but the levels must be, highest first, {}",
                     lf.world,
-                    ["rooms", "spaces", "nodes"][3 - count.min(3)..].join(", ")
+                    ["floors", "rooms", "spaces", "nodes"][4 - count.min(4)..].join(", ")
                 ),
             });
         }

@@ -22,7 +22,7 @@ use std::collections::{BTreeSet, VecDeque};
 use world_abstraction::error::FileError;
 
 /// Fluents abstracted from level to level (the robot's location), not shared.
-pub const POSE_FLUENTS: [&str; 4] = ["AtNode", "AtSpace", "AtRoom", "Heading"];
+pub const POSE_FLUENTS: [&str; 5] = ["AtNode", "AtSpace", "AtRoom", "AtFloor", "Heading"];
 
 type Name = (Sym, usize);
 

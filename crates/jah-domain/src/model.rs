@@ -23,6 +23,8 @@ pub enum WorldLevel {
     Spaces = 1,
     /// L2: rooms.
     Rooms = 2,
+    /// L3: floors (a world without floors has one, `building`).
+    Floors = 3,
 }
 
 impl WorldLevel {
@@ -37,16 +39,19 @@ impl WorldLevel {
             0 => Some(WorldLevel::Nodes),
             1 => Some(WorldLevel::Spaces),
             2 => Some(WorldLevel::Rooms),
+            3 => Some(WorldLevel::Floors),
             _ => None,
         }
     }
 
-    /// The element kind as it appears in predicate names: `Node`, `Space`, `Room`.
+    /// The element kind as it appears in predicate names: `Node`, `Space`, `Room`,
+    /// `Floor`.
     pub fn noun(self) -> &'static str {
         match self {
             WorldLevel::Nodes => "Node",
             WorldLevel::Spaces => "Space",
             WorldLevel::Rooms => "Room",
+            WorldLevel::Floors => "Floor",
         }
     }
 }
@@ -90,8 +95,8 @@ impl Elements {
 pub struct WorldModel {
     /// The world file it was made from.
     pub world: CheckedWorld,
-    /// Elements of L0 (nodes), L1 (spaces), L2 (rooms).
-    pub levels: [Elements; 3],
+    /// Elements of L0 (nodes), L1 (spaces), L2 (rooms), L3 (floors).
+    pub levels: [Elements; 4],
     /// Node positions, metres.
     pub xy: Vec<(f64, f64)>,
     /// Each node's neighbours with the edge length in metres, ascending by node, without
@@ -177,7 +182,7 @@ impl WorldModel {
             .map(|&s| room_index[w.spaces[s].room.as_str()])
             .collect();
         let piece_neighbours = neighbours_of(&spaces.of_node, spaces.len(), &nodes.neighbours);
-        let (rooms_over_pieces, _) = pieces(
+        let (rooms_over_pieces, room_origin) = pieces(
             spaces.len(),
             &room_of_piece,
             &room_names,
@@ -204,9 +209,52 @@ impl WorldModel {
         rooms.members = members_of(&room_of_node, rooms.names.len());
         rooms.neighbours = neighbours_of(&room_of_node, rooms.names.len(), &nodes.neighbours);
 
+        // L3: floors, over room pieces, split likewise; one floor, `building`, when the
+        // file names none.
+        let (floor_names, floor_of_room): (Vec<String>, Vec<usize>) = if w.floors.is_empty() {
+            (vec!["building".to_owned()], vec![0; room_names.len()])
+        } else {
+            let mut of = vec![0; room_names.len()];
+            for (f, floor) in w.floors.iter().enumerate() {
+                for r in &floor.rooms {
+                    of[room_index[r.as_str()]] = f;
+                }
+            }
+            (w.floors.iter().map(|f| f.name.clone()).collect(), of)
+        };
+        let mut unreported = Vec::new();
+        let floor_of_piece: Vec<usize> = room_origin.iter().map(|&r| floor_of_room[r]).collect();
+        let (floors_over_pieces, _) = pieces(
+            rooms.names.len(),
+            &floor_of_piece,
+            &floor_names,
+            |p| rooms.neighbours[p].iter().map(|&q| q as usize).collect(),
+            // A building that is not connected is not worth a word when it has no
+            // floors: the default floor's pieces go unreported.
+            if w.floors.is_empty() {
+                &mut unreported
+            } else {
+                &mut splits
+            },
+        );
+        rooms.parent = floors_over_pieces.of_node.clone();
+        let floor_of_node: Vec<u32> = room_of_node
+            .iter()
+            .map(|&r| rooms.parent[r as usize])
+            .collect();
+        let mut floors = Elements {
+            names: floors_over_pieces.names,
+            terms: floors_over_pieces.terms,
+            of_node: floor_of_node.clone(),
+            ..Elements::default()
+        };
+        floors.members = members_of(&floor_of_node, floors.names.len());
+        floors.neighbours = neighbours_of(&floor_of_node, floors.names.len(), &nodes.neighbours);
+
         spaces.children = members_of(&nodes.parent, spaces.names.len());
         rooms.children = members_of(&spaces.parent, rooms.names.len());
-        let mut levels = [nodes, spaces, rooms];
+        floors.children = members_of(&rooms.parent, floors.names.len());
+        let mut levels = [nodes, spaces, rooms, floors];
         for l in &mut levels {
             l.index = l
                 .names

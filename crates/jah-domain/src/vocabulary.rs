@@ -2,7 +2,7 @@
 //! level's world model for one (sub-)problem.
 //!
 //! The world vocabulary (predicate names and meanings, for a level whose elements are of
-//! kind `K` — `Node`, `Space` or `Room` — and whose parents are of kind `P`):
+//! kind `K` — `Node`, `Space`, `Room` or `Floor` — and whose parents are of kind `P`):
 //!
 //! | predicate | meaning |
 //! |---|---|
@@ -313,11 +313,11 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
     }
     if k >= 1 && wants("SpaceIn", 2) {
         for &s in &scope.goal_spaces {
-            let e = if k == 1 {
-                s
-            } else {
-                model.levels[1].parent[s as usize]
-            };
+            // The space's element at this level: itself, its room, its room's floor.
+            let mut e = s;
+            for up in 1..k {
+                e = model.levels[up].parent[e as usize];
+            }
             out.push(app(
                 sym("SpaceIn"),
                 [model.levels[1].terms[s as usize].clone(), term(e)],

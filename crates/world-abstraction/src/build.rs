@@ -189,6 +189,7 @@ pub fn build_world(
             edges,
             objects,
             robot,
+            floors: Vec::new(),
         },
         graph,
         skeleton,

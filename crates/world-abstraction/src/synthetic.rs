@@ -1,10 +1,10 @@
 //! Generated buildings: rooms on a grid, each a jittered lattice of navigation nodes split
-//! into spaces, joined by doors. For tests, benchmarks and experiments at any size; the
+//! into spaces, joined by doors; optionally several floors of them, joined by stairs. For tests, benchmarks and experiments at any size; the
 //! same parameters and seed give the same world on every machine (the generator has its
 //! own fixed pseudo-random sequence, SplitMix64, rather than a library's, whose streams
 //! may change between versions).
 
-use crate::world::{Node, Object, Robot, Space, World};
+use crate::world::{Floor, Node, Object, Robot, Space, World};
 
 /// Shape of a generated building.
 #[derive(Clone, Debug)]
@@ -30,6 +30,11 @@ pub struct BuildingParams {
     pub isolated_rooms: usize,
     /// Objects, placed at random nodes, named `cup`, `obj1`, `obj2`, ….
     pub objects: usize,
+    /// Floors (at least 1), each its own grid of rooms over the same ground plan, floor
+    /// `k + 1` above floor `k`, joined by one staircase: an edge from a node of a random
+    /// room of floor `k` to the neighbouring lattice position of the same room above.
+    /// With more than one, the world file names its floors `f1`, `f2`, ….
+    pub floors: usize,
     /// The seed.
     pub seed: u64,
 }
@@ -46,6 +51,7 @@ impl Default for BuildingParams {
             extra_doors: 0.3,
             isolated_rooms: 0,
             objects: 3,
+            floors: 1,
             seed: 1,
         }
     }
@@ -85,108 +91,139 @@ pub fn building(p: &BuildingParams) -> World {
     let mut spaces = Vec::new();
     let mut nodes = Vec::new();
     let mut edges = Vec::new();
+    let per_floor = rx * ry;
     let id = |room: usize, i: usize, j: usize| room * nx * ny + j * nx + i;
-    for r in 0..rx * ry {
-        let (cx, cy) = (r % rx, r / rx);
-        let room = format!("r{}", r + 1);
-        // Cut the lattice into blocks: 2 spaces split along the longer side, 3 or 4 in
-        // both directions.
-        let k = p.spaces_per_room.clamp(1, 4);
-        let cut_x = if k >= 2 { nx / 2 } else { nx };
-        let cut_y = if k >= 3 { ny / 2 } else { ny };
-        let space_of = |i: usize, j: usize| -> usize {
-            let a = usize::from(i >= cut_x && k >= 2);
-            let b = usize::from(j >= cut_y && k >= 3);
-            match (k, a, b) {
-                (3, 1, _) => 1,
-                (3, 0, b) => 2 * b,
-                _ => a + 2 * b,
-            }
-        };
-        let mut used = [false; 4];
-        for j in 0..ny {
-            for i in 0..nx {
-                used[space_of(i, j).min(3)] = true;
-            }
-        }
-        for (s, &u) in used.iter().enumerate() {
-            if u {
-                spaces.push(Space {
-                    name: format!("r{}s{}", r + 1, s + 1),
-                    room: room.clone(),
-                });
-            }
-        }
-        for j in 0..ny {
-            for i in 0..nx {
-                let x =
-                    cx as f64 * room_w + i as f64 * p.spacing + (rng.unit() * 2.0 - 1.0) * jitter;
-                let y =
-                    cy as f64 * room_h + j as f64 * p.spacing + (rng.unit() * 2.0 - 1.0) * jitter;
-                nodes.push(Node {
-                    name: format!("n{}", nodes.len() + 1),
-                    space: format!("r{}s{}", r + 1, space_of(i, j) + 1),
-                    x: (x * 1000.0).round() / 1000.0,
-                    y: (y * 1000.0).round() / 1000.0,
-                    clearance: None,
-                });
-                if i + 1 < nx {
-                    edges.push((id(r, i, j), id(r, i + 1, j)));
+    let mut floors = Vec::new();
+    for floor in 0..p.floors.max(1) {
+        let base = floor * per_floor;
+        for local in 0..rx * ry {
+            let r = base + local;
+            let (cx, cy) = (local % rx, local / rx);
+            let room = format!("r{}", r + 1);
+            // Cut the lattice into blocks: 2 spaces split along the longer side, 3 or 4 in
+            // both directions.
+            let k = p.spaces_per_room.clamp(1, 4);
+            let cut_x = if k >= 2 { nx / 2 } else { nx };
+            let cut_y = if k >= 3 { ny / 2 } else { ny };
+            let space_of = |i: usize, j: usize| -> usize {
+                let a = usize::from(i >= cut_x && k >= 2);
+                let b = usize::from(j >= cut_y && k >= 3);
+                match (k, a, b) {
+                    (3, 1, _) => 1,
+                    (3, 0, b) => 2 * b,
+                    _ => a + 2 * b,
                 }
-                if j + 1 < ny {
-                    edges.push((id(r, i, j), id(r, i, j + 1)));
+            };
+            let mut used = [false; 4];
+            for j in 0..ny {
+                for i in 0..nx {
+                    used[space_of(i, j).min(3)] = true;
                 }
-                if i + 1 < nx && j + 1 < ny && rng.unit() < p.diagonals {
-                    if rng.unit() < 0.5 {
-                        edges.push((id(r, i, j), id(r, i + 1, j + 1)));
-                    } else {
-                        edges.push((id(r, i + 1, j), id(r, i, j + 1)));
+            }
+            for (s, &u) in used.iter().enumerate() {
+                if u {
+                    spaces.push(Space {
+                        name: format!("r{}s{}", r + 1, s + 1),
+                        room: room.clone(),
+                    });
+                }
+            }
+            for j in 0..ny {
+                for i in 0..nx {
+                    let x = cx as f64 * room_w
+                        + i as f64 * p.spacing
+                        + (rng.unit() * 2.0 - 1.0) * jitter;
+                    let y = cy as f64 * room_h
+                        + j as f64 * p.spacing
+                        + (rng.unit() * 2.0 - 1.0) * jitter;
+                    nodes.push(Node {
+                        name: format!("n{}", nodes.len() + 1),
+                        space: format!("r{}s{}", r + 1, space_of(i, j) + 1),
+                        x: (x * 1000.0).round() / 1000.0,
+                        y: (y * 1000.0).round() / 1000.0,
+                        clearance: None,
+                    });
+                    if i + 1 < nx {
+                        edges.push((id(r, i, j), id(r, i + 1, j)));
+                    }
+                    if j + 1 < ny {
+                        edges.push((id(r, i, j), id(r, i, j + 1)));
+                    }
+                    if i + 1 < nx && j + 1 < ny && rng.unit() < p.diagonals {
+                        if rng.unit() < 0.5 {
+                            edges.push((id(r, i, j), id(r, i + 1, j + 1)));
+                        } else {
+                            edges.push((id(r, i + 1, j), id(r, i, j + 1)));
+                        }
                     }
                 }
             }
+            rooms.push(room);
         }
-        rooms.push(room);
-    }
-    // Doors: a random spanning tree of the room grid, then extra doors.
-    let mut walls = Vec::new();
-    for r in 0..rx * ry {
-        let (cx, cy) = (r % rx, r / rx);
-        if cx + 1 < rx {
-            walls.push((r, r + 1, true));
+        // Doors: a random spanning tree of the room grid, then extra doors.
+        let mut walls = Vec::new();
+        for r in 0..rx * ry {
+            let (cx, cy) = (r % rx, r / rx);
+            if cx + 1 < rx {
+                walls.push((r, r + 1, true));
+            }
+            if cy + 1 < ry {
+                walls.push((r, r + rx, false));
+            }
         }
-        if cy + 1 < ry {
-            walls.push((r, r + rx, false));
+        for i in (1..walls.len()).rev() {
+            let j = rng.below(i + 1);
+            walls.swap(i, j);
         }
-    }
-    for i in (1..walls.len()).rev() {
-        let j = rng.below(i + 1);
-        walls.swap(i, j);
-    }
-    let mut parent: Vec<usize> = (0..rx * ry).collect();
-    fn find(parent: &mut [usize], mut a: usize) -> usize {
-        while parent[a] != a {
-            parent[a] = parent[parent[a]];
-            a = parent[a];
+        let mut parent: Vec<usize> = (0..rx * ry).collect();
+        fn find(parent: &mut [usize], mut a: usize) -> usize {
+            while parent[a] != a {
+                parent[a] = parent[parent[a]];
+                a = parent[a];
+            }
+            a
         }
-        a
-    }
-    let mut isolated = vec![false; rx * ry];
-    for _ in 0..p.isolated_rooms.min(rx * ry) {
-        isolated[rng.below(rx * ry)] = true;
-    }
-    for (a, b, horizontal) in walls {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-        let tree = ra != rb;
-        if !(tree || rng.unit() < p.extra_doors) || isolated[a] || isolated[b] {
-            continue;
+        let mut isolated = vec![false; rx * ry];
+        for _ in 0..p.isolated_rooms.min(rx * ry) {
+            isolated[rng.below(rx * ry)] = true;
         }
-        parent[ra] = rb;
-        if horizontal {
-            let j = rng.below(ny);
-            edges.push((id(a, nx - 1, j), id(b, 0, j)));
-        } else {
-            let i = rng.below(nx);
-            edges.push((id(a, i, ny - 1), id(b, i, 0)));
+        for (a, b, horizontal) in walls {
+            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+            let tree = ra != rb;
+            if !(tree || rng.unit() < p.extra_doors) || isolated[a] || isolated[b] {
+                continue;
+            }
+            parent[ra] = rb;
+            if horizontal {
+                let j = rng.below(ny);
+                edges.push((id(base + a, nx - 1, j), id(base + b, 0, j)));
+            } else {
+                let i = rng.below(nx);
+                edges.push((id(base + a, i, ny - 1), id(base + b, i, 0)));
+            }
+        }
+        if p.floors > 1 {
+            floors.push(Floor {
+                name: format!("f{}", floor + 1),
+                rooms: rooms[base..].to_vec(),
+            });
+        }
+        // A staircase from the floor below.
+        if floor > 0 {
+            let room = rng.below(per_floor);
+            let (i, j) = (rng.below(nx), rng.below(ny));
+            let (i2, j2) = if i + 1 < nx {
+                (i + 1, j)
+            } else if i > 0 {
+                (i - 1, j)
+            } else if j + 1 < ny {
+                (i, j + 1)
+            } else if j > 0 {
+                (i, j - 1)
+            } else {
+                (i, j)
+            };
+            edges.push((id(base - per_floor + room, i, j), id(base + room, i2, j2)));
         }
     }
     let n = nodes.len();
@@ -215,5 +252,6 @@ pub fn building(p: &BuildingParams) -> World {
         nodes,
         objects,
         robot,
+        floors,
     }
 }

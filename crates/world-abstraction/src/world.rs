@@ -72,6 +72,19 @@ pub struct World {
     pub objects: Vec<Object>,
     /// The robot.
     pub robot: Robot,
+    /// Floors (L3), an addition to the contract: each names its rooms. Optional; when
+    /// given, every room is on exactly one floor.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub floors: Vec<Floor>,
+}
+
+/// A floor: a named set of rooms (the fourth level, above rooms).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Floor {
+    /// Its name.
+    pub name: String,
+    /// Its rooms.
+    pub rooms: Vec<String>,
 }
 
 /// An error reading or checking a world file.
@@ -248,6 +261,11 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
             "object",
             "objects",
         ),
+        (
+            world.floors.iter().map(|f| f.name.as_str()).collect(),
+            "floor",
+            "floors",
+        ),
     ] {
         if let Err((name, message, nth)) = unique(names.into_iter(), what) {
             let (line, column) = locate_quoted(text, Some(section), &name, nth);
@@ -281,6 +299,38 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
                     "space `{}` is in room `{}`, which is not in `rooms`",
                     s.name, s.room
                 ),
+            ));
+        }
+    }
+    if !world.floors.is_empty() {
+        let mut floor_of: HashMap<&str, &str> = HashMap::new();
+        for f in &world.floors {
+            for r in &f.rooms {
+                if !rooms.contains(r.as_str()) {
+                    return Err(error_at(
+                        "floors",
+                        r,
+                        format!("floor `{}` has room `{r}`, which is not in `rooms`", f.name),
+                    ));
+                }
+                if let Some(other) = floor_of.insert(r, &f.name) {
+                    return Err(error_at(
+                        "floors",
+                        &f.name,
+                        format!("room `{r}` is on floor `{other}` and on floor `{}`", f.name),
+                    ));
+                }
+            }
+        }
+        if let Some(r) = world
+            .rooms
+            .iter()
+            .find(|r| !floor_of.contains_key(r.as_str()))
+        {
+            return Err(error_at(
+                "rooms",
+                r,
+                format!("room `{r}` is on no floor (with `floors`, every room is on one)"),
             ));
         }
     }

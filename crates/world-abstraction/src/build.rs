@@ -108,9 +108,32 @@ pub fn build_world(
             });
         }
     }
-    let node_space: Vec<usize> = (0..node_room.len())
+    let nearest = |x: f64, y: f64| {
+        (0..positions.len())
+            .min_by(|&a, &b| {
+                let da = (positions[a].0 - x).powi(2) + (positions[a].1 - y).powi(2);
+                let db = (positions[b].0 - x).powi(2) + (positions[b].1 - y).powi(2);
+                da.total_cmp(&db)
+            })
+            .expect("at least one node")
+    };
+    let mut node_space: Vec<usize> = (0..node_room.len())
         .map(|i| node_region[i].map_or(default_space[node_room[i]], |r| region_space[r]))
         .collect();
+    let renumber = split_by_marks(
+        &graph,
+        sem,
+        &node_room,
+        &node_region,
+        &nearest,
+        &mut spaces,
+        &mut node_space,
+    );
+    for s in region_space.iter_mut().chain(default_space.iter_mut()) {
+        if *s != usize::MAX {
+            *s = renumber.get(*s).copied().unwrap_or(usize::MAX);
+        }
+    }
     let mut rooms: Vec<String> = spaces.iter().map(|s| s.room.clone()).collect();
     rooms.sort_by_key(|r| r[1..].parse::<usize>().unwrap_or(0));
     rooms.dedup();
@@ -132,15 +155,6 @@ pub fn build_world(
             (format!("n{}", a.index() + 1), format!("n{}", b.index() + 1))
         })
         .collect();
-    let nearest = |x: f64, y: f64| {
-        (0..positions.len())
-            .min_by(|&a, &b| {
-                let da = (positions[a].0 - x).powi(2) + (positions[a].1 - y).powi(2);
-                let db = (positions[b].0 - x).powi(2) + (positions[b].1 - y).powi(2);
-                da.total_cmp(&db)
-            })
-            .expect("at least one node")
-    };
     let objects: Vec<Object> = sem
         .objects
         .iter()
@@ -160,7 +174,18 @@ pub fn build_world(
         },
     };
     // Space of every cell, for `--labels`: its region if inside one, else its room's
-    // default space (0 where there is none).
+    // default space, or in a room split by marked objects the space of the nearest of
+    // the room's nodes (0 where there is none).
+    let mut split_rooms = vec![false; room_of_label.len()];
+    let mut room_nodes: Vec<Vec<usize>> = vec![Vec::new(); room_of_label.len()];
+    for (i, &room) in node_room.iter().enumerate() {
+        if node_region[i].is_none() {
+            room_nodes[room].push(i);
+            if node_space[i] != default_space[room] {
+                split_rooms[room] = true;
+            }
+        }
+    }
     let mut space_of_cell = vec![0u16; grid.width() * grid.height()];
     for y in 0..grid.height() {
         for x in 0..grid.width() {
@@ -171,10 +196,23 @@ pub fn build_world(
             let (wx, wy) = grid.cell_to_world(x as f64, y as f64);
             let space = match sem.regions.iter().position(|r| r.contains(wx, wy)) {
                 Some(r) if region_space[r] != usize::MAX => Some(region_space[r]),
-                _ => room_of_label
-                    .get(&label)
-                    .map(|&room| default_space[room])
-                    .filter(|&s| s != usize::MAX),
+                _ => room_of_label.get(&label).and_then(|&room| {
+                    if split_rooms[room] {
+                        // The space of the room's nearest node outside every region.
+                        room_nodes[room]
+                            .iter()
+                            .min_by(|&&a, &&b| {
+                                let da =
+                                    (positions[a].0 - wx).powi(2) + (positions[a].1 - wy).powi(2);
+                                let db =
+                                    (positions[b].0 - wx).powi(2) + (positions[b].1 - wy).powi(2);
+                                da.total_cmp(&db)
+                            })
+                            .map(|&n| node_space[n])
+                    } else {
+                        Some(default_space[room]).filter(|&s| s != usize::MAX)
+                    }
+                }),
             };
             if let Some(s) = space {
                 space_of_cell[y * grid.width() + x] = u16::try_from(s + 1).unwrap_or(u16::MAX);
@@ -251,4 +289,109 @@ pub fn labels_png(built: &BuiltWorld, width: usize, height: usize) -> Vec<u8> {
     img.write_to(&mut out, image::ImageFormat::Png)
         .expect("encoding a PNG in memory does not fail");
     out.into_inner()
+}
+
+/// Splits the rooms that hold objects marked with a space (`space: Some("kitchen")` in
+/// the semantics file): each of the room's nodes outside every region goes to the space
+/// of the marked object nearest to it along the graph, inside the room; nodes no marked
+/// object reaches keep the room's default space. A mark used in several rooms names a
+/// space in each: `kitchen`, `kitchen-2`, …; a space left with no node is dropped.
+/// Returns the new index of every old space (`usize::MAX` for a dropped one).
+fn split_by_marks(
+    graph: &NodeGraph,
+    sem: &Semantics,
+    node_room: &[usize],
+    node_region: &[Option<usize>],
+    nearest: &dyn Fn(f64, f64) -> usize,
+    spaces: &mut Vec<Space>,
+    node_space: &mut [usize],
+) -> Vec<usize> {
+    use petgraph::visit::EdgeRef;
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    // Seeds: (node, mark) for marked objects whose node lies outside every region.
+    let mut seeds: Vec<(usize, &str)> = Vec::new();
+    for o in &sem.objects {
+        if let Some(mark) = &o.space {
+            let n = nearest(o.x, o.y);
+            if node_region[n].is_none() {
+                seeds.push((n, mark.as_str()));
+            }
+        }
+    }
+    if seeds.is_empty() {
+        return (0..spaces.len()).collect();
+    }
+    // One space per (room, mark), in the order the marks appear.
+    let mut space_of: BTreeMap<(usize, &str), usize> = BTreeMap::new();
+    let mut seed_space = Vec::with_capacity(seeds.len());
+    for &(n, mark) in &seeds {
+        let room = node_room[n];
+        let s = *space_of.entry((room, mark)).or_insert_with(|| {
+            let mut name = mark.to_owned();
+            let mut k = 2;
+            while spaces.iter().any(|s| s.name == name) {
+                name = format!("{mark}-{k}");
+                k += 1;
+            }
+            spaces.push(Space {
+                name,
+                room: format!("r{}", room + 1),
+            });
+            spaces.len() - 1
+        });
+        seed_space.push(s);
+    }
+    // Multi-source Dijkstra over the graph, inside each room, outside the regions.
+    let n = node_room.len();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut owner = vec![usize::MAX; n];
+    let mut heap = BinaryHeap::new();
+    for (k, &(node, _)) in seeds.iter().enumerate() {
+        if dist[node] > 0.0 {
+            dist[node] = 0.0;
+            owner[node] = seed_space[k];
+            heap.push((Reverse(0u64), node));
+        }
+    }
+    while let Some((Reverse(d), a)) = heap.pop() {
+        let d = f64::from_bits(d);
+        if d > dist[a] {
+            continue;
+        }
+        for e in graph.edges(petgraph::graph::NodeIndex::new(a)) {
+            let b = if e.source().index() == a {
+                e.target().index()
+            } else {
+                e.source().index()
+            };
+            if node_room[b] != node_room[a] || node_region[b].is_some() {
+                continue;
+            }
+            let nd = d + e.weight().length;
+            if nd < dist[b] {
+                dist[b] = nd;
+                owner[b] = owner[a];
+                heap.push((Reverse(nd.to_bits()), b));
+            }
+        }
+    }
+    for i in 0..n {
+        if owner[i] != usize::MAX {
+            node_space[i] = owner[i];
+        }
+    }
+    // Drop spaces that lost all their nodes (a default space taken over by marks).
+    let used: std::collections::BTreeSet<usize> = node_space.iter().copied().collect();
+    let keep: Vec<usize> = (0..spaces.len()).filter(|s| used.contains(s)).collect();
+    let mut renumber = vec![usize::MAX; spaces.len()];
+    for (new, &old) in keep.iter().enumerate() {
+        renumber[old] = new;
+    }
+    let kept: Vec<Space> = keep.iter().map(|&s| spaces[s].clone()).collect();
+    *spaces = kept;
+    for s in node_space.iter_mut() {
+        *s = renumber[*s];
+    }
+    renumber
 }

@@ -7,7 +7,7 @@
 //!     regions: [
 //!         (name: "kitchen", polygon: [(0.0, 0.0), (3.0, 0.0), (3.0, 2.5), (0.0, 2.5)]),
 //!     ],
-//!     objects: [(name: "cup", x: 1.2, y: 0.8)],
+//!     objects: [(name: "cup", x: 1.2, y: 0.8), (name: "sofa", x: 4.0, y: 1.0, space: Some("living"))],
 //!     robot: Some((x: 5.0, y: 1.0, heading: 90.0)),
 //! )
 //! ```
@@ -36,6 +36,11 @@ pub struct PlacedObject {
     pub x: f64,
     /// Position, metres.
     pub y: f64,
+    /// The space the object marks, such as `kitchen` for a fridge: a room holding marked
+    /// objects is split into one space per mark, each node to the nearest marked object
+    /// along the graph (the paper's split of a room by what is in it). Optional.
+    #[serde(default)]
+    pub space: Option<String>,
 }
 
 /// The robot's start.
@@ -137,6 +142,12 @@ pub fn parse_semantics(text: &str, path: &Path) -> Result<Semantics, FileError> 
     for o in &s.objects {
         if !objects.insert(o.name.as_str()) {
             return Err(at(&o.name, format!("object `{}` is defined twice", o.name)));
+        }
+        if o.space.as_deref().is_some_and(|m| m.trim().is_empty()) {
+            return Err(at(
+                &o.name,
+                format!("object `{}` marks a space with an empty name", o.name),
+            ));
         }
         if !(o.x.is_finite() && o.y.is_finite()) {
             return Err(at(

@@ -113,3 +113,69 @@ fn semantics_errors() {
     .unwrap_err();
     assert!(err.contains("region `living` contains no node"), "{err}");
 }
+
+#[test]
+fn a_room_split_by_marked_objects() {
+    // The same two rooms, no regions: a fridge marks the west end of the large room as
+    // the kitchen, a sofa its east end as the living room.
+    let sem = parse_semantics(
+        r#"(objects: [
+            (name: "fridge", x: 0.8, y: 1.5, space: Some("kitchen")),
+            (name: "sofa", x: 5.6, y: 1.5, space: Some("living")),
+            (name: "cup", x: 1.0, y: 1.0),
+        ])"#,
+        Path::new("s.ron"),
+    )
+    .unwrap();
+    let built = build_world(
+        &two_rooms(),
+        &GvdParams::default(),
+        &SegmentationParams::default(),
+        Some(&sem),
+    )
+    .unwrap();
+    let w = &built.world;
+    let room_of = |space: &str| {
+        w.spaces
+            .iter()
+            .find(|s| s.name == space)
+            .map(|s| s.room.clone())
+    };
+    assert_eq!(w.rooms.len(), 2, "{w:?}");
+    assert!(
+        room_of("kitchen").is_some() && room_of("kitchen") == room_of("living"),
+        "{w:?}"
+    );
+    // Every node of that room is in the kitchen or the living room, west of east.
+    let big = room_of("kitchen").unwrap();
+    let (mut west, mut east) = (f64::NEG_INFINITY, f64::INFINITY);
+    for n in &w.nodes {
+        if room_of(&n.space).as_deref() == Some(big.as_str()) {
+            match n.space.as_str() {
+                "kitchen" => west = west.max(n.x),
+                "living" => east = east.min(n.x),
+                other => panic!("node {} in {other}", n.name),
+            }
+        }
+    }
+    assert!(
+        west < east,
+        "kitchen up to x = {west}, living room from x = {east}"
+    );
+    // The room's default space is gone (no node left in it); the other room keeps its.
+    assert_eq!(w.spaces.len(), 3, "{:?}", w.spaces);
+    // The world passes the world-file checks.
+    let text = ron::ser::to_string(w).unwrap();
+    parse_world(
+        &text,
+        world_abstraction::world::Format::Ron,
+        Path::new("w.ron"),
+    )
+    .unwrap();
+    // The labels image agrees: a cell at the fridge is the kitchen's, at the sofa the
+    // living room's (ids are 1-based space indices).
+    let id = |name: &str| w.spaces.iter().position(|s| s.name == name).unwrap() as u16 + 1;
+    let at = |x: f64, y: f64| built.space_of_cell[(y / 0.05) as usize * 200 + (x / 0.05) as usize];
+    assert_eq!(at(0.8, 1.5), id("kitchen"));
+    assert_eq!(at(5.6, 1.5), id("living"));
+}

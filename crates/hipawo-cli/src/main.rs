@@ -5,7 +5,8 @@
 //! - `hipawo world build --map M.yaml|--scene S.ron --out W.ron|W.json [--svg F.svg]
 //!   [--labels F.png]` builds a world file from a map or an obstacle scene; `hipawo world show --world W --format json` prints one.
 //!
-//! - `hipawo render --world W [--plan P.json] --out F.svg` draws a world and a plan's path.
+//! - `hipawo render --world W [--plan P.json] [--map M.yaml|--scene S.ron] --out F.svg`
+//!   draws a world and a plan's path, over the map it came from if given.
 //!
 //! - `hipawo validate --world W --plan P.json` replays a plan's L0 primitives (contract §4).
 //!
@@ -114,6 +115,12 @@ struct RenderArgs {
     /// as the robot's path from its start.
     #[arg(long)]
     plan: Option<PathBuf>,
+    /// Draw the world over this map (ROS map_server YAML), in the map's frame.
+    #[arg(long, conflicts_with = "scene")]
+    map: Option<PathBuf>,
+    /// Or over this obstacle scene (RON), rasterised.
+    #[arg(long)]
+    scene: Option<PathBuf>,
     /// The SVG to write.
     #[arg(long)]
     out: PathBuf,
@@ -469,7 +476,14 @@ fn render(args: &RenderArgs) -> Result<ExitCode, String> {
         Some(p) => plan_path(&world, p)?,
         None => Vec::new(),
     };
-    let svg = world_abstraction::picture::world_file_svg(&world, &path);
+    let grid = match (&args.map, &args.scene) {
+        (Some(m), _) => Some(world_abstraction::occupancy::load_map(m).map_err(|e| e.to_string())?),
+        (None, Some(sc)) => {
+            Some(world_abstraction::scene::load_scene(sc).map_err(|e| e.to_string())?)
+        }
+        (None, None) => None,
+    };
+    let svg = world_abstraction::picture::world_file_svg_over(&world, &path, grid.as_ref());
     write_atomically(&args.out, svg.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }

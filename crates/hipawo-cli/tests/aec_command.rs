@@ -312,6 +312,78 @@ fn render_draws_a_world_and_a_plan_path() {
         "{err}"
     );
     assert!(!out2.exists());
+    // Over a scene: the raster drawn under the world, placed by the scene's frame.
+    let scene = dir.join("s.ron");
+    std::fs::write(
+        &scene,
+        "(resolution: 0.1, origin: (-1.0, -1.0), size: (3.0, 3.0), obstacles: [Disc(centre: (0.0, 1.0), radius: 0.3)])",
+    )
+    .unwrap();
+    let out3 = dir.join("r3.svg");
+    let run = hipawo(&[
+        "render",
+        "--world",
+        world.to_str().unwrap(),
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out3.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let svg = std::fs::read_to_string(&out3).unwrap();
+    assert_eq!(svg.matches("<image").count(), 1);
+    // The scene (3 m) is wider than the nodes (1 m): the picture spans the scene.
+    let image = svg.split("<image").nth(1).unwrap();
+    let width: f64 = image
+        .split("width=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let first_line = svg.split("<line").nth(1).unwrap();
+    let x1: f64 = first_line
+        .split("x1=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let x2: f64 = first_line
+        .split("x2=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (width / (x2 - x1).abs() - 3.0).abs() < 0.01,
+        "{width} vs the 1 m edge {x1}..{x2}"
+    );
+    // A map that is not there: exit 2, no picture.
+    let out4 = dir.join("r4.svg");
+    let run = hipawo(&[
+        "render",
+        "--world",
+        world.to_str().unwrap(),
+        "--map",
+        "/nonexistent/map.yaml",
+        "--out",
+        out4.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(!out4.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

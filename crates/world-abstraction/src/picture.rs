@@ -203,6 +203,16 @@ pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> Stri
 /// entry nodes ringed, objects, the robot's start and heading, and — if given — a path
 /// through nodes (by index), drawn on top.
 pub fn world_file_svg(world: &crate::world::CheckedWorld, path: &[usize]) -> String {
+    world_file_svg_over(world, path, None)
+}
+
+/// The same picture over an occupancy map (drawn in the world's frame: the map's origin
+/// and resolution place it; a map's yaw is not drawn).
+pub fn world_file_svg_over(
+    world: &crate::world::CheckedWorld,
+    path: &[usize],
+    map: Option<&OccupancyGrid>,
+) -> String {
     let w = &world.world;
     let (mut x0, mut y0, mut x1, mut y1) = (
         f64::INFINITY,
@@ -215,6 +225,22 @@ pub fn world_file_svg(world: &crate::world::CheckedWorld, path: &[usize]) -> Str
         y0 = y0.min(n.y);
         x1 = x1.max(n.x);
         y1 = y1.max(n.y);
+    }
+    // The map's extent, metres.
+    let extent = map.map(|g| {
+        let (ox, oy) = (g.origin[0], g.origin[1]);
+        (
+            ox,
+            oy,
+            ox + g.width() as f64 * g.resolution,
+            oy + g.height() as f64 * g.resolution,
+        )
+    });
+    if let Some((mx0, my0, mx1, my1)) = extent {
+        x0 = x0.min(mx0);
+        y0 = y0.min(my0);
+        x1 = x1.max(mx1);
+        y1 = y1.max(my1);
     }
     let span = (x1 - x0).max(y1 - y0).max(1.0);
     let scale = (1000.0 / span).min(100.0);
@@ -235,6 +261,18 @@ pub fn world_file_svg(world: &crate::world::CheckedWorld, path: &[usize]) -> Str
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.1} {height:.1}" font-family="sans-serif" font-size="10">"#
     );
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    if let (Some(g), Some((mx0, _, mx1, my1))) = (map, extent) {
+        let png = base64::engine::general_purpose::STANDARD.encode(map_png(g));
+        let (ix, iy) = p(mx0, my1);
+        let (iw, ih) = (
+            (mx1 - mx0) * scale,
+            g.height() as f64 * g.resolution * scale,
+        );
+        let _ = writeln!(
+            s,
+            r#"<image x="{ix:.1}" y="{iy:.1}" width="{iw:.1}" height="{ih:.1}" opacity="0.6" preserveAspectRatio="none" image-rendering="pixelated" href="data:image/png;base64,{png}"/>"#
+        );
+    }
     let _ = write!(s, r##"<g stroke="#999" stroke-width="1.5">"##);
     for (a, b) in &w.edges {
         let (ia, ib) = (

@@ -4,7 +4,7 @@
 //! comparing two integers. The table is global to the process and only grows; a
 //! planner's vocabulary is small and fixed, so nothing is ever freed.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use std::fmt;
 use std::sync::{OnceLock, RwLock};
 
@@ -21,7 +21,7 @@ fn interner() -> &'static RwLock<Interner> {
     static TABLE: OnceLock<RwLock<Interner>> = OnceLock::new();
     TABLE.get_or_init(|| {
         RwLock::new(Interner {
-            ids: HashMap::new(),
+            ids: HashMap::default(),
             names: Vec::new(),
         })
     })

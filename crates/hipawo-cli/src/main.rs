@@ -37,6 +37,11 @@ macro_rules! out {
 mod plan_command;
 mod shipped;
 
+/// mimalloc: the planner allocates and frees many small terms and goal lists; glibc's
+/// allocator was a fifth of the time on large worlds (docs/performance.md).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Ends the program after a failed write to stdout.
 pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
     if e.kind() == std::io::ErrorKind::BrokenPipe {

@@ -162,13 +162,8 @@ impl WorldModel {
             .map(|v| world.space(&v.space).expect("checked world"))
             .collect();
         let space_names: Vec<String> = w.spaces.iter().map(|s| s.name.clone()).collect();
-        let (spaces, space_origin) = pieces(
-            n,
-            &space_of,
-            &space_names,
-            |i| nodes.neighbours[i].iter().map(|&j| j as usize).collect(),
-            &mut splits,
-        );
+        let (spaces, space_origin) =
+            pieces(n, &space_of, &space_names, &nodes.neighbours, &mut splits);
 
         // L2: rooms, over space pieces, split likewise.
         let room_names: Vec<String> = w.rooms.clone();
@@ -186,7 +181,7 @@ impl WorldModel {
             spaces.len(),
             &room_of_piece,
             &room_names,
-            |p| piece_neighbours[p].iter().map(|&q| q as usize).collect(),
+            &piece_neighbours,
             &mut splits,
         );
 
@@ -228,7 +223,7 @@ impl WorldModel {
             rooms.names.len(),
             &floor_of_piece,
             &floor_names,
-            |p| rooms.neighbours[p].iter().map(|&q| q as usize).collect(),
+            &rooms.neighbours,
             // A building that is not connected is not worth a word when it has no
             // floors: the default floor's pieces go unreported.
             if w.floors.is_empty() {
@@ -345,7 +340,7 @@ fn pieces(
     count: usize,
     group_of: &[usize],
     group_names: &[String],
-    adjacent: impl Fn(usize) -> Vec<usize>,
+    adjacent: &[Vec<u32>],
     splits: &mut Vec<String>,
 ) -> (Elements, Vec<usize>) {
     let mut piece = vec![u32::MAX; count];
@@ -372,7 +367,8 @@ fn pieces(
         piece[s] = id;
         let mut stack = vec![s];
         while let Some(i) = stack.pop() {
-            for j in adjacent(i) {
+            for &j in &adjacent[i] {
+                let j = j as usize;
                 if group_of[j] == g && piece[j] == u32::MAX {
                     piece[j] = id;
                     stack.push(j);

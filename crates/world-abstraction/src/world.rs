@@ -6,8 +6,8 @@
 //! (of the syntax error, or of the offending name).
 
 use crate::error::{FileError, locate_quoted};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use serde::{Deserialize, Serialize};
-use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 /// World files larger than this are refused.
@@ -232,7 +232,8 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
         names: impl Iterator<Item = &'a str>,
         what: &str,
     ) -> Result<(), (String, String, usize)> {
-        let mut set = HashSet::new();
+        let names = names.into_iter();
+        let mut set = HashSet::with_capacity_and_hasher(names.size_hint().0, Default::default());
         for n in names {
             if !set.insert(n) {
                 return Err((n.to_owned(), format!("{what} `{n}` is defined twice"), 1));
@@ -303,7 +304,7 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
         }
     }
     if !world.floors.is_empty() {
-        let mut floor_of: HashMap<&str, &str> = HashMap::new();
+        let mut floor_of: HashMap<&str, &str> = HashMap::default();
         for f in &world.floors {
             for r in &f.rooms {
                 if !rooms.contains(r.as_str()) {

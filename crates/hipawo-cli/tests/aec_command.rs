@@ -258,11 +258,13 @@ fn render_draws_a_world_and_a_plan_path() {
         r#"{"status": "found", "primitives": [{"action": "Turn", "args": ["n2", "left", 0]}, {"action": "Goto", "args": ["n2", 100]}, {"action": "Turn", "args": ["n3", "left", 90]}, {"action": "Goto", "args": ["n3", 100]}]}"#,
     )
     .unwrap();
+    let render = |args: &[&str]| {
+        let mut all = vec!["render", "--world", world.to_str().unwrap()];
+        all.extend_from_slice(args);
+        hipawo(&all)
+    };
     let out = dir.join("r.svg");
-    let run = hipawo(&[
-        "render",
-        "--world",
-        world.to_str().unwrap(),
+    let run = render(&[
         "--plan",
         plan.to_str().unwrap(),
         "--out",
@@ -296,10 +298,7 @@ fn render_draws_a_world_and_a_plan_path() {
     )
     .unwrap();
     let out2 = dir.join("r2.svg");
-    let run = hipawo(&[
-        "render",
-        "--world",
-        world.to_str().unwrap(),
+    let run = render(&[
         "--plan",
         plan.to_str().unwrap(),
         "--out",
@@ -320,10 +319,7 @@ fn render_draws_a_world_and_a_plan_path() {
     )
     .unwrap();
     let out3 = dir.join("r3.svg");
-    let run = hipawo(&[
-        "render",
-        "--world",
-        world.to_str().unwrap(),
+    let run = render(&[
         "--scene",
         scene.to_str().unwrap(),
         "--out",
@@ -338,45 +334,28 @@ fn render_draws_a_world_and_a_plan_path() {
     let svg = std::fs::read_to_string(&out3).unwrap();
     assert_eq!(svg.matches("<image").count(), 1);
     // The scene (3 m) is wider than the nodes (1 m): the picture spans the scene.
-    let image = svg.split("<image").nth(1).unwrap();
-    let width: f64 = image
-        .split("width=\"")
-        .nth(1)
-        .unwrap()
-        .split('"')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
-    let first_line = svg.split("<line").nth(1).unwrap();
-    let x1: f64 = first_line
-        .split("x1=\"")
-        .nth(1)
-        .unwrap()
-        .split('"')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
-    let x2: f64 = first_line
-        .split("x2=\"")
-        .nth(1)
-        .unwrap()
-        .split('"')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let number = |tag: &str, name: &str| -> f64 {
+        let element = svg.split(tag).nth(1).unwrap();
+        let key = format!("{name}=\"");
+        element
+            .split(key.as_str())
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let width = number("<image", "width");
+    let (x1, x2) = (number("<line", "x1"), number("<line", "x2"));
     assert!(
         (width / (x2 - x1).abs() - 3.0).abs() < 0.01,
         "{width} vs the 1 m edge {x1}..{x2}"
     );
     // A map that is not there: exit 2, no picture.
     let out4 = dir.join("r4.svg");
-    let run = hipawo(&[
-        "render",
-        "--world",
-        world.to_str().unwrap(),
+    let run = render(&[
         "--map",
         "/nonexistent/map.yaml",
         "--out",

@@ -77,6 +77,40 @@ fn to_primitives(terms: &[ec_logic::Term]) -> Vec<Primitive> {
         .collect()
 }
 
+/// Checks that a found plan executes under `hipawo validate`'s rules and reaches
+/// `Reported(cup)`, and returns its distance over the shortest round trip (start → cup →
+/// start), which must lie in [1, 1.10].
+fn round_trip_ratio(
+    world: &CheckedWorld,
+    r: &hipawo_refine::PlanReport,
+    to_cup: f64,
+    seed: u64,
+) -> f64 {
+    assert_eq!(r.status, Status::Found, "seed {seed}: {:?}", r.reason);
+    let done = execute(world, &to_primitives(&r.primitives))
+        .unwrap_or_else(|e| panic!("seed {seed}: the plan does not execute: {e}"));
+    assert!(
+        goal_holds(world, &done, "Reported(cup)").unwrap(),
+        "seed {seed}"
+    );
+    let best = 2.0 * to_cup;
+    let ratio = if best == 0.0 {
+        1.0
+    } else {
+        done.distance / best
+    };
+    assert!(
+        ratio >= 1.0 - 1e-9,
+        "seed {seed}: shorter than the shortest? {ratio}"
+    );
+    assert!(
+        ratio <= 1.10,
+        "seed {seed}: {:.2} m against the shortest {best:.2} m",
+        done.distance
+    );
+    ratio
+}
+
 #[test]
 fn plans_are_valid_and_near_shortest() {
     let h = domain();
@@ -90,29 +124,7 @@ fn plans_are_valid_and_near_shortest() {
         sizes.push(model.node_count());
         let goal = parse_goal("Reported(cup)", &model).unwrap();
         let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
-        assert_eq!(r.status, Status::Found, "seed {seed}: {:?}", r.reason);
-        let done = execute(&world, &to_primitives(&r.primitives))
-            .unwrap_or_else(|e| panic!("seed {seed}: the plan does not execute: {e}"));
-        assert!(
-            goal_holds(&world, &done, "Reported(cup)").unwrap(),
-            "seed {seed}"
-        );
-        let best = 2.0 * d[cup];
-        let ratio = if best == 0.0 {
-            1.0
-        } else {
-            done.distance / best
-        };
-        assert!(
-            ratio >= 1.0 - 1e-9,
-            "seed {seed}: shorter than the shortest? {ratio}"
-        );
-        assert!(
-            ratio <= 1.10,
-            "seed {seed}: {:.2} m against the shortest {best:.2} m",
-            done.distance
-        );
-        ratios.push(ratio);
+        ratios.push(round_trip_ratio(&world, &r, d[cup], seed));
     }
     ratios.sort_by(f64::total_cmp);
     let median = ratios[ratios.len() / 2];
@@ -209,23 +221,7 @@ fn buildings_of_floors_plan_valid_and_near_shortest_with_four_levels() {
                 .is_some_and(|t| t.level == 3 && t.children.iter().any(|c| c.level == 3)),
             "seed {seed}: no L3 step"
         );
-        let done = execute(&world, &to_primitives(&r.primitives))
-            .unwrap_or_else(|e| panic!("seed {seed}: the plan does not execute: {e}"));
-        assert!(
-            goal_holds(&world, &done, "Reported(cup)").unwrap(),
-            "seed {seed}"
-        );
-        let best = 2.0 * d[cup];
-        let ratio = if best == 0.0 {
-            1.0
-        } else {
-            done.distance / best
-        };
-        assert!(
-            (1.0 - 1e-9..=1.10).contains(&ratio),
-            "seed {seed}: ratio {ratio}"
-        );
-        ratios.push(ratio);
+        ratios.push(round_trip_ratio(&world, &r, d[cup], seed));
     }
     ratios.sort_by(f64::total_cmp);
     eprintln!(

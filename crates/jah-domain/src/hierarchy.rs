@@ -23,6 +23,7 @@ use ec_logic::Theory;
 use ec_logic::domain_file;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use world_abstraction::error::parse_ron;
 use world_abstraction::error::{FileError, locate_quoted};
 
 /// The file a hierarchical domain folder must hold.
@@ -144,14 +145,7 @@ pub fn load_hierarchy_with(
     let manifest = manifest.to_owned();
     let dir = manifest.parent().unwrap_or(Path::new(".")).to_owned();
     let text = read(&manifest)?;
-    let file: HierarchyFile = ron::Options::default()
-        .from_str(&text)
-        .map_err(|e| FileError {
-            file: manifest.clone(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+    let file: HierarchyFile = parse_ron(&text, &manifest)?;
     let at = |needle: &str, message: String| {
         let (line, column) = locate_quoted(&text, None, needle, 0);
         FileError {

@@ -17,6 +17,18 @@ pub struct FileError {
     pub message: String,
 }
 
+/// Parses RON text into `T`; a syntax or type error gives the line and column in `path`.
+pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T, FileError> {
+    ron::Options::default()
+        .from_str(text)
+        .map_err(|e| FileError {
+            file: path.to_owned(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })
+}
+
 impl FileError {
     /// An error about the whole file (no position).
     pub fn whole(file: &Path, message: impl Into<String>) -> FileError {

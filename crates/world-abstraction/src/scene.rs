@@ -24,6 +24,7 @@
 //! reaching half its thickness past each end, so walls that meet close their corner.
 
 use crate::error::FileError;
+use crate::error::parse_ron;
 use crate::occupancy::{MAX_CELLS, OccupancyGrid};
 use parry2d::math::{Pose, Vector};
 use parry2d::shape::{Ball, Cuboid, Polyline, Shape};
@@ -108,14 +109,7 @@ pub fn load_scene(path: &Path) -> Result<OccupancyGrid, FileError> {
 /// Parses and checks a scene file's text; `path` is used in messages. Errors give the
 /// line and column: of the syntax error, or of the obstacle that is wrong.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, FileError> {
-    let scene: Scene = ron::Options::default()
-        .from_str(text)
-        .map_err(|e| FileError {
-            file: path.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+    let scene: Scene = parse_ron(text, path)?;
     let whole = |m: String| FileError::whole(path, m);
     let finite = |p: Point| p.0.is_finite() && p.1.is_finite();
     if !(scene.resolution.is_finite() && scene.resolution > 0.0) {

@@ -12,6 +12,7 @@
 //! )
 //! ```
 
+use crate::error::parse_ron;
 use crate::error::{FileError, locate_quoted};
 use serde::Deserialize;
 use std::path::Path;
@@ -97,14 +98,7 @@ pub fn load_semantics(path: &Path) -> Result<Semantics, FileError> {
 
 /// Parses and checks a semantics file's text; `path` is used in messages.
 pub fn parse_semantics(text: &str, path: &Path) -> Result<Semantics, FileError> {
-    let s: Semantics = ron::Options::default()
-        .from_str(text)
-        .map_err(|e| FileError {
-            file: path.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+    let s: Semantics = parse_ron(text, path)?;
     let at = |name: &str, message: String| {
         let (line, column) = locate_quoted(text, None, name, 0);
         FileError {

@@ -5,6 +5,7 @@
 //! reference resolved, finite coordinates. Errors name the file, and the line and column
 //! (of the syntax error, or of the offending name).
 
+use crate::error::parse_ron;
 use crate::error::{FileError, locate_quoted};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use serde::{Deserialize, Serialize};
@@ -151,14 +152,7 @@ impl CheckedWorld {
 /// Parses a world from text in `format`; `path` is used in messages.
 pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWorld, WorldError> {
     let world: World = match format {
-        Format::Ron => ron::Options::default()
-            .from_str(text)
-            .map_err(|e| WorldError {
-                file: path.to_owned(),
-                line: e.span.start.line,
-                column: e.span.start.col,
-                message: e.code.to_string(),
-            })?,
+        Format::Ron => parse_ron(text, path)?,
         Format::Json => serde_json::from_str(text).map_err(|e| WorldError {
             file: path.to_owned(),
             line: e.line(),

@@ -4,7 +4,11 @@
 //! [`SegmentationParams::window`] along the skeleton, no more than half a door
 //! ([`SegmentationParams::max_door_width`]), and whose two nearest obstacles lie on
 //! opposite sides. Its *critical line* joins those two obstacles through it: a doorway.
-//! The free space minus the critical lines falls into regions; regions smaller than
+//! A *corridor mouth* is a critical point too: a GVD cell no wider than
+//! [`SegmentationParams::max_mouth_width`] where, along the skeleton, the clearance stays
+//! even on one side for [`SegmentationParams::mouth_plateau`] (a corridor) and rises past
+//! [`SegmentationParams::mouth_rise`] times on the other (a hall opens). The free space
+//! minus the critical lines falls into regions; regions smaller than
 //! [`SegmentationParams::min_room_area`] join the neighbour they share the longest border
 //! with.
 
@@ -24,6 +28,12 @@ pub struct SegmentationParams {
     pub min_room_area: f64,
     /// Least angle between the directions to the two obstacles of a critical point, degrees.
     pub min_opening_angle: f64,
+    /// Widest corridor mouth, metres (0: no mouths).
+    pub max_mouth_width: f64,
+    /// Length of the even stretch of corridor before a mouth, metres.
+    pub mouth_plateau: f64,
+    /// How much wider the space beyond a mouth is, as a factor on the mouth's clearance.
+    pub mouth_rise: f64,
 }
 
 impl Default for SegmentationParams {
@@ -33,6 +43,9 @@ impl Default for SegmentationParams {
             window: 1.0,
             min_room_area: 2.0,
             min_opening_angle: 135.0,
+            max_mouth_width: 2.4,
+            mouth_plateau: 1.0,
+            mouth_rise: 1.6,
         }
     }
 }
@@ -128,6 +141,115 @@ pub struct CriticalLine {
     pub ends: [(i32, i32); 2],
 }
 
+/// Whether GVD cell `(x, y)` is a saddle of the clearance along the skeleton: a doorway.
+fn is_saddle(
+    field: &DistanceField,
+    skeleton: &CellSet,
+    (x, y): (usize, usize),
+    window: usize,
+) -> bool {
+    let w = field.width();
+    let d = field.squared(x, y);
+    // A doorway is a saddle of the clearance along the path through it: walk both
+    // ways (stopping at junctions), and require no narrower cell on either side within
+    // the window (ties: the first in order), and each side to go on for half of it.
+    let here = (x, y);
+    let nbrs: Vec<(usize, usize)> = skeleton.neighbours8(x, y).collect();
+    if nbrs.len() != 2 {
+        return false;
+    }
+    let mut saddle = true;
+    for &first in &nbrs {
+        let (mut prev, mut cur) = (here, first);
+        let mut steps = 1;
+        loop {
+            let dc = field.squared(cur.0, cur.1);
+            if dc < d || (dc == d && (cur.1 * w + cur.0) < (y * w + x)) {
+                saddle = false;
+                break;
+            }
+            if steps >= window {
+                break;
+            }
+            let next: Vec<(usize, usize)> = skeleton
+                .neighbours8(cur.0, cur.1)
+                .filter(|&q| q != prev && q != here)
+                .collect();
+            match next.len() {
+                1 => {
+                    prev = cur;
+                    cur = next[0];
+                    steps += 1;
+                }
+                0 => {
+                    // A dead end close by: no room behind this side.
+                    if steps < window / 2 {
+                        saddle = false;
+                    }
+                    break;
+                }
+                _ => break,
+            }
+        }
+        if !saddle {
+            break;
+        }
+    }
+    saddle
+}
+
+/// Whether GVD cell `p` is a corridor's mouth: along the skeleton, on one side the
+/// clearance stays within 5 % of `p`'s for `plateau` cells (a corridor), and on the other
+/// the next cell is wider and the clearance passes `rise` times `p`'s within twice `p`'s
+/// clearance (a hall opens); walks stop at junctions.
+fn is_mouth(
+    field: &DistanceField,
+    skeleton: &CellSet,
+    p: (usize, usize),
+    plateau: usize,
+    rise: f64,
+) -> bool {
+    let nbrs: Vec<(usize, usize)> = skeleton.neighbours8(p.0, p.1).collect();
+    if nbrs.len() != 2 {
+        return false;
+    }
+    let d = field.distance(p.0, p.1);
+    // Walks the skeleton from `first`, away from `p`, for up to `steps` cells while
+    // `go(clearance)` holds; returns the cells walked and whether `go` failed.
+    let walk = |first: (usize, usize), steps: usize, go: &dyn Fn(f64) -> bool| -> (usize, bool) {
+        let (mut prev, mut cur) = (p, first);
+        for walked in 0..steps {
+            if !go(field.distance(cur.0, cur.1)) {
+                return (walked, true);
+            }
+            let mut next = None;
+            let mut count = 0;
+            for q in skeleton.neighbours8(cur.0, cur.1) {
+                if q != prev && q != p {
+                    next = Some(q);
+                    count += 1;
+                }
+            }
+            match (count, next) {
+                (1, Some(q)) => {
+                    prev = cur;
+                    cur = q;
+                }
+                _ => return (walked + 1, false),
+            }
+        }
+        (steps, false)
+    };
+    let reach = (2.0 * d).ceil() as usize + 2;
+    [(nbrs[0], nbrs[1]), (nbrs[1], nbrs[0])]
+        .iter()
+        .any(|&(corridor, hall)| {
+            field.distance(hall.0, hall.1) > d
+                && walk(corridor, plateau, &|c| c <= d * 1.05 && c >= d / 1.05) == (plateau, false)
+                && walk(hall, reach, &|c| c < d * rise).1
+        })
+}
+
 /// The critical points of a skeleton.
 pub fn critical_lines(
     field: &DistanceField,
@@ -140,58 +262,16 @@ pub fn critical_lines(
     // (0.6 / 0.05)² is 143.999… in floating point.
     let max_sq = ((params.max_door_width / 2.0 / resolution).powi(2) + 1e-6).floor() as u64;
     let window = (params.window / resolution).ceil() as usize;
+    let max_mouth_sq = ((params.max_mouth_width / 2.0 / resolution).powi(2) + 1e-6).floor() as u64;
+    let plateau = (params.mouth_plateau / resolution).ceil() as usize;
     let mut lines = Vec::new();
     for (x, y) in skeleton.iter() {
         let d = field.squared(x, y);
-        if d > max_sq {
-            continue;
-        }
-        // A doorway is a saddle of the clearance along the path through it: walk both
-        // ways (stopping at junctions), and require no narrower cell on either side within
-        // the window (ties: the first in order), and each side to go on for half of it.
-        let here = (x, y);
-        let nbrs: Vec<(usize, usize)> = skeleton.neighbours8(x, y).collect();
-        if nbrs.len() != 2 {
-            continue;
-        }
-        let mut saddle = true;
-        for &first in &nbrs {
-            let (mut prev, mut cur) = (here, first);
-            let mut steps = 1;
-            loop {
-                let dc = field.squared(cur.0, cur.1);
-                if dc < d || (dc == d && (cur.1 * w + cur.0) < (y * w + x)) {
-                    saddle = false;
-                    break;
-                }
-                if steps >= window {
-                    break;
-                }
-                let next: Vec<(usize, usize)> = skeleton
-                    .neighbours8(cur.0, cur.1)
-                    .filter(|&q| q != prev && q != here)
-                    .collect();
-                match next.len() {
-                    1 => {
-                        prev = cur;
-                        cur = next[0];
-                        steps += 1;
-                    }
-                    0 => {
-                        // A dead end close by: no room behind this side.
-                        if steps < window / 2 {
-                            saddle = false;
-                        }
-                        break;
-                    }
-                    _ => break,
-                }
-            }
-            if !saddle {
-                break;
-            }
-        }
-        if !saddle {
+        let door = d <= max_sq && is_saddle(field, skeleton, (x, y), window);
+        let mouth = !door
+            && d <= max_mouth_sq
+            && is_mouth(field, skeleton, (x, y), plateau, params.mouth_rise);
+        if !(door || mouth) {
             continue;
         }
         // The two obstacles: its own nearest, and among its neighbours' nearest the one

@@ -71,3 +71,53 @@ fn score_of_over_and_under_segmentation() {
     let partial = Labels::from_raw(8, 1, &[1, 1, 0, 0, 2, 2, 2, 2]);
     assert_eq!(score(&partial, &truth).recall_pooled, 0.75);
 }
+
+/// A 6 m × 6 m hall with a corridor `width` cells wide and 5 m long leaving the middle
+/// of its east side; truth: hall 1, corridor 2.
+fn hall_and_corridor(width: usize) -> (OccupancyGrid, Labels) {
+    let (w, h) = (240, 130);
+    let mut g = OccupancyGrid::filled(w, h, 0.05, 100);
+    let mut truth = vec![0u32; w * h];
+    let (c0, c1) = (65 - width / 2, 65 - width / 2 + width);
+    for y in 5..125 {
+        for x in 5..225 {
+            let hall = x < 125;
+            let corridor = x >= 125 && (c0..c1).contains(&y);
+            if hall || corridor {
+                g.set(x, y, 0);
+                truth[y * w + x] = if hall { 1 } else { 2 };
+            }
+        }
+    }
+    (g, Labels::from_raw(w, h, &truth))
+}
+
+#[test]
+fn a_corridor_mouth_splits_the_corridor_from_the_hall() {
+    for width in [24, 32, 40] {
+        // 1.2 m, 1.6 m and 2 m wide corridors: wider than any door.
+        let (g, truth) = hall_and_corridor(width);
+        let s = score(&segment(&g), &truth);
+        assert_eq!(s.segments, 2, "corridor of {width} cells: {s:?}");
+        assert!(
+            s.precision_pooled > 0.97 && s.recall_pooled > 0.97,
+            "corridor of {width} cells: {s:?}"
+        );
+    }
+}
+
+#[test]
+fn an_even_corridor_with_a_bend_stays_whole() {
+    // An L of 1.6 m corridors, 8 m each way: no door, no mouth.
+    let (w, h) = (190, 190);
+    let mut g = OccupancyGrid::filled(w, h, 0.05, 100);
+    for y in 5..185 {
+        for x in 5..185 {
+            if (5..37).contains(&y) || (5..37).contains(&x) {
+                g.set(x, y, 0);
+            }
+        }
+    }
+    let labels = segment(&g);
+    assert_eq!(labels.count(), 1, "{} segments", labels.count());
+}

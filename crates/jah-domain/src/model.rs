@@ -195,14 +195,7 @@ impl WorldModel {
             .iter()
             .map(|&p| spaces.parent[p as usize])
             .collect();
-        let mut rooms = Elements {
-            names: rooms_over_pieces.names,
-            terms: rooms_over_pieces.terms,
-            of_node: room_of_node.clone(),
-            ..Elements::default()
-        };
-        rooms.members = members_of(&room_of_node, rooms.names.len());
-        rooms.neighbours = neighbours_of(&room_of_node, rooms.names.len(), &nodes.neighbours);
+        let mut rooms = level_over(rooms_over_pieces, room_of_node.clone(), &nodes.neighbours);
 
         // L3: floors, over room pieces, split likewise; one floor, `building`, when the
         // file names none.
@@ -237,14 +230,7 @@ impl WorldModel {
             .iter()
             .map(|&r| rooms.parent[r as usize])
             .collect();
-        let mut floors = Elements {
-            names: floors_over_pieces.names,
-            terms: floors_over_pieces.terms,
-            of_node: floor_of_node.clone(),
-            ..Elements::default()
-        };
-        floors.members = members_of(&floor_of_node, floors.names.len());
-        floors.neighbours = neighbours_of(&floor_of_node, floors.names.len(), &nodes.neighbours);
+        let mut floors = level_over(floors_over_pieces, floor_of_node, &nodes.neighbours);
 
         spaces.children = members_of(&nodes.parent, spaces.names.len());
         rooms.children = members_of(&spaces.parent, rooms.names.len());
@@ -387,6 +373,20 @@ fn pieces(
         },
         origin,
     )
+}
+
+/// The elements of a level above spaces: the names and terms of its pieces (`over`), the
+/// element of each node, and from them the members and the neighbours.
+fn level_over(over: Elements, of_node: Vec<u32>, node_neighbours: &[Vec<u32>]) -> Elements {
+    let count = over.names.len();
+    Elements {
+        members: members_of(&of_node, count),
+        neighbours: neighbours_of(&of_node, count, node_neighbours),
+        names: over.names,
+        terms: over.terms,
+        of_node,
+        ..Elements::default()
+    }
 }
 
 fn members_of(of: &[u32], count: usize) -> Vec<Vec<u32>> {

@@ -109,13 +109,7 @@ pub fn build_world(
         }
     }
     let nearest = |x: f64, y: f64| {
-        (0..positions.len())
-            .min_by(|&a, &b| {
-                let da = (positions[a].0 - x).powi(2) + (positions[a].1 - y).powi(2);
-                let db = (positions[b].0 - x).powi(2) + (positions[b].1 - y).powi(2);
-                da.total_cmp(&db)
-            })
-            .expect("at least one node")
+        nearest_of(&positions, 0..positions.len(), x, y).expect("at least one node")
     };
     let mut node_space: Vec<usize> = (0..node_room.len())
         .map(|i| node_region[i].map_or(default_space[node_room[i]], |r| region_space[r]))
@@ -199,16 +193,8 @@ pub fn build_world(
                 _ => room_of_label.get(&label).and_then(|&room| {
                     if split_rooms[room] {
                         // The space of the room's nearest node outside every region.
-                        room_nodes[room]
-                            .iter()
-                            .min_by(|&&a, &&b| {
-                                let da =
-                                    (positions[a].0 - wx).powi(2) + (positions[a].1 - wy).powi(2);
-                                let db =
-                                    (positions[b].0 - wx).powi(2) + (positions[b].1 - wy).powi(2);
-                                da.total_cmp(&db)
-                            })
-                            .map(|&n| node_space[n])
+                        nearest_of(&positions, room_nodes[room].iter().copied(), wx, wy)
+                            .map(|n| node_space[n])
                     } else {
                         Some(default_space[room]).filter(|&s| s != usize::MAX)
                     }
@@ -289,6 +275,17 @@ pub fn labels_png(built: &BuiltWorld, width: usize, height: usize) -> Vec<u8> {
     img.write_to(&mut out, image::ImageFormat::Png)
         .expect("encoding a PNG in memory does not fail");
     out.into_inner()
+}
+
+/// The node among `candidates` nearest to `(x, y)` (the first of equals).
+fn nearest_of(
+    positions: &[(f64, f64)],
+    candidates: impl Iterator<Item = usize>,
+    x: f64,
+    y: f64,
+) -> Option<usize> {
+    let d = |n: usize| (positions[n].0 - x).powi(2) + (positions[n].1 - y).powi(2);
+    candidates.min_by(|&a, &b| d(a).total_cmp(&d(b)))
 }
 
 /// Splits the rooms that hold objects marked with a space (`space: Some("kitchen")` in

@@ -380,3 +380,47 @@ fn one_level_and_goals_without_a_compound_root() {
         );
     }
 }
+
+#[test]
+fn export_pddl_writes_the_flat_and_the_hierarchical_task() {
+    let dir = temp_dir("export");
+    let out = dir.join("task");
+    let world = repo("domains/worlds/figure6.ron");
+    let run = hipawo(&[
+        "export-pddl",
+        "--world",
+        &world,
+        "--goal",
+        "Reported(cup)",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let read = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
+    assert!(read("domain.pddl").contains("(:action move"));
+    assert!(read("problem.pddl").contains("(:goal (reported cup))"));
+    assert!(read("domain.hddl").contains("(:method m-fetch-report"));
+    let htn = read("problem.hddl");
+    assert!(htn.contains("(task0 (fetch-report cup))"), "{htn}");
+    assert!(htn.contains("(node-in n7 s3)"), "{htn}");
+    // A goal the export does not know: exit 2, one line, no files.
+    let other = dir.join("other");
+    let run = hipawo(&[
+        "export-pddl",
+        "--world",
+        &world,
+        "--goal",
+        "Reported(teapot)",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert_eq!(
+        stderr(&run).trim_end().lines().count(),
+        1,
+        "{}",
+        stderr(&run)
+    );
+    assert!(!other.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -146,8 +146,23 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
         }
     }
 
+    // Shortest-path trees inside the region, each computed once per call: the same seeds
+    // come back (at the highest level the robot's node is home, and the object's node is
+    // both a target and where the way home starts).
+    let mut trees: Vec<(Vec<(u32, u64)>, Rc<Vec<f64>>)> = Vec::new();
+    let mut shortest = |seeds: &[(u32, f64)]| -> Rc<Vec<f64>> {
+        let mut key: Vec<(u32, u64)> = seeds.iter().map(|&(n, c)| (n, c.to_bits())).collect();
+        key.sort_unstable();
+        key.dedup();
+        if let Some((_, tree)) = trees.iter().find(|(k, _)| *k == key) {
+            return tree.clone();
+        }
+        let tree = Rc::new(region.dijkstra_seeded(model, seeds));
+        trees.push((key, tree.clone()));
+        tree
+    };
     // Distances inside the region from the robot's node.
-    let from_robot = region.dijkstra(model, &[scope.node]);
+    let from_robot = shortest(&[(scope.node, 0.0)]);
 
     // Next<K>Toward(A, B, T).
     let toward = format!("Next{noun}Toward");
@@ -179,7 +194,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
                     }
                 }
             };
-            let dt = region.dijkstra_seeded(model, &seeds);
+            let dt = shortest(&seeds);
             // Where the robot comes from on its way to T: the key of a move A→B is the
             // length of the best route from there through A and B to T, exact for the
             // elements of a shortest route.
@@ -191,7 +206,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
             let ds = if source == scope.node {
                 None
             } else {
-                Some(region.dijkstra(model, &[source]))
+                Some(shortest(&[(source, 0.0)]))
             };
             let base = |x: u32| region.get(ds.as_ref().unwrap_or(&from_robot), x);
             for &a in &scope.elements {

@@ -36,6 +36,10 @@ fn app<const N: usize>(f: Sym, args: [Term; N]) -> Term {
     Term::App(f, Arc::from(args))
 }
 
+/// The seeds of a shortest-path tree, as a key: nodes and their starting costs' bits,
+/// sorted.
+type Seeds = Vec<(u32, u64)>;
+
 /// What a (sub-)problem's facts are generated for.
 #[derive(Clone, Debug)]
 pub struct Scope {
@@ -149,9 +153,9 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
     // Shortest-path trees inside the region, each computed once per call: the same seeds
     // come back (at the highest level the robot's node is home, and the object's node is
     // both a target and where the way home starts).
-    let mut trees: Vec<(Vec<(u32, u64)>, Rc<Vec<f64>>)> = Vec::new();
+    let mut trees: Vec<(Seeds, Rc<Vec<f64>>)> = Vec::new();
     let mut shortest = |seeds: &[(u32, f64)]| -> Rc<Vec<f64>> {
-        let mut key: Vec<(u32, u64)> = seeds.iter().map(|&(n, c)| (n, c.to_bits())).collect();
+        let mut key: Seeds = seeds.iter().map(|&(n, c)| (n, c.to_bits())).collect();
         key.sort_unstable();
         key.dedup();
         if let Some((_, tree)) = trees.iter().find(|(k, _)| *k == key) {

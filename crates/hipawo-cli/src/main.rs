@@ -401,17 +401,8 @@ fn read_primitives(
     plan: &Path,
 ) -> Result<(Option<String>, Vec<world_abstraction::execution::Primitive>), String> {
     use world_abstraction::execution::{MAX_PLAN_BYTES, parse_plan};
-    let meta =
-        std::fs::metadata(plan).map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
-    if meta.len() > MAX_PLAN_BYTES {
-        return Err(format!(
-            "{}: {} bytes is more than a plan file may have ({MAX_PLAN_BYTES})",
-            plan.display(),
-            meta.len()
-        ));
-    }
-    let text = std::fs::read_to_string(plan)
-        .map_err(|e| format!("{}: cannot read: {e}", plan.display()))?;
+    let text = world_abstraction::error::read_capped(plan, MAX_PLAN_BYTES, "a plan file")
+        .map_err(|e| e.to_string())?;
     let p = parse_plan(&text, plan).map_err(|e| e.to_string())?;
     Ok((p.goal, p.primitives))
 }

@@ -17,6 +17,20 @@ pub struct FileError {
     pub message: String,
 }
 
+/// Reads a text file of at most `limit` bytes; `what` names the kind of file in the
+/// message about a larger one ("a scene file").
+pub fn read_capped(path: &Path, limit: u64, what: &str) -> Result<String, FileError> {
+    let cannot = |e: std::io::Error| FileError::whole(path, format!("cannot read: {e}"));
+    let size = std::fs::metadata(path).map_err(cannot)?.len();
+    if size > limit {
+        return Err(FileError::whole(
+            path,
+            format!("{size} bytes is more than {what} may have ({limit})"),
+        ));
+    }
+    std::fs::read_to_string(path).map_err(cannot)
+}
+
 /// Parses RON text into `T`; a syntax or type error gives the line and column in `path`.
 pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T, FileError> {
     ron::Options::default()

@@ -161,19 +161,7 @@ fn key_position(text: &str, key: &str) -> (usize, usize) {
 /// Reads a ROS `map_server` map: the YAML file and the image it names (PGM or PNG,
 /// relative to the YAML's folder).
 pub fn load_map(yaml_path: &Path) -> Result<OccupancyGrid, MapError> {
-    let meta =
-        std::fs::metadata(yaml_path).map_err(|e| whole(yaml_path, format!("cannot read: {e}")))?;
-    if meta.len() > MAX_YAML_BYTES {
-        return Err(whole(
-            yaml_path,
-            format!(
-                "{} bytes is too large for a map YAML file (limit {MAX_YAML_BYTES})",
-                meta.len()
-            ),
-        ));
-    }
-    let text = std::fs::read_to_string(yaml_path)
-        .map_err(|e| whole(yaml_path, format!("cannot read: {e}")))?;
+    let text = crate::error::read_capped(yaml_path, MAX_YAML_BYTES, "a map YAML file")?;
     let spec = parse_map_yaml(&text, yaml_path)?;
     let image_path = yaml_path
         .parent()

@@ -89,19 +89,7 @@ pub struct Scene {
 
 /// Reads, checks and rasterises a scene file.
 pub fn load_scene(path: &Path) -> Result<OccupancyGrid, FileError> {
-    let meta =
-        std::fs::metadata(path).map_err(|e| FileError::whole(path, format!("cannot read: {e}")))?;
-    if meta.len() > MAX_SCENE_BYTES {
-        return Err(FileError::whole(
-            path,
-            format!(
-                "{} bytes is more than a scene file may have ({MAX_SCENE_BYTES})",
-                meta.len()
-            ),
-        ));
-    }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| FileError::whole(path, format!("cannot read: {e}")))?;
+    let text = crate::error::read_capped(path, MAX_SCENE_BYTES, "a scene file")?;
     let scene = parse_scene(&text, path)?;
     Ok(rasterise(&scene))
 }

@@ -173,14 +173,7 @@ pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
     let whole = |message: String| FileError::whole(path, message);
     let format =
         Format::of(path).ok_or_else(|| whole("a world file must end in .ron or .json".into()))?;
-    let meta = std::fs::metadata(path).map_err(|e| whole(format!("cannot read: {e}")))?;
-    if meta.len() > MAX_WORLD_BYTES {
-        return Err(whole(format!(
-            "{} bytes is larger than a world file may be ({MAX_WORLD_BYTES})",
-            meta.len()
-        )));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+    let text = crate::error::read_capped(path, MAX_WORLD_BYTES, "a world file")?;
     parse_world(&text, format, path)
 }
 

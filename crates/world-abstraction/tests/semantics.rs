@@ -31,24 +31,31 @@ const SEMANTICS: &str = r#"(
     robot: Some((x: 8.0, y: 1.75, heading: 180.0)),
 )"#;
 
-#[test]
-fn a_room_split_by_its_objects() {
-    let grid = two_rooms();
-    let sem = parse_semantics(SEMANTICS, Path::new("s.ron")).unwrap();
-    let built = build_world(
-        &grid,
+/// The world built from [`two_rooms`] with the semantics file `text`.
+fn two_rooms_with(text: &str) -> world_abstraction::build::BuiltWorld {
+    let sem = parse_semantics(text, Path::new("s.ron")).unwrap();
+    build_world(
+        &two_rooms(),
         &GvdParams::default(),
         &SegmentationParams::default(),
         Some(&sem),
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// The room of space `space`, if the world has that space.
+fn room_of(w: &world_abstraction::world::World, space: &str) -> Option<String> {
+    w.spaces
+        .iter()
+        .find(|s| s.name == space)
+        .map(|s| s.room.clone())
+}
+
+#[test]
+fn a_room_split_by_its_objects() {
+    let built = two_rooms_with(SEMANTICS);
     let w = &built.world;
-    let room_of = |space: &str| {
-        w.spaces
-            .iter()
-            .find(|s| s.name == space)
-            .map(|s| s.room.clone())
-    };
+    let room_of = |space: &str| room_of(w, space);
     assert_eq!(w.rooms.len(), 2, "{w:?}");
     assert!(
         room_of("kitchen").is_some() && room_of("kitchen") == room_of("living"),
@@ -118,29 +125,15 @@ fn semantics_errors() {
 fn a_room_split_by_marked_objects() {
     // The same two rooms, no regions: a fridge marks the west end of the large room as
     // the kitchen, a sofa its east end as the living room.
-    let sem = parse_semantics(
+    let built = two_rooms_with(
         r#"(objects: [
             (name: "fridge", x: 0.8, y: 1.5, space: Some("kitchen")),
             (name: "sofa", x: 5.6, y: 1.5, space: Some("living")),
             (name: "cup", x: 1.0, y: 1.0),
         ])"#,
-        Path::new("s.ron"),
-    )
-    .unwrap();
-    let built = build_world(
-        &two_rooms(),
-        &GvdParams::default(),
-        &SegmentationParams::default(),
-        Some(&sem),
-    )
-    .unwrap();
+    );
     let w = &built.world;
-    let room_of = |space: &str| {
-        w.spaces
-            .iter()
-            .find(|s| s.name == space)
-            .map(|s| s.room.clone())
-    };
+    let room_of = |space: &str| room_of(w, space);
     assert_eq!(w.rooms.len(), 2, "{w:?}");
     assert!(
         room_of("kitchen").is_some() && room_of("kitchen") == room_of("living"),

@@ -120,6 +120,8 @@ impl<'t> Planner<'t> {
                 .map(fluent_determined_by_action)
                 .collect(),
             establishers: Default::default(),
+            effects_memo: Default::default(),
+            affects_memo: Default::default(),
             work: 0,
         };
         let outcome = search.iterate();
@@ -246,6 +248,13 @@ struct Search<'a> {
     /// Per effect axiom: whether its fluent's variables all occur in its action.
     determined: Vec<bool>,
     establishers: rustc_hash::FxHashMap<EstablisherKey, Rc<[usize]>>,
+    /// The effects of each ground action met so far: they depend on the theory alone,
+    /// so they outlive backtracking and deepening rounds.
+    effects_memo: rustc_hash::FxHashMap<Term, Rc<GroundEffects>>,
+    /// For ground actions whose effects are open (a fluent not fixed by the action):
+    /// whether the action may terminate (`true`: a positive link) or initiate the ground
+    /// fluent, by the theory alone.
+    affects_memo: rustc_hash::FxHashMap<(Term, Term, bool), bool>,
     /// Work done since the clock was last read (threat scans, candidate scans): a step
     /// can be long in a large residue, so the clock is read by work as well as by steps.
     work: u64,
@@ -1046,8 +1055,15 @@ impl<'a> Search<'a> {
             return false;
         }
         let a = self.b.resolve(&ev.action);
-        let effects = self.ground_effects(&a);
-        self.r.set_ground_action(e, a, Rc::new(effects));
+        let effects = match self.effects_memo.get(&a) {
+            Some(fx) => fx.clone(),
+            None => {
+                let fx = Rc::new(self.ground_effects(&a));
+                self.effects_memo.insert(a.clone(), fx.clone());
+                fx
+            }
+        };
+        self.r.set_ground_action(e, a, effects);
         true
     }
 
@@ -1136,16 +1152,34 @@ impl<'a> Search<'a> {
             }
             return Threat::Yes;
         }
-        let (action, fluent) = (ev.action.clone(), link.fluent.clone());
+        let key = (ev.action.clone(), link.fluent.clone(), link.positive);
         let (at, from, to) = (ev.end, link.from, link.to);
-        let wanted = if link.positive {
+        let affects = match self.affects_memo.get(&key) {
+            Some(&a) => a,
+            None => {
+                let a = self.may_affect(&key.0, &key.1, key.2);
+                self.affects_memo.insert(key, a);
+                a
+            }
+        };
+        if affects && !(self.r.precedes(at, from) || self.r.precedes(to, at)) {
+            Threat::Yes
+        } else {
+            Threat::No
+        }
+    }
+
+    /// Whether the ground `action` may terminate (`positive`) or initiate the ground
+    /// `fluent`: some effect axiom matches both and its static conditions hold.
+    fn may_affect(&mut self, action: &Term, fluent: &Term, positive: bool) -> bool {
+        let wanted = if positive {
             EffectKind::Terminates
         } else {
             EffectKind::Initiates
         };
         let mut env = std::mem::take(&mut self.env);
-        let mut result = Threat::No;
-        for &ax_id in self.theory.effects_of(&action) {
+        let mut result = false;
+        for &ax_id in self.theory.effects_of(action) {
             let ax = &self.theory.effects[ax_id];
             if ax.kind != wanted
                 || ax
@@ -1156,8 +1190,8 @@ impl<'a> Search<'a> {
                 continue;
             }
             env.reset(ax.nvars);
-            if !(ec_logic::bindings::match_ground(&ax.action, &mut env, &action)
-                && ec_logic::bindings::match_ground(&ax.fluent, &mut env, &fluent))
+            if !(ec_logic::bindings::match_ground(&ax.action, &mut env, action)
+                && ec_logic::bindings::match_ground(&ax.fluent, &mut env, fluent))
             {
                 continue;
             }
@@ -1165,14 +1199,11 @@ impl<'a> Search<'a> {
             let ok = self.statics_hold(&ax.body, &mut env);
             self.b.undo(mark);
             if ok {
-                result = Threat::Yes;
+                result = true;
                 break;
             }
         }
         self.env = env;
-        if result == Threat::Yes && (self.r.precedes(at, from) || self.r.precedes(to, at)) {
-            return Threat::No;
-        }
         result
     }
 

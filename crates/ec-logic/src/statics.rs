@@ -31,6 +31,56 @@ struct Predicate {
     by_first: HashMap<Key, Vec<u32>>,
     /// Clauses whose first argument is a variable or compound: they match anything.
     open_first: Vec<u32>,
+    /// The same for the second argument, built at the first goal whose first argument
+    /// is unbound and second is not (`NextNode(M, n4)`); dropped when a clause is added.
+    by_second: std::sync::OnceLock<ArgIndex>,
+}
+
+/// Clause indices by one argument's value, and the clauses that match any value there.
+#[derive(Clone, Debug, Default)]
+struct ArgIndex {
+    by_value: HashMap<Key, Vec<u32>>,
+    open: Vec<u32>,
+}
+
+impl Predicate {
+    fn second_index(&self) -> &ArgIndex {
+        self.by_second.get_or_init(|| {
+            let mut index = ArgIndex::default();
+            for (id, c) in self.clauses.iter().enumerate() {
+                match c.head.args().get(1).and_then(key_of) {
+                    Some(k) if !matches!(k, Key::Functor(..)) => {
+                        index.by_value.entry(k).or_default().push(id as u32)
+                    }
+                    _ => index.open.push(id as u32),
+                }
+            }
+            index
+        })
+    }
+}
+
+/// Calls `f` on the union of two ascending lists of clause indices, in ascending order
+/// (clause order), until it stops.
+fn merged<E>(
+    hits: &[u32],
+    open: &[u32],
+    mut f: impl FnMut(u32) -> Result<Flow, E>,
+) -> Result<Flow, E> {
+    let (mut i, mut j) = (0, 0);
+    while i < hits.len() || j < open.len() {
+        let id = if j >= open.len() || (i < hits.len() && hits[i] < open[j]) {
+            i += 1;
+            hits[i - 1]
+        } else {
+            j += 1;
+            open[j - 1]
+        };
+        if f(id)? == Flow::Stop {
+            return Ok(Flow::Stop);
+        }
+    }
+    Ok(Flow::Continue)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -124,6 +174,7 @@ impl StaticDb {
             return;
         };
         let pred = self.preds.entry((f, n)).or_default();
+        pred.by_second.take();
         let id = pred.clauses.len() as u32;
         match clause.head.args().first().and_then(key_of) {
             Some(k) if !matches!(k, Key::Functor(..)) => {
@@ -289,37 +340,31 @@ impl StaticDb {
                     b.undo(mark);
                     flow
                 };
-                let indexed = first
-                    .as_ref()
-                    .and_then(key_of)
-                    .filter(|k| !matches!(k, Key::Functor(..)));
-                match indexed {
-                    Some(k) => {
-                        let hits = pred.by_first.get(&k).map_or(&[][..], |v| &v[..]);
-                        let (mut i, mut j) = (0, 0);
-                        let open = &pred.open_first;
-                        while i < hits.len() || j < open.len() {
-                            let id = if j >= open.len() || (i < hits.len() && hits[i] < open[j]) {
-                                i += 1;
-                                hits[i - 1]
-                            } else {
-                                j += 1;
-                                open[j - 1]
-                            };
-                            if try_clause(id, b, steps)? == Flow::Stop {
-                                return Ok(Flow::Stop);
-                            }
+                let indexable = |t: Option<&Term>| {
+                    t.map(|a| b.deref(a))
+                        .and_then(key_of)
+                        .filter(|k| !matches!(k, Key::Functor(..)))
+                };
+                let first_key = indexable(first.as_ref());
+                let second_key = match first_key {
+                    None if pred.clauses.len() > 8 => indexable(atom.args().get(1)),
+                    _ => None,
+                };
+                if let Some(k) = first_key {
+                    let hits = pred.by_first.get(&k).map_or(&[][..], |v| &v[..]);
+                    merged(hits, &pred.open_first, |id| try_clause(id, b, steps))
+                } else if let Some(k) = second_key {
+                    let index = pred.second_index();
+                    let hits = index.by_value.get(&k).map_or(&[][..], |v| &v[..]);
+                    merged(hits, &index.open, |id| try_clause(id, b, steps))
+                } else {
+                    for id in 0..pred.clauses.len() as u32 {
+                        if try_clause(id, b, steps)? == Flow::Stop {
+                            return Ok(Flow::Stop);
                         }
                     }
-                    None => {
-                        for id in 0..pred.clauses.len() as u32 {
-                            if try_clause(id, b, steps)? == Flow::Stop {
-                                return Ok(Flow::Stop);
-                            }
-                        }
-                    }
+                    Ok(Flow::Continue)
                 }
-                Ok(Flow::Continue)
             }
         }
     }

@@ -16,7 +16,7 @@ use crate::bindings::{Bindings, Env};
 use crate::statics::{self, Flow, StaticGoal, StaticLimits};
 use crate::term::Term;
 use crate::theory::{ActionKind, EffectKind, GoalLiteral, Literal, Theory};
-use std::collections::HashSet;
+use rustc_hash::FxHashSet;
 use std::fmt;
 
 /// Why a narrative does not replay.
@@ -39,7 +39,7 @@ impl std::error::Error for ReplayError {}
 /// A state: the set of fluents that hold.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct State {
-    fluents: HashSet<Term>,
+    fluents: FxHashSet<Term>,
 }
 
 impl State {
@@ -143,6 +143,15 @@ fn eval_body(
             fluent, positive, ..
         } => {
             let f = b.instantiate(fluent, env);
+            if b.is_ground(&f) {
+                // A ground condition is one look-up in the state.
+                let f = b.resolve(&f);
+                return if state.fluents.contains(&f) == *positive {
+                    eval_body(theory, state, rest, b, env, on_solution)
+                } else {
+                    Ok(Flow::Continue)
+                };
+            }
             if *positive {
                 let mut candidates: Vec<&Term> = state
                     .fluents
@@ -151,7 +160,10 @@ fn eval_body(
                         s.functor() == b.deref(&f).functor() || matches!(b.deref(&f), Term::Var(_))
                     })
                     .collect();
-                candidates.sort_by_cached_key(|t| t.to_string());
+                if candidates.len() > 1 {
+                    // The state is a hash set: try its fluents in a fixed order.
+                    candidates.sort_by_cached_key(|t| t.to_string());
+                }
                 for s in candidates {
                     let mark = b.mark();
                     if b.unify(&f, s) {
@@ -167,11 +179,10 @@ fn eval_body(
                 Ok(Flow::Continue)
             } else {
                 let f = b.resolve(&f);
-                let mut b2 = b.clone();
                 let any = state.fluents.iter().any(|s| {
-                    let m = b2.mark();
-                    let u = b2.unify(&f, s);
-                    b2.undo(m);
+                    let m = b.mark();
+                    let u = b.unify(&f, s);
+                    b.undo(m);
                     u
                 });
                 if any {

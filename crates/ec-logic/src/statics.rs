@@ -9,6 +9,8 @@ use crate::bindings::{Bindings, Env};
 use crate::symbol::Sym;
 use crate::syntax::CmpOp;
 use crate::term::Term;
+#[cfg(test)]
+use crate::term::Var;
 use crate::theory::Literal;
 use rustc_hash::FxHashMap as HashMap;
 
@@ -418,5 +420,70 @@ pub fn compare(op: CmpOp, l: &Term, r: &Term, b: &mut Bindings) -> Result<bool, 
                 CmpOp::Eq | CmpOp::Ne => unreachable!(),
             })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fact(f: &str, a: &str, b: &str) -> Term {
+        Term::app(f, [Term::sym(a), Term::sym(b)])
+    }
+
+    /// The values of `X` in the solutions of `P(X, second)`, in the order given.
+    fn firsts(db: &StaticDb, second: &str) -> (Vec<String>, u64) {
+        let mut b = Bindings::new();
+        let x = b.fresh();
+        let goal = [StaticGoal::Atom(
+            Term::app("P", [x.clone(), Term::sym(second)]),
+            true,
+        )];
+        let (mut out, mut steps) = (Vec::new(), 0);
+        db.solve(
+            &goal,
+            &mut b,
+            StaticLimits::default(),
+            &mut steps,
+            &mut |b| {
+                out.push(b.resolve(&x).to_string());
+                Flow::Continue
+            },
+        )
+        .unwrap();
+        (out, steps)
+    }
+
+    #[test]
+    fn second_argument_index_keeps_clause_order() {
+        let mut db = StaticDb::default();
+        for i in 0..20 {
+            db.add_fact(fact(
+                "P",
+                &format!("a{i}"),
+                if i % 3 == 0 { "x" } else { "y" },
+            ));
+        }
+        // A rule whose second argument is a variable matches any value there.
+        db.add(StaticClause {
+            head: Term::app("P", [Term::sym("r"), Term::Var(Var(0))]),
+            body: Vec::new(),
+            nvars: 1,
+        });
+        db.add_fact(fact("P", "last", "x"));
+        let (found, steps) = firsts(&db, "x");
+        let want: Vec<String> = (0..20)
+            .filter(|i| i % 3 == 0)
+            .map(|i| format!("a{i}"))
+            .chain(["r".to_string(), "last".to_string()])
+            .collect();
+        assert_eq!((found, steps), (want, 1));
+        // The query went through the index, which a new clause drops.
+        let pred = |db: &StaticDb| db.preds[&(Sym::new("P"), 2)].by_second.get().is_some();
+        assert!(pred(&db));
+        // A clause added after the index was built is found too.
+        db.add_fact(fact("P", "later", "x"));
+        assert!(!pred(&db));
+        assert_eq!(firsts(&db, "x").0.last().map(String::as_str), Some("later"));
     }
 }

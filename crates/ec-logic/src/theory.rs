@@ -345,6 +345,14 @@ impl Theory {
 
     /// Adds a ground static fact, e.g. `NextNode(n1, n2)` built by a world model.
     pub fn add_fact(&mut self, atom: Term) -> Result<(), String> {
+        self.check_fact(&atom)?;
+        self.statics.add_fact(atom);
+        Ok(())
+    }
+
+    /// Whether `atom` may be added as a fact: a ground atom of a declared static
+    /// predicate.
+    pub fn check_fact(&self, atom: &Term) -> Result<(), String> {
         let Some((f, n)) = atom.functor() else {
             return Err(format!("`{atom}` is not an atom"));
         };
@@ -364,7 +372,6 @@ impl Theory {
         if !atom.is_ground() {
             return Err(format!("fact `{atom}` is not ground"));
         }
-        self.statics.add_fact(atom);
         Ok(())
     }
 

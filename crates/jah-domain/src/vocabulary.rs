@@ -107,9 +107,10 @@ pub fn update_domain_theory(
             free_later((rest, theory));
             return None;
         }
-        theory
-            .add_fact(f)
-            .expect("vocabulary facts are declared statics");
+        // The vocabulary makes ground facts of declared statics only (`wants` above):
+        // they go straight into the static store, without `Theory::add_fact`'s checks.
+        debug_assert_eq!(theory.check_fact(&f), Ok(()));
+        theory.statics.add_fact(f);
     }
     Some((theory, Generated { facts: count }))
 }

@@ -363,9 +363,10 @@ fn gen_world(args: &[String]) -> Result<(), String> {
 }
 
 /// The fuzz targets of `fuzz/Cargo.toml`.
-const FUZZ_TARGETS: [&str; 9] = [
+const FUZZ_TARGETS: [&str; 10] = [
     "domain_file",
     "world_file",
+    "world_binary",
     "hierarchy",
     "map_yaml",
     "map_image",

@@ -74,7 +74,7 @@ enum Command {
     /// Plan the problem of a single-level event-calculus domain file with the abductive
     /// planner (AEC).
     Aec(AecArgs),
-    /// World files: build from a map, show.
+    /// World files: build from a map, show, convert.
     #[command(subcommand)]
     World(WorldCommand),
     /// Draw a world file (and a plan's path on it) as SVG.
@@ -136,8 +136,21 @@ enum WorldCommand {
     /// Build a world file from a ROS map_server map: GVD nodes, rooms from the room
     /// segmentation, one space per room.
     Build(BuildArgs),
-    /// Print a world file (.ron or .json) as JSON, with the same fields as the RON form.
+    /// Print a world file (.ron, .json or .hwb) as JSON, with the same fields as the RON form.
     Show(ShowArgs),
+    /// Write a world file in another form (by the extensions: .ron, .json, or the binary
+    /// .hwb that loads fastest), after checking it.
+    Convert(ConvertArgs),
+}
+
+#[derive(clap::Args)]
+struct ConvertArgs {
+    /// The world file to read.
+    #[arg(long)]
+    world: PathBuf,
+    /// The world file to write (.ron, .json or .hwb).
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(clap::Args)]
@@ -150,7 +163,7 @@ struct BuildArgs {
     /// resolution.
     #[arg(long)]
     scene: Option<PathBuf>,
-    /// The world file to write (.ron or .json).
+    /// The world file to write (.ron, .json or .hwb).
     #[arg(long)]
     out: PathBuf,
     /// Also draw the world as SVG.
@@ -217,6 +230,7 @@ fn main() -> ExitCode {
         Command::Aec(args) => aec(&args),
         Command::World(WorldCommand::Show(args)) => world_show(&args),
         Command::World(WorldCommand::Build(args)) => world_build(&args),
+        Command::World(WorldCommand::Convert(args)) => world_convert(&args),
         Command::Render(args) => render(&args),
         Command::Validate(args) => validate(&args),
     };
@@ -332,7 +346,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
     };
     if world::Format::of(&args.out).is_none() {
         return Err(format!(
-            "{}: the world file must end in .ron or .json",
+            "{}: the world file must end in .ron, .json or .hwb",
             args.out.display()
         ));
     }
@@ -491,6 +505,19 @@ fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
         "{}",
         serde_json::to_string_pretty(&w.world).map_err(|e| e.to_string())?
     );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn world_convert(args: &ConvertArgs) -> Result<ExitCode, String> {
+    use world_abstraction::world;
+    if world::Format::of(&args.out).is_none() {
+        return Err(format!(
+            "{}: the world file must end in .ron, .json or .hwb",
+            args.out.display()
+        ));
+    }
+    let w = world::load_world(&args.world).map_err(|e| e.to_string())?;
+    world::save_world(&w.world, &args.out).map_err(|e| e.to_string())?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -12,7 +12,7 @@ use std::time::Duration;
 
 #[derive(clap::Args)]
 pub struct PlanArgs {
-    /// The world file (.ron or .json); default: the shipped world of the paper's Figure 6.
+    /// The world file (.ron, .json or .hwb); default: the shipped world of the paper's Figure 6.
     #[arg(long)]
     pub world: Option<PathBuf>,
     /// The goal, such as `Reported(cup)` or `At(n8)`.

@@ -199,11 +199,11 @@ fn cases() -> Vec<Case> {
         world_case("world: robot at no node", "robot: (node: \"n1\"", "robot: (node: \"n0\"", &["w.ron:10:", "n0"]),
         world_case("world: number expected", "x: 1.0, y: 0.0", "x: one, y: 0.0", &["w.ron:6:", "Expected float"]),
         Case {
-            name: "world: not .ron or .json",
+            name: "world: not .ron, .json or .hwb",
             files: vec![("w.txt", WORLD.to_string())],
             args: plan_args("{dir}/w.txt", "Reported(cup)", &[]),
             code: 2,
-            expect: s(&["w.txt", ".ron or .json"]),
+            expect: s(&["w.txt", ".ron, .json or .hwb"]),
         },
         Case {
             name: "world: missing file",
@@ -226,6 +226,28 @@ fn cases() -> Vec<Case> {
             args: plan_args(wj, "Reported(cup)", &[]),
             code: 2,
             expect: s(&["w.json:2:", "sequence"]),
+        },
+        // World files, binary.
+        Case {
+            name: "world: binary without its header",
+            files: vec![("w.hwb", WORLD.to_string())],
+            args: plan_args("{dir}/w.hwb", "Reported(cup)", &[]),
+            code: 2,
+            expect: s(&["w.hwb", "not a binary world file"]),
+        },
+        Case {
+            name: "world: binary truncated",
+            files: vec![("w.hwb", "HIPAWO-W\u{1}\u{3}\u{2}r1".into())],
+            args: plan_args("{dir}/w.hwb", "Reported(cup)", &[]),
+            code: 2,
+            expect: s(&["w.hwb", "truncated"]),
+        },
+        Case {
+            name: "world convert: output not a world file",
+            files: vec![("w.ron", WORLD.to_string())],
+            args: s(&["world", "convert", "--world", "{dir}/w.ron", "--out", "{dir}/w.txt"]),
+            code: 2,
+            expect: s(&["w.txt", ".ron, .json or .hwb"]),
         },
         // Domain folders.
         domain_case("domain: manifest syntax", MANIFEST.replace("levels: [", "levels: [[").to_string(), vec![], &["hierarchy.ron:3:"]),

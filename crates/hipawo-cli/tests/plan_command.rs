@@ -424,3 +424,38 @@ fn export_pddl_writes_the_flat_and_the_hierarchical_task() {
     assert!(!other.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_world_converted_to_the_binary_form_plans_the_same() {
+    let dir = temp_dir("convert");
+    let ron = generated("convert-source", &BuildingParams::default());
+    let (hwb, json_world) = (dir.join("w.hwb"), dir.join("w.json"));
+    for (from, to) in [(ron.as_str(), &hwb), (hwb.to_str().unwrap(), &json_world)] {
+        let out = hipawo(&[
+            "world",
+            "convert",
+            "--world",
+            from,
+            "--out",
+            to.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    }
+    // RON → binary → JSON is the same world as the RON file shown as JSON.
+    let show = |w: &str| hipawo(&["world", "show", "--world", w]).stdout;
+    assert_eq!(show(&ron), show(json_world.to_str().unwrap()));
+    let plan = |w: &str| {
+        let mut v = json(&hipawo(&[
+            "plan",
+            "--world",
+            w,
+            "--goal",
+            "Reported(cup)",
+            "--format",
+            "json",
+        ]));
+        v["stats"]["wall_ms"] = Value::Null;
+        v
+    };
+    assert_eq!(plan(&ron), plan(hwb.to_str().unwrap()));
+}

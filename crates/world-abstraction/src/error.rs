@@ -20,15 +20,31 @@ pub struct FileError {
 /// Reads a text file of at most `limit` bytes; `what` names the kind of file in the
 /// message about a larger one ("a scene file").
 pub fn read_capped(path: &Path, limit: u64, what: &str) -> Result<String, FileError> {
-    let cannot = |e: std::io::Error| FileError::whole(path, format!("cannot read: {e}"));
-    let size = std::fs::metadata(path).map_err(cannot)?.len();
+    check_size(path, limit, what)?;
+    std::fs::read_to_string(path).map_err(|e| cannot_read(path, e))
+}
+
+/// [`read_capped`] for a binary file: its bytes.
+pub fn read_capped_bytes(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileError> {
+    check_size(path, limit, what)?;
+    std::fs::read(path).map_err(|e| cannot_read(path, e))
+}
+
+fn cannot_read(path: &Path, e: std::io::Error) -> FileError {
+    FileError::whole(path, format!("cannot read: {e}"))
+}
+
+fn check_size(path: &Path, limit: u64, what: &str) -> Result<(), FileError> {
+    let size = std::fs::metadata(path)
+        .map_err(|e| cannot_read(path, e))?
+        .len();
     if size > limit {
         return Err(FileError::whole(
             path,
             format!("{size} bytes is more than {what} may have ({limit})"),
         ));
     }
-    std::fs::read_to_string(path).map_err(cannot)
+    Ok(())
 }
 
 /// Parses RON text into `T`; a syntax or type error gives the line and column in `path`.

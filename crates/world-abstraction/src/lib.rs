@@ -53,6 +53,7 @@ pub mod semantics;
 pub mod synthetic;
 pub mod topology;
 pub mod world;
+pub mod world_binary;
 
 pub use error::FileError;
 pub use occupancy::{MapError, OccupancyGrid, load_map};

@@ -1,5 +1,6 @@
 //! The topological world file of `docs/contract.md` §2: rooms, spaces, nodes, edges,
-//! objects and the robot, as RON or JSON (chosen by the file's extension).
+//! objects and the robot, as RON or JSON, or in the binary form of
+//! [`world_binary`](crate::world_binary) (chosen by the file's extension).
 //!
 //! Loading checks what the contract requires: every name unique in its list, every
 //! reference resolved, finite coordinates. Errors name the file, and the line and column
@@ -98,7 +99,12 @@ pub enum Format {
     Ron,
     /// `.json`
     Json,
+    /// `.hwb`: the binary form, [`crate::world_binary`].
+    Binary,
 }
+
+/// What a world file's extension must be.
+const EXTENSIONS: &str = "a world file must end in .ron, .json or .hwb";
 
 impl Format {
     /// The format of a path by its extension.
@@ -106,6 +112,7 @@ impl Format {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "ron" => Some(Format::Ron),
             "json" => Some(Format::Json),
+            "hwb" => Some(Format::Binary),
             _ => None,
         }
     }
@@ -152,6 +159,7 @@ impl CheckedWorld {
 /// Parses a world from text in `format`; `path` is used in messages.
 pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWorld, WorldError> {
     let world: World = match format {
+        Format::Binary => return decode_world(text.as_bytes(), path),
         Format::Ron => parse_ron(text, path)?,
         Format::Json => serde_json::from_str(text).map_err(|e| WorldError {
             file: path.to_owned(),
@@ -168,11 +176,21 @@ pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWor
     check(world, text, path)
 }
 
-/// Reads a world file (`.ron` or `.json`).
+/// Reads a world from its binary form; `path` is used in messages (which have no line
+/// and column: there are none in the binary form).
+pub fn decode_world(bytes: &[u8], path: &Path) -> Result<CheckedWorld, WorldError> {
+    let world = crate::world_binary::decode(bytes).map_err(|m| FileError::whole(path, m))?;
+    check(world, "", path)
+}
+
+/// Reads a world file (`.ron`, `.json` or `.hwb`).
 pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
     let whole = |message: String| FileError::whole(path, message);
-    let format =
-        Format::of(path).ok_or_else(|| whole("a world file must end in .ron or .json".into()))?;
+    let format = Format::of(path).ok_or_else(|| whole(EXTENSIONS.into()))?;
+    if format == Format::Binary {
+        let bytes = crate::error::read_capped_bytes(path, MAX_WORLD_BYTES, "a world file")?;
+        return decode_world(&bytes, path);
+    }
     let text = crate::error::read_capped(path, MAX_WORLD_BYTES, "a world file")?;
     parse_world(&text, format, path)
 }
@@ -181,19 +199,25 @@ pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
 /// that a failure leaves no partial file.
 pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
     let whole = |message: String| FileError::whole(path, message);
-    let text = match Format::of(path)
-        .ok_or_else(|| whole("a world file must end in .ron or .json".into()))?
-    {
+    let bytes = match Format::of(path).ok_or_else(|| whole(EXTENSIONS.into()))? {
         Format::Ron => ron::ser::to_string_pretty(world, ron::ser::PrettyConfig::default())
-            .map_err(|e| whole(e.to_string()))?,
-        Format::Json => serde_json::to_string_pretty(world).map_err(|e| whole(e.to_string()))?,
+            .map_err(|e| whole(e.to_string()))?
+            .into_bytes(),
+        Format::Json => serde_json::to_string_pretty(world)
+            .map_err(|e| whole(e.to_string()))?
+            .into_bytes(),
+        Format::Binary => crate::world_binary::encode(world).map_err(whole)?,
     };
     let tmp = path.with_file_name(format!(
         ".{}.tmp",
         path.file_name()
             .map_or_else(|| "world".into(), |n| n.to_string_lossy().into_owned())
     ));
-    std::fs::write(&tmp, text + "\n").map_err(|e| whole(format!("cannot write: {e}")))?;
+    let mut bytes = bytes;
+    if Format::of(path) != Some(Format::Binary) {
+        bytes.push(b'\n');
+    }
+    std::fs::write(&tmp, bytes).map_err(|e| whole(format!("cannot write: {e}")))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         whole(format!("cannot write: {e}"))

@@ -2,7 +2,8 @@
 //! malformed files.
 
 use std::path::{Path, PathBuf};
-use world_abstraction::world::{Format, load_world, parse_world, save_world};
+use world_abstraction::world::{Format, decode_world, load_world, parse_world, save_world};
+use world_abstraction::world_binary;
 
 const CONTRACT_EXAMPLE: &str = r#"(
     rooms: ["r1", "r2"],
@@ -47,7 +48,7 @@ fn ron_and_json_round_trip() {
     let w = ron(CONTRACT_EXAMPLE).unwrap().world;
     let dir = std::env::temp_dir().join(format!("wa-world-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for name in ["w.ron", "w.json"] {
+    for name in ["w.ron", "w.json", "w.hwb"] {
         let p: PathBuf = dir.join(name);
         save_world(&w, &p).unwrap();
         let back = load_world(&p).unwrap().world;
@@ -141,5 +142,53 @@ fn json_errors_have_positions() {
     assert_eq!(e.line, 3, "{e}");
     assert!(!e.message.contains(" at line "), "{e}");
     let e = load_world(Path::new("world.yaml")).unwrap_err();
-    assert!(e.message.contains(".ron or .json"), "{e}");
+    assert!(e.message.contains(".ron, .json or .hwb"), "{e}");
+}
+
+/// The contract's example with what the text forms may leave out: a clearance, floors.
+fn full_world() -> world_abstraction::world::World {
+    let mut w = ron(CONTRACT_EXAMPLE).unwrap().world;
+    w.nodes[1].clearance = Some(0.75);
+    w.floors = vec![world_abstraction::world::Floor {
+        name: "ground".into(),
+        rooms: vec!["r1".into(), "r2".into()],
+    }];
+    w
+}
+
+#[test]
+fn binary_form_round_trips_every_field() {
+    let w = full_world();
+    let bytes = world_binary::encode(&w).unwrap();
+    assert!(bytes.starts_with(world_binary::MAGIC));
+    let back = decode_world(&bytes, Path::new("w.hwb")).unwrap().world;
+    assert_eq!(back, w);
+    // Smaller than the JSON form.
+    assert!(bytes.len() < serde_json::to_string(&w).unwrap().len());
+}
+
+#[test]
+fn malformed_binary_worlds() {
+    let bytes = world_binary::encode(&full_world()).unwrap();
+    let err = |b: &[u8]| decode_world(b, Path::new("w.hwb")).unwrap_err();
+    // Every truncation is an error, never a panic, and names the file.
+    for n in 0..bytes.len() {
+        let e = err(&bytes[..n]);
+        assert_eq!((e.file.as_path(), e.line), (Path::new("w.hwb"), 0), "{e}");
+    }
+    let e = err(b"(rooms: [])");
+    assert!(e.message.contains("not a binary world file"), "{e}");
+    let mut other = bytes.clone();
+    other[8] = 7;
+    let e = err(&other);
+    assert!(e.message.contains("version 7"), "{e}");
+    let mut longer = bytes.clone();
+    longer.push(0);
+    let e = err(&longer);
+    assert!(e.message.contains("1 byte after the world"), "{e}");
+    // A binary world is checked like a text one.
+    let mut w = full_world();
+    w.edges.push(("n4".into(), "n9".into()));
+    let e = err(&world_binary::encode(&w).unwrap());
+    assert!(e.message.contains("n9"), "{e}");
 }

@@ -6,7 +6,7 @@ times and plan lengths, in one run.
     benches/peers/run.sh            # makes the virtual environment, then runs this
 
 Each task is a generated building (`cargo xtask gen-world`), goal Reported(cup). hipawo
-plans the world file; the peers plan the same task exported by `hipawo export-pddl`
+plans the world file (binary `.hwb` by default, `--world-format json` for JSON); the peers plan the same task exported by `hipawo export-pddl`
 (flat STRIPS, turns folded into moves, unit costs), and Aries its HDDL form (rooms >
 spaces > nodes as compound tasks, `benches/peers/htn.py`). Times are whole processes (start to
 exit, parsing included), the median of --reps runs; a run over --timeout seconds counts
@@ -63,12 +63,14 @@ def main():
     ap.add_argument("--out")
     ap.add_argument("--seed", default="3")
     ap.add_argument("--only", help="comma-separated planner names (substrings) to run")
+    ap.add_argument("--world-format", choices=["hwb", "json"], default="hwb",
+                    help="the form of the world file hipawo reads (hwb: binary, the fastest to load)")
     a = ap.parse_args()
     fd = fd_driver()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for label, rooms, nodes in SIZES:
-            world = os.path.join(tmp, f"w-{rooms}-{nodes}.json")
+            world = os.path.join(tmp, f"w-{rooms}-{nodes}.{a.world_format}")
             subprocess.run(a.xtask.split() + ["gen-world", "--rooms", rooms, "--room-nodes", nodes,
                                               "--seed", a.seed, "--out", world], check=True, capture_output=True)
             pddl = os.path.join(tmp, f"pddl-{rooms}-{nodes}")

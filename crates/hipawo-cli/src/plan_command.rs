@@ -108,11 +108,16 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
         ),
         crate::Format::Text => out!("{}", report_text(&report, &hierarchy.name).trim_end()),
     }
-    Ok(if report.status == Status::Found {
+    let code = if report.status == Status::Found {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
-    })
+    };
+    // The process ends here: its memory goes back to the system at once, without
+    // freeing the world model's hundreds of thousands of names and terms one by one
+    // (4.5 M instructions, 1.5 % of the process, at 10,000 nodes).
+    std::mem::forget((model, hierarchy, report));
+    Ok(code)
 }
 
 fn tree_json(t: &TreeNode) -> Value {

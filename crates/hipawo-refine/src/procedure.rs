@@ -31,7 +31,7 @@ use jah_domain::vocabulary::distances_from;
 use jah_domain::{Hierarchy, LegTarget, Scope, WorldLevel, WorldModel, update_domain_theory};
 use rustc_hash::FxHashMap;
 use std::fmt;
-use std::rc::Rc;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// The planners of the paper's experiments.
@@ -298,7 +298,7 @@ struct Run<'a> {
     task_fluents: Vec<Term>,
     /// The L0 nodes the task is about: the goal's objects and nodes, the robot's start.
     task_nodes: Vec<u32>,
-    potentials: FxHashMap<Vec<u32>, Rc<Vec<f64>>>,
+    potentials: FxHashMap<Vec<u32>, Arc<Vec<f64>>>,
 }
 
 impl Run<'_> {
@@ -393,7 +393,7 @@ impl Run<'_> {
         level: usize,
         elements: Vec<u32>,
         targets: Vec<u32>,
-        leg: Option<Rc<Vec<f64>>>,
+        leg: Option<Arc<Vec<f64>>>,
     ) -> Scope {
         Scope {
             deadline: self.deadline,
@@ -474,11 +474,11 @@ impl Run<'_> {
     }
 
     /// Distance from every node to the end of a leg.
-    fn potential(&mut self, target: &[u32]) -> Rc<Vec<f64>> {
+    fn potential(&mut self, target: &[u32]) -> Arc<Vec<f64>> {
         if let Some(p) = self.potentials.get(target) {
             return p.clone();
         }
-        let p = Rc::new(distances_from(self.model, target));
+        let p = distances_from(self.model, target);
         self.potentials.insert(target.to_vec(), p.clone());
         p
     }

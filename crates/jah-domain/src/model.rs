@@ -114,6 +114,8 @@ pub struct WorldModel {
     pub object_list: Vec<(String, u32)>,
     /// Spaces or rooms of the file that were split into connected pieces.
     pub splits: Vec<String>,
+    /// Shortest-path trees over the whole graph, computed once for the same seeds.
+    pub whole_trees: crate::vocabulary::WholeTrees,
 }
 
 impl WorldModel {
@@ -277,6 +279,7 @@ impl WorldModel {
             heading,
             splits,
             world,
+            whole_trees: Default::default(),
         }
     }
 

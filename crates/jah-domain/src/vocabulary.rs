@@ -28,7 +28,6 @@ use ec_logic::{NameKind, Sym, Term, Theory};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-use std::rc::Rc;
 use std::sync::Arc;
 
 /// `f(args…)` for an interned functor.
@@ -39,6 +38,54 @@ fn app<const N: usize>(f: Sym, args: [Term; N]) -> Term {
 /// The seeds of a shortest-path tree, as a key: nodes and their starting costs' bits,
 /// sorted.
 type Seeds = Vec<(u32, u64)>;
+
+fn seeds_key(seeds: &[(u32, f64)]) -> Seeds {
+    let mut key: Seeds = seeds.iter().map(|&(n, c)| (n, c.to_bits())).collect();
+    key.sort_unstable();
+    key.dedup();
+    key
+}
+
+/// Shortest-path trees over the whole L0 graph, by their seeds, kept with the world model:
+/// the highest level's orderings and the legs' potentials ask for the same ones (from the
+/// robot's start, from the object), each a Dijkstra over every node. The last
+/// [`WholeTrees::KEPT`] are kept.
+#[derive(Default)]
+pub struct WholeTrees(std::sync::Mutex<Vec<(Seeds, Arc<Vec<f64>>)>>);
+
+impl WholeTrees {
+    /// How many trees are kept.
+    pub const KEPT: usize = 8;
+
+    fn get_or(&self, seeds: &[(u32, f64)], compute: impl FnOnce() -> Vec<f64>) -> Arc<Vec<f64>> {
+        let key = seeds_key(seeds);
+        let lock = || self.0.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, tree)) = lock().iter().find(|(k, _)| *k == key) {
+            return tree.clone();
+        }
+        let tree = Arc::new(compute());
+        let mut kept = lock();
+        if kept.len() >= Self::KEPT {
+            kept.remove(0);
+        }
+        kept.push((key, tree.clone()));
+        tree
+    }
+}
+
+impl Clone for WholeTrees {
+    fn clone(&self) -> WholeTrees {
+        let kept = self.0.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        WholeTrees(std::sync::Mutex::new(kept))
+    }
+}
+
+impl std::fmt::Debug for WholeTrees {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.0.lock().map_or(0, |k| k.len());
+        write!(f, "WholeTrees({n} kept)")
+    }
+}
 
 /// What a (sub-)problem's facts are generated for.
 #[derive(Clone, Debug)]
@@ -53,7 +100,7 @@ pub struct Scope {
     pub heading: i64,
     /// Distance from every L0 node to where the current leg of the route ends, when
     /// known: it orders the `Entry…` facts.
-    pub leg: Option<Rc<Vec<f64>>>,
+    pub leg: Option<Arc<Vec<f64>>>,
     /// Elements for which `Next…Toward` facts are generated.
     pub targets: Vec<u32>,
     /// Nodes named in the goal (for `NodeIn`).
@@ -154,15 +201,21 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
     // Shortest-path trees inside the region, each computed once per call: the same seeds
     // come back (at the highest level the robot's node is home, and the object's node is
     // both a target and where the way home starts).
-    let mut trees: Vec<(Seeds, Rc<Vec<f64>>)> = Vec::new();
-    let mut shortest = |seeds: &[(u32, f64)]| -> Rc<Vec<f64>> {
-        let mut key: Seeds = seeds.iter().map(|&(n, c)| (n, c.to_bits())).collect();
-        key.sort_unstable();
-        key.dedup();
+    // A region of the whole world shares its trees with the model (and so with the legs'
+    // potentials and later calls).
+    let whole = region.nodes.len() == model.node_count();
+    let mut trees: Vec<(Seeds, Arc<Vec<f64>>)> = Vec::new();
+    let mut shortest = |seeds: &[(u32, f64)]| -> Arc<Vec<f64>> {
+        if whole {
+            return model
+                .whole_trees
+                .get_or(seeds, || region.dijkstra_seeded(model, seeds));
+        }
+        let key = seeds_key(seeds);
         if let Some((_, tree)) = trees.iter().find(|(k, _)| *k == key) {
             return tree.clone();
         }
-        let tree = Rc::new(region.dijkstra_seeded(model, seeds));
+        let tree = Arc::new(region.dijkstra_seeded(model, seeds));
         trees.push((key, tree.clone()));
         tree
     };
@@ -455,11 +508,6 @@ impl Region {
     }
 
     /// Distances from the nearest of `sources`, moving only inside the region.
-    fn dijkstra(&self, model: &WorldModel, sources: &[u32]) -> Vec<f64> {
-        let seeds: Vec<(u32, f64)> = sources.iter().map(|&s| (s, 0.0)).collect();
-        self.dijkstra_seeded(model, &seeds)
-    }
-
     /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
     fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
         let mut d = vec![f64::INFINITY; self.nodes.len()];
@@ -490,11 +538,14 @@ impl Region {
     }
 }
 
-/// Distances from `sources` over the whole L0 graph.
-pub fn distances_from(model: &WorldModel, sources: &[u32]) -> Vec<f64> {
-    let all: Vec<u32> = (0..model.node_count() as u32).collect();
-    let region = Region::new(model, 0, &all);
-    region.dijkstra(model, sources)
+/// Distances from `sources` over the whole L0 graph (computed once per model for the same
+/// sources: [`WholeTrees`]).
+pub fn distances_from(model: &WorldModel, sources: &[u32]) -> Arc<Vec<f64>> {
+    let seeds: Vec<(u32, f64)> = sources.iter().map(|&s| (s, 0.0)).collect();
+    model.whole_trees.get_or(&seeds, || {
+        let all: Vec<u32> = (0..model.node_count() as u32).collect();
+        Region::new(model, 0, &all).dijkstra_seeded(model, &seeds)
+    })
 }
 
 #[derive(PartialEq)]
@@ -508,5 +559,49 @@ impl PartialOrd for Item {
 impl Ord for Item {
     fn cmp(&self, other: &Self) -> Ordering {
         other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use world_abstraction::synthetic::{BuildingParams, building};
+    use world_abstraction::world::check_world;
+
+    /// Distances from `source` by a plain Bellman–Ford relaxation over the model's edges.
+    fn reference(model: &WorldModel, source: u32) -> Vec<f64> {
+        let mut d = vec![f64::INFINITY; model.node_count()];
+        d[source as usize] = 0.0;
+        loop {
+            let mut changed = false;
+            for a in 0..model.node_count() {
+                for &(b, w) in &model.edges[a] {
+                    if d[a] + w < d[b as usize] {
+                        d[b as usize] = d[a] + w;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return d;
+            }
+        }
+    }
+
+    #[test]
+    fn whole_world_trees_are_kept_and_right() {
+        let world = building(&BuildingParams::default());
+        let model = WorldModel::new(check_world(world, "generated").unwrap());
+        let first = distances_from(&model, &[0]);
+        assert_eq!(*first, reference(&model, 0));
+        // Asked again: the same tree, not a new one.
+        assert!(Arc::ptr_eq(&first, &distances_from(&model, &[0])));
+        // Only the last few are kept; a forgotten one is computed again, the same.
+        for s in 1..=WholeTrees::KEPT as u32 {
+            distances_from(&model, &[s]);
+        }
+        let again = distances_from(&model, &[0]);
+        assert!(!Arc::ptr_eq(&first, &again));
+        assert_eq!(first, again);
     }
 }

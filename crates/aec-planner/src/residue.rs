@@ -33,6 +33,9 @@ pub struct Event {
     pub abduced: bool,
     /// Whether `action` is known to be ground and resolved (no bound variable inside).
     pub ground: bool,
+    /// Once ground: the action's number among the ground terms of the search (equal
+    /// numbers, equal terms).
+    pub term_id: u32,
     /// Once ground: the fluents it terminates and initiates, computed once.
     pub effects: Option<Rc<GroundEffects>>,
 }
@@ -46,6 +49,10 @@ pub struct GroundEffects {
     pub initiates: Vec<Term>,
     /// Some effect axiom's fluent is not fixed by the action: check pairs one by one.
     pub open: bool,
+    /// The numbers of `terminates`, as ground terms of the search (see [`Event::term_id`]).
+    pub terminates_ids: Vec<u32>,
+    /// The numbers of `initiates`.
+    pub initiates_ids: Vec<u32>,
 }
 
 /// A protected interval: `not Clipped(from, F, to)` when `positive`, else
@@ -62,6 +69,8 @@ pub struct Link {
     pub positive: bool,
     /// Whether `fluent` is known to be ground and resolved.
     pub ground: bool,
+    /// Once ground: the fluent's number among the ground terms of the search.
+    pub term_id: u32,
 }
 
 /// Where the residue was, to undo to.
@@ -289,19 +298,27 @@ impl Residue {
     }
 
     /// Replaces event `e`'s action by its ground, resolved form (undone on backtracking).
-    pub fn set_ground_action(&mut self, e: EventId, action: Term, effects: Rc<GroundEffects>) {
+    pub fn set_ground_action(
+        &mut self,
+        e: EventId,
+        action: Term,
+        term_id: u32,
+        effects: Rc<GroundEffects>,
+    ) {
         let ev = &mut self.events[e as usize];
         let old = std::mem::replace(&mut ev.action, action);
         ev.ground = true;
+        ev.term_id = term_id;
         ev.effects = Some(effects);
         self.log.push(Change::Action(e, old));
     }
 
     /// Replaces link `l`'s fluent by its ground, resolved form (undone on backtracking).
-    pub fn set_ground_fluent(&mut self, l: LinkId, fluent: Term) {
+    pub fn set_ground_fluent(&mut self, l: LinkId, fluent: Term, term_id: u32) {
         let link = &mut self.links[l as usize];
         let old = std::mem::replace(&mut link.fluent, fluent);
         link.ground = true;
+        link.term_id = term_id;
         self.log.push(Change::Fluent(l, old));
     }
 

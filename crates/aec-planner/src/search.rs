@@ -122,6 +122,7 @@ impl<'t> Planner<'t> {
             establishers: Default::default(),
             effects_memo: Default::default(),
             affects_memo: Default::default(),
+            term_ids: Default::default(),
             work: 0,
         };
         let outcome = search.iterate();
@@ -254,7 +255,9 @@ struct Search<'a> {
     /// For ground actions whose effects are open (a fluent not fixed by the action):
     /// whether the action may terminate (`true`: a positive link) or initiate the ground
     /// fluent, by the theory alone.
-    affects_memo: rustc_hash::FxHashMap<(Term, Term, bool), bool>,
+    affects_memo: rustc_hash::FxHashMap<(u32, u32, bool), bool>,
+    /// Every ground action and fluent met, numbered: threat checks compare numbers.
+    term_ids: rustc_hash::FxHashMap<Term, u32>,
     /// Work done since the clock was last read (threat scans, candidate scans): a step
     /// can be long in a large residue, so the clock is read by work as well as by steps.
     work: u64,
@@ -681,6 +684,7 @@ impl<'a> Search<'a> {
                     to,
                     positive: *positive,
                     ground: false,
+                    term_id: 0,
                 });
                 Some(cons(Goal::CheckLink(l), rest))
             }
@@ -810,6 +814,7 @@ impl<'a> Search<'a> {
             parent,
             abduced,
             ground: false,
+            term_id: 0,
             effects: None,
         })
     }
@@ -839,6 +844,7 @@ impl<'a> Search<'a> {
                     to: t,
                     positive,
                     ground: false,
+                    term_id: 0,
                 });
                 Some(cons(Goal::CheckLink(l), rest))
             }
@@ -881,6 +887,7 @@ impl<'a> Search<'a> {
                     to: t,
                     positive,
                     ground: false,
+                    term_id: 0,
                 });
                 goals.push(Goal::CheckLink(l));
                 Some(prepend(goals, rest))
@@ -918,6 +925,7 @@ impl<'a> Search<'a> {
                     to: t,
                     positive,
                     ground: false,
+                    term_id: 0,
                 });
                 goals.push(Goal::Preconditions(e, Some(ax_id)));
                 goals.push(Goal::CheckEvent(e));
@@ -1063,8 +1071,19 @@ impl<'a> Search<'a> {
                 fx
             }
         };
-        self.r.set_ground_action(e, a, effects);
+        let id = self.term_id(&a);
+        self.r.set_ground_action(e, a, id, effects);
         true
+    }
+
+    /// The number of a ground, resolved term (the same for equal terms).
+    fn term_id(&mut self, t: &Term) -> u32 {
+        if let Some(&id) = self.term_ids.get(t) {
+            return id;
+        }
+        let id = u32::try_from(self.term_ids.len()).expect("fewer than 2^32 ground terms");
+        self.term_ids.insert(t.clone(), id);
+        id
     }
 
     /// The fluents a ground action terminates and initiates, whatever the state: effect
@@ -1087,9 +1106,16 @@ impl<'a> Search<'a> {
             if self.statics_hold(&ax.body, &mut env) {
                 let f = self.b.instantiate(&ax.fluent, &mut env);
                 let f = self.b.resolve(&f);
+                let id = self.term_id(&f);
                 match ax.kind {
-                    EffectKind::Terminates => out.terminates.push(f),
-                    EffectKind::Initiates => out.initiates.push(f),
+                    EffectKind::Terminates => {
+                        out.terminates.push(f);
+                        out.terminates_ids.push(id);
+                    }
+                    EffectKind::Initiates => {
+                        out.initiates.push(f);
+                        out.initiates_ids.push(id);
+                    }
                 }
             }
             self.b.undo(mark);
@@ -1108,7 +1134,8 @@ impl<'a> Search<'a> {
             return false;
         }
         let f = self.b.resolve(&link.fluent);
-        self.r.set_ground_fluent(l, f);
+        let id = self.term_id(&f);
+        self.r.set_ground_fluent(l, f, id);
         true
     }
 
@@ -1139,11 +1166,11 @@ impl<'a> Search<'a> {
         let link = &self.r.links[l as usize];
         if let Some(effects) = ev.effects.as_ref().filter(|fx| !fx.open) {
             let list = if link.positive {
-                &effects.terminates
+                &effects.terminates_ids
             } else {
-                &effects.initiates
+                &effects.initiates_ids
             };
-            if !list.contains(&link.fluent) {
+            if !list.contains(&link.term_id) {
                 return Threat::No;
             }
             let (at, from, to) = (ev.end, link.from, link.to);
@@ -1152,12 +1179,13 @@ impl<'a> Search<'a> {
             }
             return Threat::Yes;
         }
-        let key = (ev.action.clone(), link.fluent.clone(), link.positive);
+        let key = (ev.term_id, link.term_id, link.positive);
         let (at, from, to) = (ev.end, link.from, link.to);
         let affects = match self.affects_memo.get(&key) {
             Some(&a) => a,
             None => {
-                let a = self.may_affect(&key.0, &key.1, key.2);
+                let (action, fluent) = (ev.action.clone(), link.fluent.clone());
+                let a = self.may_affect(&action, &fluent, link.positive);
                 self.affects_memo.insert(key, a);
                 a
             }

@@ -49,6 +49,14 @@ impl Sym {
         Sym(id)
     }
 
+    /// Makes room in the table for `additional` names about to be interned (a world
+    /// model's hundred thousand node names), so that it does not grow step by step.
+    pub fn reserve(additional: usize) {
+        let mut table = interner().write().unwrap_or_else(|e| e.into_inner());
+        table.ids.reserve(additional);
+        table.names.reserve(additional);
+    }
+
     /// The name this symbol stands for.
     pub fn as_str(self) -> &'static str {
         interner().read().unwrap_or_else(|e| e.into_inner()).names[self.0 as usize]

@@ -8,7 +8,7 @@
 //! into one element per piece, named `name`, `name#2`, `name#3`, … in the order of their
 //! lowest node; [`WorldModel::splits`] says which were.
 
-use ec_logic::Term;
+use ec_logic::{Sym, Term};
 use rustc_hash::FxHashMap;
 use serde::Deserialize;
 use world_abstraction::world::CheckedWorld;
@@ -142,6 +142,7 @@ impl WorldModel {
                 .collect();
         }
         let mut splits = Vec::new();
+        Sym::reserve(n + w.spaces.len() + w.rooms.len() + w.floors.len() + 1);
 
         // L0: every node is its own element.
         let nodes = Elements {

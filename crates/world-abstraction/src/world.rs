@@ -252,56 +252,39 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
         }
         Ok(())
     }
-    for (names, what, section) in [
-        (
-            world.rooms.iter().map(String::as_str).collect::<Vec<_>>(),
-            "room",
-            "rooms",
-        ),
-        (
-            world.spaces.iter().map(|s| s.name.as_str()).collect(),
-            "space",
-            "spaces",
-        ),
-        (
-            world.nodes.iter().map(|n| n.name.as_str()).collect(),
-            "node",
-            "nodes",
-        ),
-        (
-            world.objects.iter().map(|o| o.name.as_str()).collect(),
-            "object",
-            "objects",
-        ),
-        (
-            world.floors.iter().map(|f| f.name.as_str()).collect(),
-            "floor",
-            "floors",
-        ),
-    ] {
-        if let Err((name, message, nth)) = unique(names.into_iter(), what) {
-            let (line, column) = locate_quoted(text, Some(section), &name, nth);
-            return Err(WorldError {
-                file: path.to_owned(),
-                line,
-                column,
-                message,
-            });
+    /// The index of `names`, or the first name given twice.
+    fn index_of<'a>(
+        names: impl ExactSizeIterator<Item = &'a str>,
+        what: &str,
+    ) -> Result<HashMap<String, usize>, (String, String, usize)> {
+        let mut index = HashMap::with_capacity_and_hasher(names.len(), Default::default());
+        for (i, n) in names.enumerate() {
+            if index.insert(n.to_owned(), i).is_some() {
+                return Err((n.to_owned(), format!("{what} `{n}` is defined twice"), 1));
+            }
         }
+        Ok(index)
     }
+    let duplicate = |(name, message, nth): (String, String, usize), section: &str| {
+        let (line, column) = locate_quoted(text, Some(section), &name, nth);
+        WorldError {
+            file: path.to_owned(),
+            line,
+            column,
+            message,
+        }
+    };
+    unique(world.rooms.iter().map(String::as_str), "room").map_err(|e| duplicate(e, "rooms"))?;
+    // The spaces' and nodes' indexes are made as their names are checked.
+    let space_index = index_of(world.spaces.iter().map(|s| s.name.as_str()), "space")
+        .map_err(|e| duplicate(e, "spaces"))?;
+    let node_index = index_of(world.nodes.iter().map(|n| n.name.as_str()), "node")
+        .map_err(|e| duplicate(e, "nodes"))?;
+    unique(world.objects.iter().map(|o| o.name.as_str()), "object")
+        .map_err(|e| duplicate(e, "objects"))?;
+    unique(world.floors.iter().map(|f| f.name.as_str()), "floor")
+        .map_err(|e| duplicate(e, "floors"))?;
     let rooms: HashSet<&str> = world.rooms.iter().map(String::as_str).collect();
-    let space_index: HashMap<String, usize> = world
-        .spaces
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (s.name.clone(), i))
-        .collect();
-    let node_index: HashMap<String, usize> = world
-        .nodes
-        .iter()
-        .enumerate()
-        .map(|(i, n)| (n.name.clone(), i))
-        .collect();
     for s in &world.spaces {
         if !rooms.contains(s.room.as_str()) {
             return Err(error_at(

@@ -249,9 +249,9 @@ struct Search<'a> {
     /// Per effect axiom: whether its fluent's variables all occur in its action.
     determined: Vec<bool>,
     establishers: rustc_hash::FxHashMap<EstablisherKey, Rc<[usize]>>,
-    /// The effects of each ground action met so far: they depend on the theory alone,
-    /// so they outlive backtracking and deepening rounds.
-    effects_memo: rustc_hash::FxHashMap<Term, Rc<GroundEffects>>,
+    /// The effects of each ground action met so far, by its number (`term_ids`): they
+    /// depend on the theory alone, so they outlive backtracking and deepening rounds.
+    effects_memo: rustc_hash::FxHashMap<u32, Rc<GroundEffects>>,
     /// For ground actions whose effects are open (a fluent not fixed by the action):
     /// whether the action may terminate (`true`: a positive link) or initiate the ground
     /// fluent, by the theory alone.
@@ -1063,15 +1063,15 @@ impl<'a> Search<'a> {
             return false;
         }
         let a = self.b.resolve(&ev.action);
-        let effects = match self.effects_memo.get(&a) {
+        let id = self.term_id(&a);
+        let effects = match self.effects_memo.get(&id) {
             Some(fx) => fx.clone(),
             None => {
                 let fx = Rc::new(self.ground_effects(&a));
-                self.effects_memo.insert(a.clone(), fx.clone());
+                self.effects_memo.insert(id, fx.clone());
                 fx
             }
         };
-        let id = self.term_id(&a);
         self.r.set_ground_action(e, a, id, effects);
         true
     }

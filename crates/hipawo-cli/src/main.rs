@@ -344,12 +344,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
     use world_abstraction::{
         build, gvd::GvdParams, occupancy, picture, segmentation::SegmentationParams, world,
     };
-    if world::Format::of(&args.out).is_none() {
-        return Err(format!(
-            "{}: the world file must end in .ron, .json or .hwb",
-            args.out.display()
-        ));
-    }
+    world::format_of(&args.out).map_err(|e| e.to_string())?;
     if !(args.robot_radius.is_finite() && args.robot_radius > 0.0) {
         return Err(format!(
             "--robot-radius must be a positive number of metres, not {}",
@@ -510,12 +505,7 @@ fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
 
 fn world_convert(args: &ConvertArgs) -> Result<ExitCode, String> {
     use world_abstraction::world;
-    if world::Format::of(&args.out).is_none() {
-        return Err(format!(
-            "{}: the world file must end in .ron, .json or .hwb",
-            args.out.display()
-        ));
-    }
+    world::format_of(&args.out).map_err(|e| e.to_string())?;
     let w = world::load_world(&args.world).map_err(|e| e.to_string())?;
     world::save_world(&w.world, &args.out).map_err(|e| e.to_string())?;
     Ok(ExitCode::SUCCESS)

@@ -507,7 +507,6 @@ impl Region {
         self.local.get(n).map_or(f64::INFINITY, |i| d[i as usize])
     }
 
-    /// Distances from the nearest of `sources`, moving only inside the region.
     /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
     fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
         let mut d = vec![f64::INFINITY; self.nodes.len()];

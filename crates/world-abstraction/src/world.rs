@@ -103,8 +103,12 @@ pub enum Format {
     Binary,
 }
 
-/// What a world file's extension must be.
-const EXTENSIONS: &str = "a world file must end in .ron, .json or .hwb";
+/// The format of a world file by its extension, or the error that names the ones there
+/// are.
+pub fn format_of(path: &Path) -> Result<Format, WorldError> {
+    Format::of(path)
+        .ok_or_else(|| FileError::whole(path, "a world file must end in .ron, .json or .hwb"))
+}
 
 impl Format {
     /// The format of a path by its extension.
@@ -185,8 +189,7 @@ pub fn decode_world(bytes: &[u8], path: &Path) -> Result<CheckedWorld, WorldErro
 
 /// Reads a world file (`.ron`, `.json` or `.hwb`).
 pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
-    let whole = |message: String| FileError::whole(path, message);
-    let format = Format::of(path).ok_or_else(|| whole(EXTENSIONS.into()))?;
+    let format = format_of(path)?;
     if format == Format::Binary {
         let bytes = crate::error::read_capped_bytes(path, MAX_WORLD_BYTES, "a world file")?;
         return decode_world(&bytes, path);
@@ -199,13 +202,16 @@ pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
 /// that a failure leaves no partial file.
 pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
     let whole = |message: String| FileError::whole(path, message);
-    let bytes = match Format::of(path).ok_or_else(|| whole(EXTENSIONS.into()))? {
-        Format::Ron => ron::ser::to_string_pretty(world, ron::ser::PrettyConfig::default())
-            .map_err(|e| whole(e.to_string()))?
-            .into_bytes(),
-        Format::Json => serde_json::to_string_pretty(world)
-            .map_err(|e| whole(e.to_string()))?
-            .into_bytes(),
+    // The text forms end with a newline.
+    let text = |t: String| (t + "\n").into_bytes();
+    let bytes = match format_of(path)? {
+        Format::Ron => text(
+            ron::ser::to_string_pretty(world, ron::ser::PrettyConfig::default())
+                .map_err(|e| whole(e.to_string()))?,
+        ),
+        Format::Json => {
+            text(serde_json::to_string_pretty(world).map_err(|e| whole(e.to_string()))?)
+        }
         Format::Binary => crate::world_binary::encode(world).map_err(whole)?,
     };
     let tmp = path.with_file_name(format!(
@@ -213,10 +219,6 @@ pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
         path.file_name()
             .map_or_else(|| "world".into(), |n| n.to_string_lossy().into_owned())
     ));
-    let mut bytes = bytes;
-    if Format::of(path) != Some(Format::Binary) {
-        bytes.push(b'\n');
-    }
     std::fs::write(&tmp, bytes).map_err(|e| whole(format!("cannot write: {e}")))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);

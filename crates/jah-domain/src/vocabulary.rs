@@ -26,7 +26,7 @@
 use crate::model::{WorldLevel, WorldModel, turn_between};
 use ec_logic::{NameKind, Sym, Term, Theory};
 use rustc_hash::{FxHashMap, FxHashSet};
-use std::cmp::Ordering;
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::sync::Arc;
 
@@ -509,17 +509,22 @@ impl Region {
 
     /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
     fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
+        // Keys are the distances' bits: for the non-negative numbers here they order as
+        // the numbers do. Which of two equally near nodes is settled first does not change
+        // any distance.
         let mut d = vec![f64::INFINITY; self.nodes.len()];
         let mut heap = BinaryHeap::new();
         for &(s, c) in seeds {
+            debug_assert!(c >= 0.0, "a seed's cost is a distance");
             if let Some(i) = self.local.get(s)
                 && c < d[i as usize]
             {
                 d[i as usize] = c;
-                heap.push(Item(c, i));
+                heap.push(Reverse((c.to_bits(), i)));
             }
         }
-        while let Some(Item(dist, i)) = heap.pop() {
+        while let Some(Reverse((bits, i))) = heap.pop() {
+            let dist = f64::from_bits(bits);
             if dist > d[i as usize] {
                 continue;
             }
@@ -528,7 +533,7 @@ impl Region {
                     let nd = dist + w;
                     if nd < d[j as usize] {
                         d[j as usize] = nd;
-                        heap.push(Item(nd, j));
+                        heap.push(Reverse((nd.to_bits(), j)));
                     }
                 }
             }
@@ -545,20 +550,6 @@ pub fn distances_from(model: &WorldModel, sources: &[u32]) -> Arc<Vec<f64>> {
         let all: Vec<u32> = (0..model.node_count() as u32).collect();
         Region::new(model, 0, &all).dijkstra_seeded(model, &seeds)
     })
-}
-
-#[derive(PartialEq)]
-struct Item(f64, u32);
-impl Eq for Item {}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Item {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
 }
 
 #[cfg(test)]

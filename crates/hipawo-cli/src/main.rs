@@ -518,19 +518,41 @@ fn goal_text(goal: &[GoalLiteral]) -> String {
         .join(", ")
 }
 
-fn arg_json(t: &Term) -> Value {
-    match t {
-        Term::Int(i) => json!(i),
-        Term::Sym(s) => json!(s.as_str()),
-        other => json!(other.to_string()),
+/// A primitive action as the plan JSON of contract §3 has it: `{"action": "Goto",
+/// "args": ["n5", 150]}` (integers as numbers, other arguments as text), written
+/// straight to the output.
+pub(crate) struct ActionJson<'a>(pub &'a Term);
+
+impl serde::Serialize for ActionJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::{SerializeSeq, SerializeStruct};
+        struct Args<'a>(&'a [Term]);
+        impl serde::Serialize for Args<'_> {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                let mut seq = s.serialize_seq(Some(self.0.len()))?;
+                for a in self.0 {
+                    match a {
+                        Term::Int(i) => seq.serialize_element(i)?,
+                        Term::Sym(sym) => seq.serialize_element(sym.as_str())?,
+                        other => seq.serialize_element(&other.to_string())?,
+                    }
+                }
+                seq.end()
+            }
+        }
+        let t = self.0;
+        let mut m = s.serialize_struct("Action", 2)?;
+        match t.functor() {
+            Some((f, _)) => m.serialize_field("action", f.as_str())?,
+            None => m.serialize_field("action", &t.to_string())?,
+        }
+        m.serialize_field("args", &Args(t.args()))?;
+        m.end()
     }
 }
 
 pub(crate) fn action_json(t: &Term) -> Value {
-    let name = t
-        .functor()
-        .map_or_else(|| t.to_string(), |(f, _)| f.as_str().to_owned());
-    json!({"action": name, "args": t.args().iter().map(arg_json).collect::<Vec<_>>()})
+    serde_json::to_value(ActionJson(t)).expect("an action serializes")
 }
 
 fn tree_json(p: &Plan, e: usize) -> Value {

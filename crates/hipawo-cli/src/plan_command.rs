@@ -5,7 +5,6 @@ use clap::ValueEnum;
 use hipawo_refine::{Limits, PlanReport, PlannerKind, Status, TreeNode, parse_goal, plan};
 use jah_domain::WorldModel;
 use jah_domain::hierarchy::{load_hierarchy, load_hierarchy_with};
-use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
@@ -102,10 +101,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
     let report = plan(&hierarchy, &model, &goal, args.planner.kind(), &limits)
         .map_err(|e| format!("--goal: {e}"))?;
     match args.format {
-        crate::Format::Json => out!(
-            "{}",
-            serde_json::to_string_pretty(&report_json(&report)).map_err(|e| e.to_string())?
-        ),
+        crate::Format::Json => out!("{}", report_json(&report)?),
         crate::Format::Text => out!("{}", report_text(&report, &hierarchy.name).trim_end()),
     }
     let code = if report.status == Status::Found {
@@ -120,36 +116,69 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
     Ok(code)
 }
 
-fn tree_json(t: &TreeNode) -> Value {
-    json!({
-        "action": t.action.to_string(),
-        "level": t.level,
-        "children": t.children.iter().map(tree_json).collect::<Vec<_>>(),
-    })
+/// A node of the plan tree, written straight to the output (its fields in the order
+/// of the names, as the JSON has always had them).
+struct TreeJson<'a>(&'a TreeNode);
+
+impl serde::Serialize for TreeJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        struct Children<'a>(&'a [TreeNode]);
+        impl serde::Serialize for Children<'_> {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.collect_seq(self.0.iter().map(TreeJson))
+            }
+        }
+        let mut m = s.serialize_struct("Tree", 3)?;
+        m.serialize_field("action", &self.0.action.to_string())?;
+        m.serialize_field("children", &Children(&self.0.children))?;
+        m.serialize_field("level", &self.0.level)?;
+        m.end()
+    }
 }
 
-/// The plan JSON of the contract (§3), with more statistics.
-pub fn report_json(r: &PlanReport) -> Value {
-    let mut out = json!({
-        "status": r.status.as_str(),
-        "planner": r.planner.name(),
-        "goal": r.goal.text,
-        "primitives": r.primitives.iter().map(crate::action_json).collect::<Vec<_>>(),
-        "tree": r.tree.as_ref().map_or(Value::Null, tree_json),
-        "stats": {
-            "wall_ms": r.stats.wall_ms,
-            "expansions": r.stats.expansions,
-            "subproblems": r.stats.subproblems,
-            "facts": r.stats.facts,
+/// The plan JSON of the contract (§3), with more statistics; fields in the order of
+/// their names.
+#[derive(serde::Serialize)]
+struct ReportJson<'a> {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    budget: Option<&'a str>,
+    goal: &'a str,
+    planner: &'a str,
+    primitives: Vec<crate::ActionJson<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<&'a str>,
+    stats: StatsJson,
+    status: &'a str,
+    tree: Option<TreeJson<'a>>,
+}
+
+#[derive(serde::Serialize)]
+struct StatsJson {
+    expansions: u64,
+    facts: u64,
+    subproblems: u64,
+    wall_ms: f64,
+}
+
+/// The plan JSON of the contract (§3), with more statistics, as text.
+pub fn report_json(r: &PlanReport) -> Result<String, String> {
+    let report = ReportJson {
+        budget: r.stats.budget.as_deref(),
+        goal: &r.goal.text,
+        planner: r.planner.name(),
+        primitives: r.primitives.iter().map(crate::ActionJson).collect(),
+        reason: r.reason.as_deref(),
+        stats: StatsJson {
+            expansions: r.stats.expansions,
+            facts: r.stats.facts,
+            subproblems: r.stats.subproblems,
+            wall_ms: r.stats.wall_ms,
         },
-    });
-    if let Some(reason) = &r.reason {
-        out["reason"] = json!(reason);
-    }
-    if let Some(b) = &r.stats.budget {
-        out["budget"] = json!(b);
-    }
-    out
+        status: r.status.as_str(),
+        tree: r.tree.as_ref().map(TreeJson),
+    };
+    serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
 }
 
 fn report_text(r: &PlanReport, domain: &str) -> String {

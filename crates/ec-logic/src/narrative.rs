@@ -98,12 +98,21 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<E
                     results.push(f);
                 } else if kind == EffectKind::Terminates {
                     // A variable left free terminates every instance: `Heading(H)`.
-                    results.extend(state.sorted().into_iter().filter(|s| {
-                        let m = b.mark();
-                        let u = b.unify(&f, s);
-                        b.undo(m);
-                        u
-                    }));
+                    let mut matching: Vec<Term> = state
+                        .fluents
+                        .iter()
+                        .filter(|s| {
+                            let m = b.mark();
+                            let u = b.unify(&f, s);
+                            b.undo(m);
+                            u
+                        })
+                        .cloned()
+                        .collect();
+                    if matching.len() > 1 {
+                        matching.sort_by_cached_key(|t| t.to_string());
+                    }
+                    results.extend(matching);
                 } else {
                     err = Some(format!("effect `{f}` of `{action}` is not ground"));
                     return Flow::Stop;

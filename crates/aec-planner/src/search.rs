@@ -976,7 +976,9 @@ impl<'a> Search<'a> {
         env: &mut Env,
         parent: Option<EventId>,
     ) -> Vec<Goal> {
-        let mut goals = Vec::with_capacity(body.len());
+        // Room for the bookkeeping goals callers push after the body's (a link check,
+        // the preconditions, an event check).
+        let mut goals = Vec::with_capacity(body.len() + 3);
         for lit in body {
             let g = match lit {
                 Literal::HoldsAt {

@@ -28,21 +28,36 @@ pub struct StaticClause {
 #[derive(Clone, Debug, Default)]
 struct Predicate {
     clauses: Vec<StaticClause>,
-    /// Clause indices by the first argument's value, for clauses whose first argument is
-    /// a constant or integer.
-    by_first: HashMap<Key, Vec<u32>>,
-    /// Clauses whose first argument is a variable or compound: they match anything.
-    open_first: Vec<u32>,
+    /// The clauses by their first argument, kept as clauses are added.
+    by_first: ArgIndex,
     /// The same for the second argument, built at the first goal whose first argument
     /// is unbound and second is not (`NextNode(M, n4)`); dropped when a clause is added.
     by_second: std::sync::OnceLock<ArgIndex>,
 }
 
-/// Clause indices by one argument's value, and the clauses that match any value there.
+/// Clause indices by one argument's value (for clauses with a constant or integer there),
+/// and the clauses that match any value there (a variable or compound).
 #[derive(Clone, Debug, Default)]
 struct ArgIndex {
     by_value: HashMap<Key, Vec<u32>>,
     open: Vec<u32>,
+}
+
+impl ArgIndex {
+    /// Adds clause `id`, whose argument is `arg`.
+    fn insert(&mut self, arg: Option<&Term>, id: u32) {
+        match arg.and_then(key_of) {
+            Some(k) if !matches!(k, Key::Functor(..)) => {
+                self.by_value.entry(k).or_default().push(id)
+            }
+            _ => self.open.push(id),
+        }
+    }
+
+    /// The clauses whose argument is `k`, ascending.
+    fn hits(&self, k: &Key) -> &[u32] {
+        self.by_value.get(k).map_or(&[][..], |v| &v[..])
+    }
 }
 
 impl Predicate {
@@ -50,12 +65,7 @@ impl Predicate {
         self.by_second.get_or_init(|| {
             let mut index = ArgIndex::default();
             for (id, c) in self.clauses.iter().enumerate() {
-                match c.head.args().get(1).and_then(key_of) {
-                    Some(k) if !matches!(k, Key::Functor(..)) => {
-                        index.by_value.entry(k).or_default().push(id as u32)
-                    }
-                    _ => index.open.push(id as u32),
-                }
+                index.insert(c.head.args().get(1), id as u32);
             }
             index
         })
@@ -178,12 +188,7 @@ impl StaticDb {
         let pred = self.preds.entry((f, n)).or_default();
         pred.by_second.take();
         let id = pred.clauses.len() as u32;
-        match clause.head.args().first().and_then(key_of) {
-            Some(k) if !matches!(k, Key::Functor(..)) => {
-                pred.by_first.entry(k).or_default().push(id)
-            }
-            _ => pred.open_first.push(id),
-        }
+        pred.by_first.insert(clause.head.args().first(), id);
         pred.clauses.push(clause);
     }
 
@@ -352,13 +357,13 @@ impl StaticDb {
                     None if pred.clauses.len() > 8 => indexable(atom.args().get(1)),
                     _ => None,
                 };
-                if let Some(k) = first_key {
-                    let hits = pred.by_first.get(&k).map_or(&[][..], |v| &v[..]);
-                    merged(hits, &pred.open_first, |id| try_clause(id, b, steps))
-                } else if let Some(k) = second_key {
-                    let index = pred.second_index();
-                    let hits = index.by_value.get(&k).map_or(&[][..], |v| &v[..]);
-                    merged(hits, &index.open, |id| try_clause(id, b, steps))
+                let index = match (first_key, second_key) {
+                    (Some(k), _) => Some((&pred.by_first, k)),
+                    (None, Some(k)) => Some((pred.second_index(), k)),
+                    (None, None) => None,
+                };
+                if let Some((index, k)) = index {
+                    merged(index.hits(&k), &index.open, |id| try_clause(id, b, steps))
                 } else {
                     for id in 0..pred.clauses.len() as u32 {
                         if try_clause(id, b, steps)? == Flow::Stop {

@@ -46,29 +46,47 @@ fn seeds_key(seeds: &[(u32, f64)]) -> Seeds {
     key
 }
 
+/// Shortest-path trees by their seeds, oldest first.
+#[derive(Clone, Default)]
+struct Trees(Vec<(Seeds, Arc<Vec<f64>>)>);
+
+impl Trees {
+    fn find(&self, key: &Seeds) -> Option<Arc<Vec<f64>>> {
+        self.0
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, t)| t.clone())
+    }
+
+    /// Keeps `tree`, forgetting the oldest first when `limit` are kept.
+    fn keep(&mut self, key: Seeds, tree: Arc<Vec<f64>>, limit: usize) {
+        if self.0.len() >= limit {
+            self.0.remove(0);
+        }
+        self.0.push((key, tree));
+    }
+}
+
 /// Shortest-path trees over the whole L0 graph, by their seeds, kept with the world model:
 /// the highest level's orderings and the legs' potentials ask for the same ones (from the
 /// robot's start, from the object), each a Dijkstra over every node. The last
 /// [`WholeTrees::KEPT`] are kept.
 #[derive(Default)]
-pub struct WholeTrees(std::sync::Mutex<Vec<(Seeds, Arc<Vec<f64>>)>>);
+pub struct WholeTrees(std::sync::Mutex<Trees>);
 
 impl WholeTrees {
     /// How many trees are kept.
     pub const KEPT: usize = 8;
 
+    /// The tree of `seeds`, computed (outside the lock) if it is not kept.
     fn get_or(&self, seeds: &[(u32, f64)], compute: impl FnOnce() -> Vec<f64>) -> Arc<Vec<f64>> {
         let key = seeds_key(seeds);
         let lock = || self.0.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((_, tree)) = lock().iter().find(|(k, _)| *k == key) {
-            return tree.clone();
+        if let Some(tree) = lock().find(&key) {
+            return tree;
         }
         let tree = Arc::new(compute());
-        let mut kept = lock();
-        if kept.len() >= Self::KEPT {
-            kept.remove(0);
-        }
-        kept.push((key, tree.clone()));
+        lock().keep(key, tree.clone(), Self::KEPT);
         tree
     }
 }
@@ -82,7 +100,7 @@ impl Clone for WholeTrees {
 
 impl std::fmt::Debug for WholeTrees {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let n = self.0.lock().map_or(0, |k| k.len());
+        let n = self.0.lock().map_or(0, |k| k.0.len());
         write!(f, "WholeTrees({n} kept)")
     }
 }
@@ -204,7 +222,7 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
     // A region of the whole world shares its trees with the model (and so with the legs'
     // potentials and later calls).
     let whole = region.nodes.len() == model.node_count();
-    let mut trees: Vec<(Seeds, Arc<Vec<f64>>)> = Vec::new();
+    let mut trees = Trees::default();
     let mut shortest = |seeds: &[(u32, f64)]| -> Arc<Vec<f64>> {
         if whole {
             return model
@@ -212,11 +230,11 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
                 .get_or(seeds, || region.dijkstra_seeded(model, seeds));
         }
         let key = seeds_key(seeds);
-        if let Some((_, tree)) = trees.iter().find(|(k, _)| *k == key) {
-            return tree.clone();
+        if let Some(tree) = trees.find(&key) {
+            return tree;
         }
         let tree = Arc::new(region.dijkstra_seeded(model, seeds));
-        trees.push((key, tree.clone()));
+        trees.keep(key, tree.clone(), usize::MAX);
         tree
     };
     // Distances inside the region from the robot's node.

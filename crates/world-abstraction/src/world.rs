@@ -8,7 +8,7 @@
 
 use crate::error::parse_ron;
 use crate::error::{FileError, locate_quoted};
-use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use rustc_hash::FxHashMap as HashMap;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -241,19 +241,6 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
             message,
         }
     };
-    fn unique<'a>(
-        names: impl Iterator<Item = &'a str>,
-        what: &str,
-    ) -> Result<(), (String, String, usize)> {
-        let names = names.into_iter();
-        let mut set = HashSet::with_capacity_and_hasher(names.size_hint().0, Default::default());
-        for n in names {
-            if !set.insert(n) {
-                return Err((n.to_owned(), format!("{what} `{n}` is defined twice"), 1));
-            }
-        }
-        Ok(())
-    }
     /// The index of `names`, or the first name given twice.
     fn index_of<'a>(
         names: impl ExactSizeIterator<Item = &'a str>,
@@ -276,19 +263,19 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
             message,
         }
     };
-    unique(world.rooms.iter().map(String::as_str), "room").map_err(|e| duplicate(e, "rooms"))?;
-    // The spaces' and nodes' indexes are made as their names are checked.
+    // Every list's names are unique; the rooms', spaces' and nodes' indexes are kept.
+    let rooms = index_of(world.rooms.iter().map(String::as_str), "room")
+        .map_err(|e| duplicate(e, "rooms"))?;
     let space_index = index_of(world.spaces.iter().map(|s| s.name.as_str()), "space")
         .map_err(|e| duplicate(e, "spaces"))?;
     let node_index = index_of(world.nodes.iter().map(|n| n.name.as_str()), "node")
         .map_err(|e| duplicate(e, "nodes"))?;
-    unique(world.objects.iter().map(|o| o.name.as_str()), "object")
+    index_of(world.objects.iter().map(|o| o.name.as_str()), "object")
         .map_err(|e| duplicate(e, "objects"))?;
-    unique(world.floors.iter().map(|f| f.name.as_str()), "floor")
+    index_of(world.floors.iter().map(|f| f.name.as_str()), "floor")
         .map_err(|e| duplicate(e, "floors"))?;
-    let rooms: HashSet<&str> = world.rooms.iter().map(String::as_str).collect();
     for s in &world.spaces {
-        if !rooms.contains(s.room.as_str()) {
+        if !rooms.contains_key(s.room.as_str()) {
             return Err(error_at(
                 "spaces",
                 &s.room,
@@ -303,7 +290,7 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
         let mut floor_of: HashMap<&str, &str> = HashMap::default();
         for f in &world.floors {
             for r in &f.rooms {
-                if !rooms.contains(r.as_str()) {
+                if !rooms.contains_key(r.as_str()) {
                     return Err(error_at(
                         "floors",
                         r,

@@ -51,6 +51,7 @@ pub mod scene;
 pub mod segmentation;
 pub mod semantics;
 pub mod synthetic;
+pub mod thickness;
 pub mod topology;
 pub mod world;
 pub mod world_binary;

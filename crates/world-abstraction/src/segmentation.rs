@@ -15,6 +15,7 @@
 use crate::distance::DistanceField;
 use crate::gvd::{CellSet, NEIGHBOURS8};
 use crate::occupancy::OccupancyGrid;
+use crate::thickness;
 use std::collections::HashMap;
 
 /// Parameters of the segmentation.
@@ -34,6 +35,15 @@ pub struct SegmentationParams {
     pub mouth_plateau: f64,
     /// How much wider the space beyond a mouth is, as a factor on the mouth's clearance.
     pub mouth_rise: f64,
+    /// Regions of the free space whose mean local thickness differs by this factor are
+    /// different rooms even with no doorway between them (0: no split by width).
+    pub width_ratio: f64,
+    /// A border between regions of alike width whose widest clearance is under the
+    /// narrower region's mean thickness divided by this is a doorway.
+    pub passage_ratio: f64,
+    /// Free-standing obstacles smaller than this, square metres, are left out of the
+    /// widths (chairs, bins, clutter).
+    pub max_island_area: f64,
 }
 
 impl Default for SegmentationParams {
@@ -46,6 +56,9 @@ impl Default for SegmentationParams {
             max_mouth_width: 2.4,
             mouth_plateau: 1.0,
             mouth_rise: 1.6,
+            width_ratio: 2.0,
+            passage_ratio: 2.0,
+            max_island_area: 0.25,
         }
     }
 }
@@ -404,6 +417,10 @@ pub fn segment_rooms(
             }
         }
     }
+    if params.width_ratio > 0.0 {
+        let widths = width_regions(grid, params);
+        intersect(&mut label, &mut count, &widths);
+    }
     merge_small(
         &mut label,
         count,
@@ -544,4 +561,122 @@ pub fn score(segments: &Labels, truth: &Labels) -> Score {
         segments: seg_area.len(),
         rooms: room_area.len(),
     }
+}
+
+/// Cells of the width computation are about this size, metres (the map's cells grouped
+/// in blocks): widths of rooms and corridors need no finer grid, and it is four times
+/// fewer cells at 5 cm.
+const WIDTH_CELL: f64 = 0.1;
+
+/// The regions of alike width ([`crate::thickness`]) of the free space, small islands
+/// ignored, on a grid of [`WIDTH_CELL`] blocks (a block is free when all its cells are);
+/// every free cell of the map gets the region of its block, or (cells whose block holds
+/// an obstacle) that of a free cell beside it, breadth-first; 0 on obstacles.
+fn width_regions(grid: &OccupancyGrid, params: &SegmentationParams) -> Vec<u32> {
+    let (w, h) = (grid.width(), grid.height());
+    let k = ((WIDTH_CELL / grid.resolution).round() as usize).max(1);
+    let (cw, ch) = (w.div_ceil(k), h.div_ceil(k));
+    let mut coarse = OccupancyGrid::filled(cw, ch, grid.resolution * k as f64, 0);
+    let cells = grid.cells();
+    for cy in 0..ch {
+        for cx in 0..cw {
+            let (x0, y0) = (cx * k, cy * k);
+            let blocked = x0 + k > w
+                || y0 + k > h
+                || (y0..y0 + k).any(|y| cells[y * w + x0..y * w + x0 + k].iter().any(|&c| c != 0));
+            if blocked {
+                coarse.set(cx, cy, 100);
+            }
+        }
+    }
+    let island_cells = (params.max_island_area / coarse.resolution.powi(2)).ceil() as usize;
+    let cleaned = thickness::without_islands(&coarse, island_cells);
+    let field = DistanceField::of_free_space(&cleaned);
+    let mut t = thickness::local_thickness(&cleaned, &field);
+    // Widths are measured without the islands; the regions cover the free blocks.
+    for (v, &c) in t.iter_mut().zip(coarse.cells()) {
+        if c != 0 {
+            *v = 0.0;
+        }
+    }
+    let (mut blocks, count) = thickness::basins(cw, ch, &t);
+    thickness::join_alike(
+        (cw, ch),
+        &field,
+        &t,
+        &mut blocks,
+        count,
+        params.passage_ratio as f32,
+        params.width_ratio as f32,
+    );
+    let mut label = vec![0u32; w * h];
+    for y in 0..h {
+        let row = &blocks[(y / k) * cw..(y / k + 1) * cw];
+        for (x, (l, &c)) in label[y * w..(y + 1) * w]
+            .iter_mut()
+            .zip(&cells[y * w..(y + 1) * w])
+            .enumerate()
+        {
+            if c == 0 {
+                *l = row[x / k];
+            }
+        }
+    }
+    // Breadth-first from the labelled cells beside free cells left without one.
+    let mut queue = Vec::new();
+    for i in 0..w * h {
+        if cells[i] != 0 || label[i] != 0 {
+            continue;
+        }
+        let (x, y) = (i % w, i / w);
+        let beside = [
+            (x.wrapping_sub(1), y),
+            (x + 1, y),
+            (x, y.wrapping_sub(1)),
+            (x, y + 1),
+        ]
+        .into_iter()
+        .find(|&(nx, ny)| nx < w && ny < h && label[ny * w + nx] != 0);
+        if let Some((nx, ny)) = beside {
+            label[i] = label[ny * w + nx];
+            queue.push(i as u32);
+        }
+    }
+    let mut next = 0;
+    while next < queue.len() {
+        let i = queue[next] as usize;
+        next += 1;
+        let (x, y) = (i % w, i / w);
+        for (nx, ny) in [
+            (x.wrapping_sub(1), y),
+            (x + 1, y),
+            (x, y.wrapping_sub(1)),
+            (x, y + 1),
+        ] {
+            if nx < w && ny < h && label[ny * w + nx] == 0 && grid.is_free(nx, ny) {
+                label[ny * w + nx] = label[i];
+                queue.push((ny * w + nx) as u32);
+            }
+        }
+    }
+    label
+}
+
+/// Replaces `label` (1..=count) by its intersection with `other`: a cell's region is the
+/// pair of its two labels, renumbered 1..; cells 0 in both stay 0.
+fn intersect(label: &mut [u32], count: &mut u32, other: &[u32]) {
+    let mut pairs: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut last = ((u32::MAX, u32::MAX), 0);
+    for (l, &o) in label.iter_mut().zip(other) {
+        if *l == 0 && o == 0 {
+            continue;
+        }
+        let key = (*l, o);
+        if key != last.0 {
+            let next = pairs.len() as u32 + 1;
+            last = (key, *pairs.entry(key).or_insert(next));
+        }
+        *l = last.1;
+    }
+    *count = pairs.len() as u32;
 }

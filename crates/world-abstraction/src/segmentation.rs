@@ -8,7 +8,9 @@
 //! [`SegmentationParams::max_mouth_width`] where, along the skeleton, the clearance stays
 //! even on one side for [`SegmentationParams::mouth_plateau`] (a corridor) and rises past
 //! [`SegmentationParams::mouth_rise`] times on the other (a hall opens). The free space
-//! minus the critical lines falls into regions; regions smaller than
+//! minus the critical lines falls into regions; these are intersected with the regions of
+//! alike width ([`crate::thickness`]; [`SegmentationParams::width_ratio`]), which part a
+//! room from a corridor it opens onto with no doorway; regions smaller than
 //! [`SegmentationParams::min_room_area`] join the neighbour they share the longest border
 //! with.
 

@@ -24,10 +24,10 @@ use std::collections::HashMap;
 /// A disc contained in a neighbour's disc to within this many cells is not painted: the
 /// thickness is exact to within it, and ten times fewer discs are painted than with an
 /// exact containment test.
-const CONTAINMENT_SLACK: f32 = 0.3;
+pub const CONTAINMENT_SLACK: f32 = 0.3;
 
 /// Two flooded regions whose widest discs differ by less than this factor are one basin.
-const BASIN_TOLERANCE: f32 = 1.05;
+pub const BASIN_TOLERANCE: f32 = 1.05;
 
 /// For each cell, the radius (cells) of the largest free disc that covers it, to within
 /// [`CONTAINMENT_SLACK`]; 0 on obstacles. The discs painted are those of the distance

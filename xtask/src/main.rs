@@ -134,6 +134,55 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
                 &seg::SegmentationParams::default(),
             );
             let s = seg::score(&labels, &truth);
+            if std::env::var("SEG_ROOMS").is_ok() {
+                let mut ov: std::collections::HashMap<(u32, u32), usize> = Default::default();
+                let mut ra: std::collections::HashMap<u32, (usize, usize, usize)> =
+                    Default::default();
+                for y in 0..truth.height() {
+                    for x in 0..truth.width() {
+                        let t = truth.get(x, y);
+                        if t == 0 {
+                            continue;
+                        }
+                        let e = ra.entry(t).or_default();
+                        e.0 += 1;
+                        e.1 += x;
+                        e.2 += y;
+                        *ov.entry((t, labels.get(x, y))).or_default() += 1;
+                    }
+                }
+                let (mut fr, mut all) = (0usize, 0usize);
+                for y in 0..truth.height() {
+                    for x in 0..truth.width() {
+                        if truth.get(x, y) != 0 {
+                            all += 1;
+                            if grid.is_free(x, y) {
+                                fr += 1;
+                            }
+                        }
+                    }
+                }
+                eprintln!(
+                    "{name}{variant}: free share of the rooms' pixels {:.3}",
+                    fr as f64 / all as f64
+                );
+                let mut rooms: Vec<_> = ra.into_iter().collect();
+                rooms.sort();
+                for (t, (a, sx, sy)) in rooms {
+                    let best = ov
+                        .iter()
+                        .filter(|((tt, s), _)| *tt == t && *s != 0)
+                        .map(|(_, &n)| n)
+                        .max()
+                        .unwrap_or(0);
+                    eprintln!(
+                        "{name}{variant} room {t} at ({}, {}) area {a}: recall {:.3}",
+                        sx / a,
+                        truth.height() - 1 - sy / a,
+                        best as f64 / a as f64
+                    );
+                }
+            }
             if let Some(dir) = &pictures {
                 let file = dir.join(format!(
                     "segmentation-{name}{}.png",

@@ -6,7 +6,8 @@
 //! exact Euclidean distance transform; [`gvd`] the generalized Voronoi diagram with the
 //! robot radius as clearance; [`topology`] the L0 node graph (junctions, dead ends, nodes
 //! along long edges; edges with length, bearing and clearance); [`segmentation`] rooms by
-//! Voronoi critical points and regions of alike width ([`thickness`]); [`semantics`] spaces and objects from a named-regions file;
+//! Voronoi critical points, regions of alike width ([`thickness`]) and openings in walls
+//! ([`wall_ends`]); [`semantics`] spaces and objects from a named-regions file;
 //! [`build`] the world model with entry nodes; [`world`] the world file of
 //! `docs/contract.md` §2; [`picture`] SVG and PNG pictures; [`execution`] the replay of a
 //! plan's primitives that `hipawo validate` runs; [`synthetic`] generated buildings.
@@ -53,6 +54,7 @@ pub mod semantics;
 pub mod synthetic;
 pub mod thickness;
 pub mod topology;
+pub mod wall_ends;
 pub mod world;
 pub mod world_binary;
 

@@ -10,7 +10,9 @@
 //! [`SegmentationParams::mouth_rise`] times on the other (a hall opens). The free space
 //! minus the critical lines falls into regions; these are intersected with the regions of
 //! alike width ([`crate::thickness`]; [`SegmentationParams::width_ratio`]), which part a
-//! room from a corridor it opens onto with no doorway; regions smaller than
+//! room from a corridor it opens onto with no doorway. Wide openings in walls
+//! ([`crate::wall_ends`]; [`SegmentationParams::max_opening`]) are closed by lines, as
+//! critical lines close doorways. Regions smaller than
 //! [`SegmentationParams::min_room_area`] join the neighbour they share the longest border
 //! with.
 
@@ -18,6 +20,7 @@ use crate::distance::DistanceField;
 use crate::gvd::{CellSet, NEIGHBOURS8};
 use crate::occupancy::OccupancyGrid;
 use crate::thickness;
+use crate::wall_ends;
 use std::collections::HashMap;
 
 /// Parameters of the segmentation.
@@ -44,8 +47,11 @@ pub struct SegmentationParams {
     /// narrower region's mean thickness divided by this is a doorway.
     pub passage_ratio: f64,
     /// Free-standing obstacles smaller than this, square metres, are left out of the
-    /// widths (chairs, bins, clutter).
+    /// widths and of the walls (chairs, bins, clutter).
     pub max_island_area: f64,
+    /// Widest opening closed by continuing a wall to another wall's end, metres
+    /// ([`crate::wall_ends`]; 0: none).
+    pub max_opening: f64,
 }
 
 impl Default for SegmentationParams {
@@ -61,6 +67,7 @@ impl Default for SegmentationParams {
             width_ratio: 2.0,
             passage_ratio: 2.0,
             max_island_area: 0.25,
+            max_opening: 4.5,
         }
     }
 }
@@ -370,6 +377,20 @@ pub fn segment_rooms(
         raster(p, l.ends[1], w, h, &mut cells);
         for &i in &cells {
             barrier[i] = true;
+        }
+    }
+    if params.max_opening > 0.0 {
+        // Openings: walls continued across wide gaps to another wall's end, furniture
+        // standing free left out.
+        let island_cells = (params.max_island_area / grid.resolution.powi(2)).ceil() as usize;
+        let walls = thickness::without_islands(grid, island_cells);
+        let ends = wall_ends::wall_ends(&walls);
+        for (a, b) in wall_ends::openings(&walls, &ends, params.max_opening) {
+            cells.clear();
+            raster(a, b, w, h, &mut cells);
+            for &i in &cells {
+                barrier[i] = true;
+            }
         }
     }
     // Regions: 4-connected free cells off the barriers.

@@ -50,9 +50,23 @@ fn a_door_splits_two_rooms() {
 }
 
 #[test]
-fn an_opening_wider_than_a_door_joins_the_rooms() {
+fn an_opening_wider_than_a_door_is_closed_by_the_walls_continuation() {
+    // A 2 m opening between 1 m stubs of wall: no doorway (too wide), the rooms as wide
+    // as each other; the wall's ends face each other across it.
     let (g, truth) = two_rooms(40);
     let s = score(&segment(&g), &truth);
+    assert_eq!(s.segments, 2, "{s:?}");
+    assert!(s.precision_pooled > 0.99 && s.recall_pooled > 0.97, "{s:?}");
+    // Without openings (and without widths, which see nothing here either) the two
+    // rooms are one.
+    let field = DistanceField::of_free_space(&g);
+    let p = GvdParams::default();
+    let skel = pruned_skeleton(&gvd::skeleton(&field, g.resolution, &p), &field, &p);
+    let params = SegmentationParams {
+        max_opening: 0.0,
+        ..SegmentationParams::default()
+    };
+    let s = score(&segment_rooms(&g, &field, &skel, &params).0, &truth);
     assert_eq!(s.segments, 1, "{s:?}");
     assert!((s.precision_pooled - 0.5).abs() < 0.02, "{s:?}");
 }

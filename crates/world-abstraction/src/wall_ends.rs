@@ -1,0 +1,273 @@
+//! Openings in walls: where a straight wall ends (a *wall end*, a jamb) and, straight on
+//! past a gap, another wall ends too, the gap is an opening — a room's wide entrance that
+//! is no narrower than the space on either side, so neither the clearance (doorways) nor
+//! the widths ([`crate::thickness`]) see it. The line that continues the wall across the
+//! gap closes it, as a ground truth's door lines do.
+//!
+//! A wall end is an obstacle cell beside free space whose surroundings (a disc of
+//! [`WINDOW`] metres) are mostly free, whose obstacle cells there lie on one side of it
+//! (their mean offset at least [`MIN_OFFSET`] of the radius) and along a line (their
+//! covariance's eigenvalues at least [`MIN_ANISOTROPY`] apart): the end of a thin
+//! obstacle. Its direction points out of it, and it records how far the obstacle runs on
+//! straight behind it. An opening is cut from an end with [`MIN_WALL`] metres of straight
+//! wall behind it (a wall, not a corner or a piece of furniture) straight on to the first
+//! obstacle, when that is another end (of any length: a short stub of wall across a room's
+//! entrance is one). Obstacles are those of the grid given: free-standing furniture
+//! should be left out first ([`crate::thickness::without_islands`]).
+
+use crate::occupancy::OccupancyGrid;
+
+/// Radius of the disc a wall end is judged in, metres.
+pub const WINDOW: f64 = 0.6;
+/// Least free share of that disc (a thin wall's end leaves most of it free).
+pub const MIN_FREE_SHARE: f64 = 0.65;
+/// Least length of the obstacle cells' mean offset, as a share of the radius: they lie to
+/// one side.
+pub const MIN_OFFSET: f64 = 0.3;
+/// Least ratio of the obstacle cells' two principal variances: they lie along a line.
+pub const MIN_ANISOTROPY: f64 = 3.0;
+/// Least length of straight wall behind a wall end, metres.
+pub const MIN_WALL: f64 = 1.0;
+/// Narrowest opening, metres: narrower gaps are doorways, which critical lines cut.
+pub const MIN_OPENING: f64 = 0.5;
+/// How near to another wall end the continued wall must arrive, metres.
+pub const END_TOLERANCE: f64 = 0.3;
+
+/// The end of a straight wall.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct WallEnd {
+    /// The obstacle cell.
+    pub cell: (i64, i64),
+    /// Unit vector along the wall, out of it.
+    pub direction: (f64, f64),
+    /// Length of straight wall behind the end, metres, up to [`MIN_WALL`].
+    pub wall: f64,
+}
+
+/// The ends of thin obstacles in `walls`, at most one within [`WINDOW`] of another (the
+/// most one-sided kept).
+pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
+    let (w, h) = (walls.width() as i64, walls.height() as i64);
+    let obstacle = |x: i64, y: i64| {
+        x < 0 || y < 0 || x >= w || y >= h || !walls.is_free(x as usize, y as usize)
+    };
+    let r = (WINDOW / walls.resolution).round().max(2.0) as i64;
+    let min_wall = MIN_WALL / walls.resolution;
+    // The disc's half-width on each row, and its cells.
+    let spans: Vec<i64> = (-r..=r)
+        .map(|dy: i64| ((r * r - dy * dy) as f64).sqrt() as i64)
+        .collect();
+    let disc_cells: i64 = spans.iter().map(|s| 2 * s + 1).sum();
+    // free_before[y][x]: the free cells of row y left of x.
+    let mut free_before = vec![0u32; h as usize * (w as usize + 1)];
+    for y in 0..h as usize {
+        let row = &mut free_before[y * (w as usize + 1)..][..w as usize + 1];
+        for x in 0..w as usize {
+            row[x + 1] = row[x] + u32::from(walls.is_free(x, y));
+        }
+    }
+    let mut candidates: Vec<(f64, WallEnd)> = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            if !obstacle(x, y)
+                || ![(x - 1, y), (x + 1, y), (x, y - 1), (x, y + 1)]
+                    .iter()
+                    .any(|&(a, b)| !obstacle(a, b))
+            {
+                continue;
+            }
+            // First the disc's free share, from the rows' running counts of free cells
+            // (cells outside the map are obstacles); the moments only where it passes.
+            let mut free = 0u32;
+            for (dy, &span) in (-r..=r).zip(&spans) {
+                let yy = y + dy;
+                if yy < 0 || yy >= h {
+                    continue;
+                }
+                let row = &free_before[yy as usize * (w as usize + 1)..][..w as usize + 1];
+                let (lo, hi) = ((x - span).max(0), (x + span + 1).min(w));
+                if lo < hi {
+                    free += row[hi as usize] - row[lo as usize];
+                }
+            }
+            if (f64::from(free) / disc_cells as f64) < MIN_FREE_SHARE {
+                continue;
+            }
+            let (mut n, mut sx, mut sy, mut sxx, mut sxy, mut syy) =
+                (0i64, 0i64, 0i64, 0i64, 0i64, 0i64);
+            for (dy, &span) in (-r..=r).zip(&spans) {
+                for dx in -span..=span {
+                    if obstacle(x + dx, y + dy) {
+                        n += 1;
+                        sx += dx;
+                        sy += dy;
+                        sxx += dx * dx;
+                        sxy += dx * dy;
+                        syy += dy * dy;
+                    }
+                }
+            }
+            let nf = n as f64;
+            let (mx, my) = (sx as f64 / nf, sy as f64 / nf);
+            let offset = mx.hypot(my);
+            if offset < MIN_OFFSET * r as f64 {
+                continue;
+            }
+            let (cxx, cxy, cyy) = (
+                sxx as f64 / nf - mx * mx,
+                sxy as f64 / nf - mx * my,
+                syy as f64 / nf - my * my,
+            );
+            let half_trace = (cxx + cyy) / 2.0;
+            let spread = (half_trace * half_trace - (cxx * cyy - cxy * cxy))
+                .max(0.0)
+                .sqrt();
+            if half_trace + spread < MIN_ANISOTROPY * (half_trace - spread).max(1e-9) {
+                continue;
+            }
+            let theta = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
+            let (mut ux, mut uy) = (theta.cos(), theta.sin());
+            if ux * mx + uy * my > 0.0 {
+                (ux, uy) = (-ux, -uy);
+            }
+            // The wall runs on straight behind the end (a cell off the line allowed).
+            let mut behind = 0.0;
+            while behind < min_wall {
+                let (bx, by) = (
+                    x as f64 - ux * (behind + 1.0),
+                    y as f64 - uy * (behind + 1.0),
+                );
+                let on = [0.0, 1.0, -1.0]
+                    .iter()
+                    .any(|&o| obstacle((bx - uy * o).round() as i64, (by + ux * o).round() as i64));
+                if !on {
+                    break;
+                }
+                behind += 1.0;
+            }
+            candidates.push((
+                offset,
+                WallEnd {
+                    cell: (x, y),
+                    direction: (ux, uy),
+                    wall: behind * walls.resolution,
+                },
+            ));
+        }
+    }
+    candidates.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cell.cmp(&b.1.cell)));
+    let mut kept: Vec<WallEnd> = Vec::new();
+    for (_, end) in candidates {
+        let (x, y) = end.cell;
+        if kept
+            .iter()
+            .all(|k| (k.cell.0 - x).pow(2) + (k.cell.1 - y).pow(2) > r * r)
+        {
+            kept.push(end);
+        }
+    }
+    kept
+}
+
+/// The openings: from each wall end straight on through free cells to the first obstacle,
+/// when that is between [`MIN_OPENING`] and `max_opening` metres away and within
+/// [`END_TOLERANCE`] of another wall end. Each as the two cells it joins.
+pub fn openings(
+    walls: &OccupancyGrid,
+    ends: &[WallEnd],
+    max_opening: f64,
+) -> Vec<((i32, i32), (i32, i32))> {
+    let (w, h) = (walls.width() as i64, walls.height() as i64);
+    let obstacle = |x: i64, y: i64| {
+        x < 0 || y < 0 || x >= w || y >= h || !walls.is_free(x as usize, y as usize)
+    };
+    let (min, max) = (
+        MIN_OPENING / walls.resolution,
+        max_opening / walls.resolution,
+    );
+    let tolerance = (END_TOLERANCE / walls.resolution).powi(2);
+    let mut out = Vec::new();
+    for end in ends.iter().filter(|e| e.wall >= MIN_WALL) {
+        let ((x, y), (dx, dy)) = (end.cell, end.direction);
+        let mut t = 1.0;
+        while t <= max {
+            let (cx, cy) = (
+                (x as f64 + dx * t).round() as i64,
+                (y as f64 + dy * t).round() as i64,
+            );
+            if obstacle(cx, cy) {
+                let at_an_end = ends.iter().any(|o| {
+                    o.cell != end.cell
+                        && (((o.cell.0 - cx).pow(2) + (o.cell.1 - cy).pow(2)) as f64) <= tolerance
+                });
+                if t >= min && at_an_end {
+                    out.push(((x as i32, y as i32), (cx as i32, cy as i32)));
+                }
+                break;
+            }
+            t += 1.0;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 5 cm cells; `blocked` says which are obstacles.
+    fn grid(w: usize, h: usize, blocked: impl Fn(usize, usize) -> bool) -> OccupancyGrid {
+        let mut g = OccupancyGrid::filled(w, h, 0.05, 0);
+        for y in 0..h {
+            for x in 0..w {
+                if blocked(x, y) {
+                    g.set(x, y, 100);
+                }
+            }
+        }
+        g
+    }
+
+    #[test]
+    fn a_wall_with_a_wide_gap_has_two_ends_facing_each_other_and_one_opening() {
+        // A horizontal wall 3 cells thick at y = 50..53 from x = 30 to 230, with a gap
+        // from x = 80 to 140 (3 m).
+        let g = grid(260, 100, |x, y| {
+            (50..53).contains(&y) && (30..230).contains(&x) && !(80..140).contains(&x)
+        });
+        let ends = wall_ends(&g);
+        let facing = |lo: i64, hi: i64, sign: f64| {
+            ends.iter().any(|e| {
+                (lo..=hi).contains(&e.cell.0) && e.direction.0 * sign > 0.99 && e.wall >= MIN_WALL
+            })
+        };
+        assert!(facing(78, 80, 1.0) && facing(139, 141, -1.0), "{ends:?}");
+        let cuts = openings(&g, &ends, 4.5);
+        assert!(!cuts.is_empty());
+        for (a, b) in &cuts {
+            // Across the gap, along the wall; the walls' outer ends (whose rays reach the
+            // map's edge, no wall end there) give none.
+            assert!(
+                (a.1 - b.1).abs() <= 1 && (55..=62).contains(&(a.0 - b.0).abs()),
+                "{a:?} {b:?}"
+            );
+        }
+        // Too wide for 2.5 m.
+        assert!(openings(&g, &ends, 2.5).is_empty());
+    }
+
+    #[test]
+    fn a_corner_and_a_short_block_end_no_straight_wall() {
+        // An L of two walls meeting at a corner, and a free-standing 10 × 3 block.
+        let g = grid(200, 200, |x, y| {
+            ((20..23).contains(&y) && (20..150).contains(&x))
+                || ((20..23).contains(&x) && (20..150).contains(&y))
+                || ((100..110).contains(&x) && (100..103).contains(&y))
+        });
+        let ends = wall_ends(&g);
+        let long: Vec<_> = ends.iter().filter(|e| e.wall >= MIN_WALL).collect();
+        // The two free ends of the L's arms only.
+        assert_eq!(long.len(), 2, "{ends:?}");
+        assert!(long.iter().all(|e| e.cell.0 >= 140 || e.cell.1 >= 140));
+    }
+}

@@ -83,7 +83,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
+                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
             );
             ExitCode::from(2)
         }
@@ -94,11 +94,18 @@ fn main() -> ExitCode {
 /// ground truth, as `maps/README.md` describes.
 fn segmentation_scores(args: &[String]) -> Result<(), String> {
     use world_abstraction::occupancy::{Mode, load_image, load_map};
-    let pictures = match args {
-        [] => None,
-        [flag, dir] if flag == "--pictures" => Some(std::path::PathBuf::from(dir)),
-        _ => return Err("usage: cargo xtask segmentation-scores [--pictures DIR]".into()),
-    };
+    let usage = "usage: cargo xtask segmentation-scores [--pictures DIR] [--per-room]";
+    let (mut pictures, mut per_room) = (None, false);
+    let mut rest = args.iter();
+    while let Some(a) = rest.next() {
+        match a.as_str() {
+            "--pictures" => {
+                pictures = Some(std::path::PathBuf::from(rest.next().ok_or(usage)?));
+            }
+            "--per-room" => per_room = true,
+            _ => return Err(usage.into()),
+        }
+    }
     if let Some(dir) = &pictures {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
@@ -134,7 +141,10 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
                 &seg::SegmentationParams::default(),
             );
             let s = seg::score(&labels, &truth);
-            if std::env::var("SEG_ROOMS").is_ok() {
+            if per_room {
+                // To stderr: each room's recall, and the share of the rooms' pixels that
+                // are free (a furnished map's furniture counts against every segmentation's
+                // recall: the ground truth is drawn on the empty map).
                 let mut ov: std::collections::HashMap<(u32, u32), usize> = Default::default();
                 let mut ra: std::collections::HashMap<u32, (usize, usize, usize)> =
                     Default::default();

@@ -21,6 +21,7 @@ use crate::gvd::{CellSet, NEIGHBOURS8};
 use crate::occupancy::OccupancyGrid;
 use crate::thickness;
 use crate::wall_ends;
+use rustc_hash::FxHashMap;
 use std::collections::HashMap;
 
 /// Parameters of the segmentation.
@@ -460,7 +461,7 @@ pub fn segment_rooms(
 fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usize) {
     let n = count as usize + 1;
     let mut area = vec![0usize; n];
-    let mut border: Vec<HashMap<u32, usize>> = vec![HashMap::new(); n];
+    let mut border: Vec<FxHashMap<u32, usize>> = vec![FxHashMap::default(); n];
     for y in 0..h {
         for x in 0..w {
             let a = label[y * w + x];
@@ -688,7 +689,7 @@ fn width_regions(grid: &OccupancyGrid, params: &SegmentationParams) -> Vec<u32> 
 /// Replaces `label` (1..=count) by its intersection with `other`: a cell's region is the
 /// pair of its two labels, renumbered 1..; cells 0 in both stay 0.
 fn intersect(label: &mut [u32], count: &mut u32, other: &[u32]) {
-    let mut pairs: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut pairs: FxHashMap<(u32, u32), u32> = FxHashMap::default();
     let mut last = ((u32::MAX, u32::MAX), 0);
     for (l, &o) in label.iter_mut().zip(other) {
         if *l == 0 && o == 0 {

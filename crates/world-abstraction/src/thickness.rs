@@ -19,7 +19,7 @@
 use crate::distance::DistanceField;
 use crate::gvd::NEIGHBOURS8;
 use crate::occupancy::OccupancyGrid;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// A disc contained in a neighbour's disc to within this many cells is not painted: the
 /// thickness is exact to within it, and ten times fewer discs are painted than with an
@@ -257,7 +257,7 @@ pub fn join_alike(
     let mut area = vec![0f32; n];
     let mut sum = vec![0f32; n];
     // The widest clearance along each border (pairs of 4-neighbours of two regions).
-    let mut passage: HashMap<(u32, u32), f32> = HashMap::new();
+    let mut passage: FxHashMap<(u32, u32), f32> = FxHashMap::default();
     let clearance = |i: usize| (field.squared_cells()[i] as f32).sqrt();
     for y in 0..height {
         for x in 0..width {

@@ -58,12 +58,15 @@ pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
         .map(|dy: i64| ((r * r - dy * dy) as f64).sqrt() as i64)
         .collect();
     let disc_cells: i64 = spans.iter().map(|s| 2 * s + 1).sum();
-    // free_before[y][x]: the free cells of row y left of x.
+    // free_before[y][x]: the free cells of row y left of x; free_x_before: their x sum.
     let mut free_before = vec![0u32; h as usize * (w as usize + 1)];
+    let mut free_x_before = vec![0u64; h as usize * (w as usize + 1)];
     for y in 0..h as usize {
-        let row = &mut free_before[y * (w as usize + 1)..][..w as usize + 1];
+        let at = y * (w as usize + 1);
         for x in 0..w as usize {
-            row[x + 1] = row[x] + u32::from(walls.is_free(x, y));
+            let free = walls.is_free(x, y);
+            free_before[at + x + 1] = free_before[at + x] + u32::from(free);
+            free_x_before[at + x + 1] = free_x_before[at + x] + if free { x as u64 } else { 0 };
         }
     }
     let mut candidates: Vec<(f64, WallEnd)> = Vec::new();
@@ -76,42 +79,55 @@ pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
             {
                 continue;
             }
-            // First the disc's free share, from the rows' running counts of free cells
-            // (cells outside the map are obstacles); the moments only where it passes.
-            let mut free = 0u32;
+            // First the disc's free share and its obstacles' mean offset, from the rows'
+            // running counts and x sums of free cells (cells outside the map are
+            // obstacles); the second moments only where both pass.
+            let (mut free, mut n, mut sx, mut sy) = (0i64, 0i64, 0i64, 0i64);
             for (dy, &span) in (-r..=r).zip(&spans) {
                 let yy = y + dy;
-                if yy < 0 || yy >= h {
-                    continue;
-                }
-                let row = &free_before[yy as usize * (w as usize + 1)..][..w as usize + 1];
-                let (lo, hi) = ((x - span).max(0), (x + span + 1).min(w));
-                if lo < hi {
-                    free += row[hi as usize] - row[lo as usize];
-                }
-            }
-            if (f64::from(free) / disc_cells as f64) < MIN_FREE_SHARE {
-                continue;
-            }
-            let (mut n, mut sx, mut sy, mut sxx, mut sxy, mut syy) =
-                (0i64, 0i64, 0i64, 0i64, 0i64, 0i64);
-            for (dy, &span) in (-r..=r).zip(&spans) {
-                for dx in -span..=span {
-                    if obstacle(x + dx, y + dy) {
-                        n += 1;
-                        sx += dx;
-                        sy += dy;
-                        sxx += dx * dx;
-                        sxy += dx * dy;
-                        syy += dy * dy;
+                let (lo, hi) = (x - span, x + span + 1);
+                // Sum of dx over the row's cells, all of them obstacles until shown free.
+                let mut row_free = 0i64;
+                let mut row_free_dx = 0i64;
+                if (0..h).contains(&yy) {
+                    let at = yy as usize * (w as usize + 1);
+                    let (clo, chi) = (lo.max(0), hi.min(w));
+                    if clo < chi {
+                        row_free = i64::from(
+                            free_before[at + chi as usize] - free_before[at + clo as usize],
+                        );
+                        row_free_dx = (free_x_before[at + chi as usize]
+                            - free_x_before[at + clo as usize])
+                            as i64
+                            - x * row_free;
                     }
                 }
+                let row_obstacles = 2 * span + 1 - row_free;
+                free += row_free;
+                n += row_obstacles;
+                // The row's dx sum is 0 (symmetric span), so its obstacles' is minus its
+                // free cells'.
+                sx -= row_free_dx;
+                sy += dy * row_obstacles;
+            }
+            if (free as f64 / disc_cells as f64) < MIN_FREE_SHARE || n == 0 {
+                continue;
             }
             let nf = n as f64;
             let (mx, my) = (sx as f64 / nf, sy as f64 / nf);
             let offset = mx.hypot(my);
             if offset < MIN_OFFSET * r as f64 {
                 continue;
+            }
+            let (mut sxx, mut sxy, mut syy) = (0i64, 0i64, 0i64);
+            for (dy, &span) in (-r..=r).zip(&spans) {
+                for dx in -span..=span {
+                    if obstacle(x + dx, y + dy) {
+                        sxx += dx * dx;
+                        sxy += dx * dy;
+                        syy += dy * dy;
+                    }
+                }
             }
             let (cxx, cxy, cyy) = (
                 sxx as f64 / nf - mx * mx,

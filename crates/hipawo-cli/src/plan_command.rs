@@ -130,7 +130,14 @@ impl serde::Serialize for TreeJson<'_> {
             }
         }
         let mut m = s.serialize_struct("Tree", 3)?;
-        m.serialize_field("action", &self.0.action.to_string())?;
+        // Written through `collect_str`: the term's text straight into the output.
+        struct Text<'a>(&'a ec_logic::Term);
+        impl serde::Serialize for Text<'_> {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.collect_str(self.0)
+            }
+        }
+        m.serialize_field("action", &Text(&self.0.action))?;
         m.serialize_field("children", &Children(&self.0.children))?;
         m.serialize_field("level", &self.0.level)?;
         m.end()

@@ -187,7 +187,9 @@ pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
 
 /// The openings: from each wall end straight on through free cells to the first obstacle,
 /// when that is between [`MIN_OPENING`] and `max_opening` metres away and within
-/// [`END_TOLERANCE`] of another wall end. Each as the two cells it joins.
+/// [`END_TOLERANCE`] of another wall end; each end in one opening only, the shortest (so
+/// doorways facing each other across a corridor do not close the corridor). Each as the
+/// two cells it joins.
 pub fn openings(
     walls: &OccupancyGrid,
     ends: &[WallEnd],
@@ -202,8 +204,9 @@ pub fn openings(
         max_opening / walls.resolution,
     );
     let tolerance = (END_TOLERANCE / walls.resolution).powi(2);
-    let mut out = Vec::new();
-    for end in ends.iter().filter(|e| e.wall >= MIN_WALL) {
+    // Every candidate: its length, the end it starts from, the end it arrives at.
+    let mut candidates: Vec<(f64, usize, usize, (i32, i32))> = Vec::new();
+    for (i, end) in ends.iter().enumerate().filter(|(_, e)| e.wall >= MIN_WALL) {
         let ((x, y), (dx, dy)) = (end.cell, end.direction);
         let mut t = 1.0;
         while t <= max {
@@ -212,17 +215,36 @@ pub fn openings(
                 (y as f64 + dy * t).round() as i64,
             );
             if obstacle(cx, cy) {
-                let at_an_end = ends.iter().any(|o| {
-                    o.cell != end.cell
-                        && (((o.cell.0 - cx).pow(2) + (o.cell.1 - cy).pow(2)) as f64) <= tolerance
-                });
-                if t >= min && at_an_end {
-                    out.push(((x as i32, y as i32), (cx as i32, cy as i32)));
+                let arrives = ends
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, o)| {
+                        j != i
+                            && (((o.cell.0 - cx).pow(2) + (o.cell.1 - cy).pow(2)) as f64)
+                                <= tolerance
+                    })
+                    .min_by_key(|(_, o)| (o.cell.0 - cx).pow(2) + (o.cell.1 - cy).pow(2));
+                if let (true, Some((j, _))) = (t >= min, arrives) {
+                    candidates.push((t, i, j, (cx as i32, cy as i32)));
                 }
                 break;
             }
             t += 1.0;
         }
+    }
+    // Each end closes one opening, the shortest it is part of: where two doorways face
+    // each other across a corridor, their ends close the doorways, not the corridor.
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut used = vec![false; ends.len()];
+    let mut out = Vec::new();
+    for (_, i, j, hit) in candidates {
+        if used[i] || used[j] {
+            continue;
+        }
+        used[i] = true;
+        used[j] = true;
+        let (x, y) = ends[i].cell;
+        out.push(((x as i32, y as i32), hit));
     }
     out
 }
@@ -285,5 +307,25 @@ mod tests {
         // The two free ends of the L's arms only.
         assert_eq!(long.len(), 2, "{ends:?}");
         assert!(long.iter().all(|e| e.cell.0 >= 140 || e.cell.1 >= 140));
+    }
+
+    #[test]
+    fn doorways_facing_each_other_across_a_corridor_do_not_close_it() {
+        // A corridor from x = 40 to 77 (1.85 m), its walls broken at y = 100..125 by a
+        // doorway on each side, each doorway's far side a room's wall running away from
+        // the corridor at y = 125..128. The rooms' walls' ends face each other across the
+        // corridor; each is also a doorway's end.
+        let g = grid(200, 200, |x, y| {
+            let east_wall = (77..80).contains(&x) && y < 100;
+            let west_wall = (37..40).contains(&x) && y < 100;
+            let rooms = (125..128).contains(&y) && !(40..77).contains(&x);
+            east_wall || west_wall || rooms
+        });
+        let cuts = openings(&g, &wall_ends(&g), 4.5);
+        let across = |(a, b): &((i32, i32), (i32, i32))| (a.0 - b.0).abs() > 30;
+        assert!(!cuts.iter().any(across), "the corridor is cut: {cuts:?}");
+        // The two doorways are closed, each along its corridor wall.
+        let doorways = cuts.iter().filter(|(a, b)| (a.1 - b.1).abs() >= 20).count();
+        assert_eq!(doorways, 2, "{cuts:?}");
     }
 }

@@ -394,52 +394,68 @@ pub fn segment_rooms(
             }
         }
     }
-    // Regions: 4-connected free cells off the barriers.
-    let mut label = vec![0u32; w * h];
+    // Regions: 4-connected free cells off the barriers. Cells that are not such (walls,
+    // barriers) hold CLOSED until the end, so one look-up tells a cell to flood.
+    const CLOSED: u32 = u32::MAX;
+    let mut label: Vec<u32> = grid
+        .cells()
+        .iter()
+        .zip(&barrier)
+        .map(|(&c, &b)| if c == 0 && !b { 0 } else { CLOSED })
+        .collect();
     let mut count = 0u32;
+    let mut stack: Vec<(u32, u32)> = Vec::new();
     for start in 0..w * h {
-        if label[start] != 0 || barrier[start] || !grid.is_free(start % w, start / w) {
+        if label[start] != 0 {
             continue;
         }
         count += 1;
         label[start] = count;
-        let mut stack = vec![start];
-        while let Some(i) = stack.pop() {
-            let (x, y) = (i % w, i / w);
-            for (nx, ny) in [
-                (x.wrapping_sub(1), y),
-                (x + 1, y),
-                (x, y.wrapping_sub(1)),
-                (x, y + 1),
-            ] {
-                if nx < w && ny < h {
-                    let j = ny * w + nx;
-                    if label[j] == 0 && !barrier[j] && grid.is_free(nx, ny) {
-                        label[j] = count;
-                        stack.push(j);
-                    }
-                }
+        stack.push(((start % w) as u32, (start / w) as u32));
+        while let Some((x, y)) = stack.pop() {
+            let (x, y) = (x as usize, y as usize);
+            let i = y * w + x;
+            // The neighbours in the order left, right, down, up.
+            if x > 0 && label[i - 1] == 0 {
+                label[i - 1] = count;
+                stack.push(((x - 1) as u32, y as u32));
+            }
+            if x + 1 < w && label[i + 1] == 0 {
+                label[i + 1] = count;
+                stack.push(((x + 1) as u32, y as u32));
+            }
+            if y > 0 && label[i - w] == 0 {
+                label[i - w] = count;
+                stack.push((x as u32, (y - 1) as u32));
+            }
+            if y + 1 < h && label[i + w] == 0 {
+                label[i + w] = count;
+                stack.push((x as u32, (y + 1) as u32));
             }
         }
     }
-    // Barrier cells that are free join a neighbouring region.
+    // Barrier cells that are free join a neighbouring region (in cell order, so a barrier
+    // cell may join through one that joined before it).
     for i in 0..w * h {
-        if barrier[i] && grid.is_free(i % w, i / w) && label[i] == 0 {
-            let (x, y) = (i % w, i / w);
-            if let Some(l) = [
-                (x.wrapping_sub(1), y),
-                (x + 1, y),
-                (x, y.wrapping_sub(1)),
-                (x, y + 1),
-            ]
-            .iter()
-            .filter(|&&(nx, ny)| nx < w && ny < h)
-            .map(|&(nx, ny)| label[ny * w + nx])
-            .find(|&l| l != 0)
-            {
-                label[i] = l;
-            }
+        if label[i] != CLOSED {
+            continue;
         }
+        if !barrier[i] || !grid.is_free(i % w, i / w) {
+            label[i] = 0;
+            continue;
+        }
+        let (x, y) = (i % w, i / w);
+        let joined = [
+            (x.wrapping_sub(1), y),
+            (x + 1, y),
+            (x, y.wrapping_sub(1)),
+            (x, y + 1),
+        ]
+        .iter()
+        .filter(|&&(nx, ny)| nx < w && ny < h)
+        .map(|&(nx, ny)| label[ny * w + nx])
+        .find(|&l| l != 0 && l != CLOSED);
+        label[i] = joined.unwrap_or(0);
     }
     if params.width_ratio > 0.0 {
         let widths = width_regions(grid, params);
@@ -600,19 +616,8 @@ fn width_regions(grid: &OccupancyGrid, params: &SegmentationParams) -> Vec<u32> 
     let (w, h) = (grid.width(), grid.height());
     let k = ((WIDTH_CELL / grid.resolution).round() as usize).max(1);
     let (cw, ch) = (w.div_ceil(k), h.div_ceil(k));
-    let mut coarse = OccupancyGrid::filled(cw, ch, grid.resolution * k as f64, 0);
+    let coarse = blocks(grid, k);
     let cells = grid.cells();
-    for cy in 0..ch {
-        for cx in 0..cw {
-            let (x0, y0) = (cx * k, cy * k);
-            let blocked = x0 + k > w
-                || y0 + k > h
-                || (y0..y0 + k).any(|y| cells[y * w + x0..y * w + x0 + k].iter().any(|&c| c != 0));
-            if blocked {
-                coarse.set(cx, cy, 100);
-            }
-        }
-    }
     let island_cells = (params.max_island_area / coarse.resolution.powi(2)).ceil() as usize;
     let cleaned = thickness::without_islands(&coarse, island_cells);
     let field = DistanceField::of_free_space(&cleaned);
@@ -703,4 +708,25 @@ fn intersect(label: &mut [u32], count: &mut u32, other: &[u32]) {
         *l = last.1;
     }
     *count = pairs.len() as u32;
+}
+
+/// The grid in blocks of `k × k` cells: a block is free when all its cells are (blocks
+/// past the grid's edge are obstacles).
+fn blocks(grid: &OccupancyGrid, k: usize) -> OccupancyGrid {
+    let (w, h) = (grid.width(), grid.height());
+    let (cw, ch) = (w.div_ceil(k), h.div_ceil(k));
+    let mut coarse = OccupancyGrid::filled(cw, ch, grid.resolution * k as f64, 0);
+    let cells = grid.cells();
+    for cy in 0..ch {
+        for cx in 0..cw {
+            let (x0, y0) = (cx * k, cy * k);
+            let blocked = x0 + k > w
+                || y0 + k > h
+                || (y0..y0 + k).any(|y| cells[y * w + x0..y * w + x0 + k].iter().any(|&c| c != 0));
+            if blocked {
+                coarse.set(cx, cy, 100);
+            }
+        }
+    }
+    coarse
 }

@@ -641,13 +641,16 @@ fn width_regions(grid: &OccupancyGrid, params: &SegmentationParams) -> Vec<u32> 
     let mut label = vec![0u32; w * h];
     for y in 0..h {
         let row = &blocks[(y / k) * cw..(y / k + 1) * cw];
-        for (x, (l, &c)) in label[y * w..(y + 1) * w]
-            .iter_mut()
-            .zip(&cells[y * w..(y + 1) * w])
-            .enumerate()
+        // k cells of the map's row per block (no division per cell).
+        for ((ls, cs), &b) in label[y * w..(y + 1) * w]
+            .chunks_mut(k)
+            .zip(cells[y * w..(y + 1) * w].chunks(k))
+            .zip(row)
         {
-            if c == 0 {
-                *l = row[x / k];
+            for (l, &c) in ls.iter_mut().zip(cs) {
+                if c == 0 {
+                    *l = b;
+                }
             }
         }
     }

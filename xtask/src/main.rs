@@ -146,7 +146,7 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
                 // are free (a furnished map's furniture counts against every segmentation's
                 // recall: the ground truth is drawn on the empty map).
                 let mut ov: std::collections::HashMap<(u32, u32), usize> = Default::default();
-                let mut ra: std::collections::HashMap<u32, (usize, usize, usize)> =
+                let mut ra: std::collections::HashMap<u32, (usize, usize, usize, usize)> =
                     Default::default();
                 for y in 0..truth.height() {
                     for x in 0..truth.width() {
@@ -158,6 +158,7 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
                         e.0 += 1;
                         e.1 += x;
                         e.2 += y;
+                        e.3 += usize::from(grid.is_free(x, y));
                         *ov.entry((t, labels.get(x, y))).or_default() += 1;
                     }
                 }
@@ -178,7 +179,7 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
                 );
                 let mut rooms: Vec<_> = ra.into_iter().collect();
                 rooms.sort();
-                for (t, (a, sx, sy)) in rooms {
+                for (t, (a, sx, sy, free)) in rooms {
                     let best = ov
                         .iter()
                         .filter(|((tt, s), _)| *tt == t && *s != 0)
@@ -186,10 +187,11 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
                         .max()
                         .unwrap_or(0);
                     eprintln!(
-                        "{name}{variant} room {t} at ({}, {}) area {a}: recall {:.3}",
+                        "{name}{variant} room {t} at ({}, {}) area {a}: recall {:.3} (free {:.3})",
                         sx / a,
                         truth.height() - 1 - sy / a,
-                        best as f64 / a as f64
+                        best as f64 / a as f64,
+                        free as f64 / a as f64
                     );
                 }
             }

@@ -396,6 +396,44 @@ pub fn decode_image(
     Ok(grid)
 }
 
+/// The 4-neighbours of cell `(x, y)` inside a `width × height` grid, in the order left,
+/// right, down, up.
+pub fn neighbours4(
+    x: usize,
+    y: usize,
+    width: usize,
+    height: usize,
+) -> impl Iterator<Item = (usize, usize)> {
+    [
+        (x.wrapping_sub(1), y),
+        (x + 1, y),
+        (x, y.wrapping_sub(1)),
+        (x, y + 1),
+    ]
+    .into_iter()
+    .filter(move |&(nx, ny)| nx < width && ny < height)
+}
+
+#[cfg(test)]
+impl OccupancyGrid {
+    /// A grid of `width × height` 5 cm cells, free but where `blocked` says.
+    pub(crate) fn from_fn(
+        width: usize,
+        height: usize,
+        blocked: impl Fn(usize, usize) -> bool,
+    ) -> OccupancyGrid {
+        let mut g = OccupancyGrid::filled(width, height, 0.05, 0);
+        for y in 0..height {
+            for x in 0..width {
+                if blocked(x, y) {
+                    g.set(x, y, 100);
+                }
+            }
+        }
+        g
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

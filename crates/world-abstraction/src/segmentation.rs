@@ -18,7 +18,7 @@
 
 use crate::distance::DistanceField;
 use crate::gvd::{CellSet, NEIGHBOURS8};
-use crate::occupancy::OccupancyGrid;
+use crate::occupancy::{OccupancyGrid, neighbours4};
 use crate::thickness;
 use crate::wall_ends;
 use rustc_hash::FxHashMap;
@@ -445,16 +445,9 @@ pub fn segment_rooms(
             continue;
         }
         let (x, y) = (i % w, i / w);
-        let joined = [
-            (x.wrapping_sub(1), y),
-            (x + 1, y),
-            (x, y.wrapping_sub(1)),
-            (x, y + 1),
-        ]
-        .iter()
-        .filter(|&&(nx, ny)| nx < w && ny < h)
-        .map(|&(nx, ny)| label[ny * w + nx])
-        .find(|&l| l != 0 && l != CLOSED);
+        let joined = neighbours4(x, y, w, h)
+            .map(|(nx, ny)| label[ny * w + nx])
+            .find(|&l| l != 0 && l != CLOSED);
         label[i] = joined.unwrap_or(0);
     }
     if params.width_ratio > 0.0 {
@@ -661,14 +654,7 @@ fn width_regions(grid: &OccupancyGrid, params: &SegmentationParams) -> Vec<u32> 
             continue;
         }
         let (x, y) = (i % w, i / w);
-        let beside = [
-            (x.wrapping_sub(1), y),
-            (x + 1, y),
-            (x, y.wrapping_sub(1)),
-            (x, y + 1),
-        ]
-        .into_iter()
-        .find(|&(nx, ny)| nx < w && ny < h && label[ny * w + nx] != 0);
+        let beside = neighbours4(x, y, w, h).find(|&(nx, ny)| label[ny * w + nx] != 0);
         if let Some((nx, ny)) = beside {
             label[i] = label[ny * w + nx];
             queue.push(i as u32);
@@ -679,13 +665,8 @@ fn width_regions(grid: &OccupancyGrid, params: &SegmentationParams) -> Vec<u32> 
         let i = queue[next] as usize;
         next += 1;
         let (x, y) = (i % w, i / w);
-        for (nx, ny) in [
-            (x.wrapping_sub(1), y),
-            (x + 1, y),
-            (x, y.wrapping_sub(1)),
-            (x, y + 1),
-        ] {
-            if nx < w && ny < h && label[ny * w + nx] == 0 && grid.is_free(nx, ny) {
+        for (nx, ny) in neighbours4(x, y, w, h) {
+            if label[ny * w + nx] == 0 && grid.is_free(nx, ny) {
                 label[ny * w + nx] = label[i];
                 queue.push((ny * w + nx) as u32);
             }

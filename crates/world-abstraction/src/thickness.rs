@@ -18,7 +18,7 @@
 
 use crate::distance::DistanceField;
 use crate::gvd::NEIGHBOURS8;
-use crate::occupancy::OccupancyGrid;
+use crate::occupancy::{OccupancyGrid, neighbours4};
 use rustc_hash::FxHashMap;
 
 /// A disc contained in a neighbour's disc to within this many cells is not painted: the
@@ -99,14 +99,7 @@ pub fn without_islands(grid: &OccupancyGrid, min_cells: usize) -> OccupancyGrid 
             if state[start] != 0 || !obstacle(x, y) {
                 continue;
             }
-            let beside_free = [
-                (x.wrapping_sub(1), y),
-                (x + 1, y),
-                (x, y.wrapping_sub(1)),
-                (x, y + 1),
-            ]
-            .iter()
-            .any(|&(nx, ny)| nx < w && ny < h && !obstacle(nx, ny));
+            let beside_free = neighbours4(x, y, w, h).any(|(nx, ny)| !obstacle(nx, ny));
             if !beside_free {
                 continue;
             }
@@ -184,13 +177,8 @@ pub fn basins(width: usize, height: usize, thickness: &[f32]) -> (Vec<u32>, u32)
     for &p in &order {
         let (x, y) = (p as usize % width, p as usize / width);
         roots.clear();
-        for (nx, ny) in [
-            (x.wrapping_sub(1), y),
-            (x + 1, y),
-            (x, y.wrapping_sub(1)),
-            (x, y + 1),
-        ] {
-            if nx < width && ny < height && parent[ny * width + nx] != UNSEEN {
+        for (nx, ny) in neighbours4(x, y, width, height) {
+            if parent[ny * width + nx] != UNSEEN {
                 let r = find(&mut parent, (ny * width + nx) as u32);
                 if !roots.contains(&r) {
                     roots.push(r);
@@ -326,24 +314,11 @@ pub fn join_alike(
 mod tests {
     use super::*;
 
-    /// A grid of `w × h` free cells with the given obstacle cells.
-    fn grid(w: usize, h: usize, blocked: impl Fn(usize, usize) -> bool) -> OccupancyGrid {
-        let mut g = OccupancyGrid::filled(w, h, 0.05, 0);
-        for y in 0..h {
-            for x in 0..w {
-                if blocked(x, y) {
-                    g.set(x, y, 100);
-                }
-            }
-        }
-        g
-    }
-
     #[test]
     fn thickness_of_a_corridor_is_its_half_width_everywhere() {
         // A corridor 11 cells high (rows 0..=10 free, walls outside the map): the widest
         // disc covering any cell is the one centred on row 5, radius 6 (to the outside).
-        let g = grid(60, 11, |_, _| false);
+        let g = OccupancyGrid::from_fn(60, 11, |_, _| false);
         let t = local_thickness(&g, &DistanceField::of_free_space(&g));
         for y in 0..11 {
             assert!(
@@ -359,7 +334,7 @@ mod tests {
         // A corridor 10 cells high (rows 20..30) from x = 0 to 100, with a branch of the
         // same width going up at x = 40..50, opens over its whole end into a 60 × 60 room
         // (x = 100..160): no doorway, but the room is six times as wide.
-        let g = grid(160, 60, |x, y| {
+        let g = OccupancyGrid::from_fn(160, 60, |x, y| {
             x < 100 && !(20..30).contains(&y) && !((40..50).contains(&x) && y >= 30)
         });
         let field = DistanceField::of_free_space(&g);
@@ -379,7 +354,7 @@ mod tests {
 
     #[test]
     fn small_islands_are_removed_and_walls_kept() {
-        let g = grid(20, 20, |x, y| (x, y) == (5, 5) || x == 10);
+        let g = OccupancyGrid::from_fn(20, 20, |x, y| (x, y) == (5, 5) || x == 10);
         let c = without_islands(&g, 4);
         assert!(c.is_free(5, 5));
         assert!(!c.is_free(10, 3));

@@ -253,24 +253,11 @@ pub fn openings(
 mod tests {
     use super::*;
 
-    /// 5 cm cells; `blocked` says which are obstacles.
-    fn grid(w: usize, h: usize, blocked: impl Fn(usize, usize) -> bool) -> OccupancyGrid {
-        let mut g = OccupancyGrid::filled(w, h, 0.05, 0);
-        for y in 0..h {
-            for x in 0..w {
-                if blocked(x, y) {
-                    g.set(x, y, 100);
-                }
-            }
-        }
-        g
-    }
-
     #[test]
     fn a_wall_with_a_wide_gap_has_two_ends_facing_each_other_and_one_opening() {
         // A horizontal wall 3 cells thick at y = 50..53 from x = 30 to 230, with a gap
         // from x = 80 to 140 (3 m).
-        let g = grid(260, 100, |x, y| {
+        let g = OccupancyGrid::from_fn(260, 100, |x, y| {
             (50..53).contains(&y) && (30..230).contains(&x) && !(80..140).contains(&x)
         });
         let ends = wall_ends(&g);
@@ -297,7 +284,7 @@ mod tests {
     #[test]
     fn a_corner_and_a_short_block_end_no_straight_wall() {
         // An L of two walls meeting at a corner, and a free-standing 10 × 3 block.
-        let g = grid(200, 200, |x, y| {
+        let g = OccupancyGrid::from_fn(200, 200, |x, y| {
             ((20..23).contains(&y) && (20..150).contains(&x))
                 || ((20..23).contains(&x) && (20..150).contains(&y))
                 || ((100..110).contains(&x) && (100..103).contains(&y))
@@ -315,7 +302,7 @@ mod tests {
         // doorway on each side, each doorway's far side a room's wall running away from
         // the corridor at y = 125..128. The rooms' walls' ends face each other across the
         // corridor; each is also a doorway's end.
-        let g = grid(200, 200, |x, y| {
+        let g = OccupancyGrid::from_fn(200, 200, |x, y| {
             let east_wall = (77..80).contains(&x) && y < 100;
             let west_wall = (37..40).contains(&x) && y < 100;
             let rooms = (125..128).contains(&y) && !(40..77).contains(&x);

@@ -601,13 +601,21 @@ pub fn score(segments: &Labels, truth: &Labels) -> Score {
 /// fewer cells at 5 cm.
 const WIDTH_CELL: f64 = 0.1;
 
+/// At most about this many blocks: larger maps get larger blocks. Painting the discs of
+/// the local thickness costs the sum of their areas, which in one wide open hall grows
+/// faster than its area (about 0.4 G cell updates for a hall of a million blocks).
+const MAX_WIDTH_BLOCKS: f64 = (1u64 << 20) as f64;
+
 /// The regions of alike width ([`crate::thickness`]) of the free space, small islands
-/// ignored, on a grid of [`WIDTH_CELL`] blocks (a block is free when all its cells are);
+/// ignored, on a grid of [`WIDTH_CELL`] blocks, larger when there would be more than
+/// [`MAX_WIDTH_BLOCKS`] (a block is free when all its cells are);
 /// every free cell of the map gets the region of its block, or (cells whose block holds
 /// an obstacle) that of a free cell beside it, breadth-first; 0 on obstacles.
 fn width_regions(grid: &OccupancyGrid, params: &SegmentationParams) -> Vec<u32> {
     let (w, h) = (grid.width(), grid.height());
-    let k = ((WIDTH_CELL / grid.resolution).round() as usize).max(1);
+    let k = ((WIDTH_CELL / grid.resolution).round() as usize)
+        .max(((w * h) as f64 / MAX_WIDTH_BLOCKS).sqrt().ceil() as usize)
+        .max(1);
     let (cw, ch) = (w.div_ceil(k), h.div_ceil(k));
     let coarse = blocks(grid, k);
     let cells = grid.cells();

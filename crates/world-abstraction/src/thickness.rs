@@ -20,6 +20,8 @@ use crate::distance::DistanceField;
 use crate::gvd::NEIGHBOURS8;
 use crate::occupancy::{OccupancyGrid, neighbours4};
 use rustc_hash::FxHashMap;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// A disc contained in a neighbour's disc to within this many cells is not painted: the
 /// thickness is exact to within it, and ten times fewer discs are painted than with an
@@ -244,8 +246,9 @@ pub fn join_alike(
     let n = count as usize + 1;
     let mut area = vec![0f32; n];
     let mut sum = vec![0f32; n];
-    // The widest clearance along each border (pairs of 4-neighbours of two regions).
-    let mut passage: FxHashMap<(u32, u32), f32> = FxHashMap::default();
+    // The widest clearance along each border (pairs of 4-neighbours of two regions),
+    // kept on both sides.
+    let mut border: Vec<FxHashMap<u32, f32>> = vec![FxHashMap::default(); n];
     let clearance = |i: usize| (field.squared_cells()[i] as f32).sqrt();
     for y in 0..height {
         for x in 0..width {
@@ -262,44 +265,72 @@ pub fn join_alike(
                 let b = label[j];
                 if b != 0 && b != a {
                     let c = clearance(i).min(clearance(j));
-                    let e = passage.entry((a.min(b), a.max(b))).or_default();
-                    *e = e.max(c);
+                    for (p, q) in [(a, b), (b, a)] {
+                        let e = border[p as usize].entry(q).or_default();
+                        *e = e.max(c);
+                    }
                 }
             }
         }
     }
-    let mut into: Vec<u32> = (0..n as u32).collect();
-    loop {
-        let mut best: Option<((u32, u32), f32)> = None;
-        for (&(a, b), &p) in &passage {
-            let (wa, wb) = (
-                sum[a as usize] / area[a as usize],
-                sum[b as usize] / area[b as usize],
-            );
-            let (wide, narrow) = if wa >= wb { (wa, wb) } else { (wb, wa) };
-            if narrow >= passage_ratio * p || wide >= width_ratio * narrow {
-                continue;
-            }
-            let openness = p / narrow;
-            if best.is_none_or(|(k, o)| openness > o || (openness == o && (a, b) < k)) {
-                best = Some(((a, b), openness));
+    // How open the border of a and b is, if they are to be joined: its widest clearance
+    // over the narrower region's mean thickness.
+    let openness = |a: u32, b: u32, p: f32, area: &[f32], sum: &[f32]| {
+        let (wa, wb) = (
+            sum[a as usize] / area[a as usize],
+            sum[b as usize] / area[b as usize],
+        );
+        let (wide, narrow) = if wa >= wb { (wa, wb) } else { (wb, wa) };
+        (narrow < passage_ratio * p && wide < width_ratio * narrow).then_some(p / narrow)
+    };
+    // The most open border first (ties: the lower pair of labels), from a heap of
+    // candidates: an entry is checked against the regions as they are when it comes up,
+    // and the borders of a region that grows are pushed again, so the heap always holds
+    // every joinable border at its present value (positive floats order as their bits).
+    let mut heap: BinaryHeap<(u32, Reverse<(u32, u32)>)> = BinaryHeap::new();
+    for (a, near) in border.iter().enumerate() {
+        for (&b, &p) in near {
+            let a = a as u32;
+            if a < b
+                && let Some(o) = openness(a, b, p, &area, &sum)
+            {
+                heap.push((o.to_bits(), Reverse((a, b))));
             }
         }
-        let Some(((a, b), _)) = best else { break };
+    }
+    let mut into: Vec<u32> = (0..n as u32).collect();
+    while let Some((bits, Reverse((a, b)))) = heap.pop() {
+        if into[a as usize] != a || into[b as usize] != b {
+            continue;
+        }
+        let Some(&p) = border[a as usize].get(&b) else {
+            continue;
+        };
+        match openness(a, b, p, &area, &sum) {
+            Some(o) if o.to_bits() == bits => {}
+            Some(o) => {
+                heap.push((o.to_bits(), Reverse((a, b))));
+                continue;
+            }
+            None => continue,
+        }
+        // b joins a.
         into[b as usize] = a;
         area[a as usize] += area[b as usize];
         sum[a as usize] += sum[b as usize];
-        let borders: Vec<((u32, u32), f32)> = passage
-            .iter()
-            .filter(|(k, _)| k.0 == b || k.1 == b)
-            .map(|(&k, &v)| (k, v))
-            .collect();
-        for (k, v) in borders {
-            passage.remove(&k);
-            let other = if k.0 == b { k.1 } else { k.0 };
+        for (other, v) in std::mem::take(&mut border[b as usize]) {
+            border[other as usize].remove(&b);
             if other != a {
-                let e = passage.entry((a.min(other), a.max(other))).or_default();
-                *e = e.max(v);
+                for (p, q) in [(a, other), (other, a)] {
+                    let e = border[p as usize].entry(q).or_default();
+                    *e = e.max(v);
+                }
+            }
+        }
+        for (&other, &v) in &border[a as usize] {
+            let (x, y) = (a.min(other), a.max(other));
+            if let Some(o) = openness(x, y, v, &area, &sum) {
+                heap.push((o.to_bits(), Reverse((x, y))));
             }
         }
     }

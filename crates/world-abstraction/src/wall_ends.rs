@@ -12,8 +12,10 @@
 //! straight behind it. An opening is cut from an end with [`MIN_WALL`] metres of straight
 //! wall behind it (a wall, not a corner or a piece of furniture) straight on to the first
 //! obstacle, when that is another end (of any length: a short stub of wall across a room's
-//! entrance is one). Obstacles are those of the grid given: free-standing furniture
-//! should be left out first ([`crate::thickness::without_islands`]).
+//! entrance is one); each end takes part in one opening only, the shortest, so two
+//! doorways facing each other across a corridor close the doorways and not the corridor.
+//! Obstacles are those of the grid given: free-standing furniture should be left out
+//! first ([`crate::thickness::without_islands`]).
 
 use crate::occupancy::OccupancyGrid;
 
@@ -33,7 +35,7 @@ pub const MIN_OPENING: f64 = 0.5;
 /// How near to another wall end the continued wall must arrive, metres.
 pub const END_TOLERANCE: f64 = 0.3;
 
-/// The end of a straight wall.
+/// The end of a thin obstacle: of a wall when [`WallEnd::wall`] reaches [`MIN_WALL`].
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct WallEnd {
     /// The obstacle cell.

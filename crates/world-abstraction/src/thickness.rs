@@ -390,4 +390,120 @@ mod tests {
         assert!(c.is_free(5, 5));
         assert!(!c.is_free(10, 3));
     }
+
+    /// The joining as first written: a scan of every border for the most open one at each
+    /// join. The heap in [`join_alike`] must give the same regions.
+    fn join_by_scan(
+        (width, height): (usize, usize),
+        field: &DistanceField,
+        thickness: &[f32],
+        label: &mut [u32],
+        count: u32,
+        passage_ratio: f32,
+        width_ratio: f32,
+    ) {
+        let n = count as usize + 1;
+        let mut area = vec![0f32; n];
+        let mut sum = vec![0f32; n];
+        let mut passage: FxHashMap<(u32, u32), f32> = FxHashMap::default();
+        let clearance = |i: usize| (field.squared_cells()[i] as f32).sqrt();
+        for y in 0..height {
+            for x in 0..width {
+                let i = y * width + x;
+                let a = label[i];
+                if a == 0 {
+                    continue;
+                }
+                area[a as usize] += 1.0;
+                sum[a as usize] += thickness[i];
+                let right = (x + 1 < width).then_some(i + 1);
+                let up = (y + 1 < height).then_some(i + width);
+                for j in [right, up].into_iter().flatten() {
+                    let b = label[j];
+                    if b != 0 && b != a {
+                        let c = clearance(i).min(clearance(j));
+                        let e = passage.entry((a.min(b), a.max(b))).or_default();
+                        *e = e.max(c);
+                    }
+                }
+            }
+        }
+        let mut into: Vec<u32> = (0..n as u32).collect();
+        loop {
+            let mut best: Option<((u32, u32), f32)> = None;
+            for (&(a, b), &p) in &passage {
+                let (wa, wb) = (
+                    sum[a as usize] / area[a as usize],
+                    sum[b as usize] / area[b as usize],
+                );
+                let (wide, narrow) = if wa >= wb { (wa, wb) } else { (wb, wa) };
+                if narrow >= passage_ratio * p || wide >= width_ratio * narrow {
+                    continue;
+                }
+                let openness = p / narrow;
+                if best.is_none_or(|(k, o)| openness > o || (openness == o && (a, b) < k)) {
+                    best = Some(((a, b), openness));
+                }
+            }
+            let Some(((a, b), _)) = best else { break };
+            into[b as usize] = a;
+            area[a as usize] += area[b as usize];
+            sum[a as usize] += sum[b as usize];
+            let borders: Vec<((u32, u32), f32)> = passage
+                .iter()
+                .filter(|(k, _)| k.0 == b || k.1 == b)
+                .map(|(&k, &v)| (k, v))
+                .collect();
+            for (k, v) in borders {
+                passage.remove(&k);
+                let other = if k.0 == b { k.1 } else { k.0 };
+                if other != a {
+                    let e = passage.entry((a.min(other), a.max(other))).or_default();
+                    *e = e.max(v);
+                }
+            }
+        }
+        for l in label.iter_mut() {
+            while into[*l as usize] != *l {
+                *l = into[*l as usize];
+            }
+        }
+    }
+
+    #[test]
+    fn joining_by_heap_gives_the_regions_of_joining_by_scan() {
+        // Random rooms: a grid of walls with random gaps and random clutter, 60 seeds.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut joined = 0;
+        for _ in 0..60 {
+            let (w, h) = (40 + (next() % 40) as usize, 30 + (next() % 40) as usize);
+            let cells: Vec<bool> = (0..w * h).map(|_| next() % 100 < 6).collect();
+            let walls = (8 + next() % 12) as usize;
+            let g = OccupancyGrid::from_fn(w, h, |x, y| {
+                let wall = (x % walls == 0 || y % (walls + 3) == 0) && (x + 2 * y) % 11 > 3;
+                wall || cells[y * w + x]
+            });
+            let field = DistanceField::of_free_space(&g);
+            let t = local_thickness(&g, &field);
+            let (label, count) = basins(w, h, &t);
+            for (passage, width) in [(2.0, 2.0), (1.5, 1.6), (3.0, 1.2)] {
+                let (mut heap, mut scan) = (label.clone(), label.clone());
+                join_alike((w, h), &field, &t, &mut heap, count, passage, width);
+                join_by_scan((w, h), &field, &t, &mut scan, count, passage, width);
+                assert_eq!(
+                    heap, scan,
+                    "{w} × {h}, walls every {walls}, ratios {passage} {width}"
+                );
+                joined += usize::from(heap != label);
+            }
+        }
+        // Most cases join basins (a test of nothing otherwise).
+        assert!(joined > 120, "{joined} of 180 cases joined any basins");
+    }
 }

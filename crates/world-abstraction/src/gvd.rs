@@ -156,6 +156,16 @@ pub fn skeleton(field: &DistanceField, resolution: f64, params: &GvdParams) -> C
     band
 }
 
+/// The root of `a`'s set in a union-find forest (`sets[r] == r` at a root), halving the
+/// path on the way.
+pub(crate) fn find_set(sets: &mut [u32], mut a: u32) -> u32 {
+    while sets[a as usize] != a {
+        sets[a as usize] = sets[sets[a as usize] as usize];
+        a = sets[a as usize];
+    }
+    a
+}
+
 /// Joins the skeleton's components that lie in one connected region of `clear` cells,
 /// each time by the shortest path through `clear` cells between two components (the
 /// wavefronts of a breadth-first search from every component at once meet there).
@@ -213,13 +223,6 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) -> bo
     let mut from = vec![NONE; pn];
     let mut queue: Vec<u32> = (0..pn as u32).filter(|&i| on[i as usize]).collect();
     let mut sets: Vec<u32> = (0..count).collect();
-    fn find(sets: &mut [u32], mut a: u32) -> u32 {
-        while sets[a as usize] != a {
-            sets[a as usize] = sets[sets[a as usize] as usize];
-            a = sets[a as usize];
-        }
-        a
-    }
     let mut bridges = Vec::new();
     let mut head = 0;
     while head < queue.len() {
@@ -236,7 +239,7 @@ pub fn reconnect(skel: &mut CellSet, clear: impl Fn(usize, usize) -> bool) -> bo
                 from[j] = i;
                 queue.push(j as u32);
             } else if owner[j] != oi {
-                let (a, b) = (find(&mut sets, oi), find(&mut sets, owner[j]));
+                let (a, b) = (find_set(&mut sets, oi), find_set(&mut sets, owner[j]));
                 if a != b {
                     sets[a as usize] = b;
                     bridges.push((i, j as u32));

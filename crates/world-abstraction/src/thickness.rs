@@ -17,7 +17,7 @@
 //! widths ([`without_islands`]): they would break a furnished room into strips.
 
 use crate::distance::DistanceField;
-use crate::gvd::NEIGHBOURS8;
+use crate::gvd::{NEIGHBOURS8, find_set};
 use crate::occupancy::{OccupancyGrid, neighbours4};
 use rustc_hash::FxHashMap;
 use std::cmp::Reverse;
@@ -181,7 +181,7 @@ pub fn basins(width: usize, height: usize, thickness: &[f32]) -> (Vec<u32>, u32)
         roots.clear();
         for (nx, ny) in neighbours4(x, y, width, height) {
             if parent[ny * width + nx] != UNSEEN {
-                let r = find(&mut parent, (ny * width + nx) as u32);
+                let r = find_set(&mut parent, (ny * width + nx) as u32);
                 if !roots.contains(&r) {
                     roots.push(r);
                 }
@@ -199,7 +199,7 @@ pub fn basins(width: usize, height: usize, thickness: &[f32]) -> (Vec<u32>, u32)
         // whose widest discs are alike.
         parent[p as usize] = first;
         for &b in &roots {
-            let (a, b) = (find(&mut parent, first), find(&mut parent, b));
+            let (a, b) = (find_set(&mut parent, first), find_set(&mut parent, b));
             if a != b && thickness[a as usize] < BASIN_TOLERANCE * thickness[b as usize] {
                 parent[b as usize] = a;
             }
@@ -210,7 +210,7 @@ pub fn basins(width: usize, height: usize, thickness: &[f32]) -> (Vec<u32>, u32)
     let mut count = 0;
     for i in 0..n {
         if parent[i] != UNSEEN {
-            let r = find(&mut parent, i as u32) as usize;
+            let r = find_set(&mut parent, i as u32) as usize;
             if id[r] == 0 {
                 count += 1;
                 id[r] = count;
@@ -219,16 +219,6 @@ pub fn basins(width: usize, height: usize, thickness: &[f32]) -> (Vec<u32>, u32)
         }
     }
     (label, count)
-}
-
-/// The root of `i`'s set, halving the path on the way.
-fn find(parent: &mut [u32], mut i: u32) -> u32 {
-    while parent[i as usize] != i {
-        let p = parent[i as usize];
-        parent[i as usize] = parent[p as usize];
-        i = p;
-    }
-    i
 }
 
 /// Joins neighbouring regions of `label` (1..=count) of alike width through open borders,

@@ -18,6 +18,7 @@
 //! first ([`crate::thickness::without_islands`]).
 
 use crate::occupancy::OccupancyGrid;
+use rustc_hash::FxHashMap;
 
 /// Radius of the disc a wall end is judged in, metres.
 pub const WINDOW: f64 = 0.6;
@@ -50,9 +51,7 @@ pub struct WallEnd {
 /// most one-sided kept).
 pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
     let (w, h) = (walls.width() as i64, walls.height() as i64);
-    let obstacle = |x: i64, y: i64| {
-        x < 0 || y < 0 || x >= w || y >= h || !walls.is_free(x as usize, y as usize)
-    };
+    let obstacle = |x: i64, y: i64| obstacle(walls, x, y);
     let r = (WINDOW / walls.resolution).round().max(2.0) as i64;
     let min_wall = MIN_WALL / walls.resolution;
     // The disc's half-width on each row, and its cells.
@@ -175,16 +174,60 @@ pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
     }
     candidates.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cell.cmp(&b.1.cell)));
     let mut kept: Vec<WallEnd> = Vec::new();
+    let mut near = Buckets::new(r);
     for (_, end) in candidates {
         let (x, y) = end.cell;
-        if kept
-            .iter()
-            .all(|k| (k.cell.0 - x).pow(2) + (k.cell.1 - y).pow(2) > r * r)
+        if near
+            .within(end.cell, r)
+            .all(|k| (kept[k].cell.0 - x).pow(2) + (kept[k].cell.1 - y).pow(2) > r * r)
         {
+            near.insert(end.cell, kept.len());
             kept.push(end);
         }
     }
     kept
+}
+
+/// Cells put in square buckets, to find those near a cell without looking at all.
+struct Buckets {
+    size: i64,
+    cells: FxHashMap<(i64, i64), Vec<usize>>,
+}
+
+impl Buckets {
+    fn new(size: i64) -> Buckets {
+        Buckets {
+            size: size.max(1),
+            cells: FxHashMap::default(),
+        }
+    }
+
+    fn insert(&mut self, (x, y): (i64, i64), id: usize) {
+        let key = (x.div_euclid(self.size), y.div_euclid(self.size));
+        self.cells.entry(key).or_default().push(id);
+    }
+
+    /// The ids of every cell within `reach` of `(x, y)` on both axes, and maybe some
+    /// farther; in no particular order.
+    fn within(&self, (x, y): (i64, i64), reach: i64) -> impl Iterator<Item = usize> + '_ {
+        let s = self.size;
+        let (x0, x1) = ((x - reach).div_euclid(s), (x + reach).div_euclid(s));
+        let (y0, y1) = ((y - reach).div_euclid(s), (y + reach).div_euclid(s));
+        (y0..=y1)
+            .flat_map(move |by| (x0..=x1).map(move |bx| (bx, by)))
+            .filter_map(|key| self.cells.get(&key))
+            .flatten()
+            .copied()
+    }
+}
+
+/// Whether `(x, y)` is an obstacle of `walls`; outside the map is.
+fn obstacle(walls: &OccupancyGrid, x: i64, y: i64) -> bool {
+    x < 0
+        || y < 0
+        || x >= walls.width() as i64
+        || y >= walls.height() as i64
+        || !walls.is_free(x as usize, y as usize)
 }
 
 /// The openings: from each wall end straight on through free cells to the first obstacle,
@@ -197,15 +240,17 @@ pub fn openings(
     ends: &[WallEnd],
     max_opening: f64,
 ) -> Vec<((i32, i32), (i32, i32))> {
-    let (w, h) = (walls.width() as i64, walls.height() as i64);
-    let obstacle = |x: i64, y: i64| {
-        x < 0 || y < 0 || x >= w || y >= h || !walls.is_free(x as usize, y as usize)
-    };
+    let obstacle = |x: i64, y: i64| obstacle(walls, x, y);
     let (min, max) = (
         MIN_OPENING / walls.resolution,
         max_opening / walls.resolution,
     );
+    let reach = (END_TOLERANCE / walls.resolution).ceil() as i64;
     let tolerance = (END_TOLERANCE / walls.resolution).powi(2);
+    let mut near = Buckets::new(reach);
+    for (j, o) in ends.iter().enumerate() {
+        near.insert(o.cell, j);
+    }
     // Every candidate: its length, the end it starts from, the end it arrives at.
     let mut candidates: Vec<(f64, usize, usize, (i32, i32))> = Vec::new();
     for (i, end) in ends.iter().enumerate().filter(|(_, e)| e.wall >= MIN_WALL) {
@@ -217,16 +262,13 @@ pub fn openings(
                 (y as f64 + dy * t).round() as i64,
             );
             if obstacle(cx, cy) {
-                let arrives = ends
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, o)| {
-                        j != i
-                            && (((o.cell.0 - cx).pow(2) + (o.cell.1 - cy).pow(2)) as f64)
-                                <= tolerance
-                    })
-                    .min_by_key(|(_, o)| (o.cell.0 - cx).pow(2) + (o.cell.1 - cy).pow(2));
-                if let (true, Some((j, _))) = (t >= min, arrives) {
+                // The nearest other end within the tolerance (ties: the first).
+                let d2 = |j: usize| (ends[j].cell.0 - cx).pow(2) + (ends[j].cell.1 - cy).pow(2);
+                let arrives = near
+                    .within((cx, cy), reach)
+                    .filter(|&j| j != i && d2(j) as f64 <= tolerance)
+                    .min_by_key(|&j| (d2(j), j));
+                if let (true, Some(j)) = (t >= min, arrives) {
                     candidates.push((t, i, j, (cx as i32, cy as i32)));
                 }
                 break;

@@ -543,11 +543,16 @@ pub struct Score {
     pub rooms: usize,
 }
 
-/// Scores `segments` against `truth`, as ipa_room_segmentation's evaluation does: each
-/// segment is matched to the ground-truth room it overlaps most (its precision: the share
-/// of its pixels inside rooms that lie in that room), each room to the segment that
-/// overlaps it most (its recall: the share of all its pixels in that segment, so pixels
-/// no segment covers count against it).
+/// Segments of at most this many pixels are not scored (ipa's evaluation drops them).
+pub const MIN_SCORED_SEGMENT: usize = 100;
+
+/// Scores `segments` against `truth` as ipa_room_segmentation's evaluation
+/// (`EvaluationSegmentation::computePrecisionRecall`) does: segments of at most
+/// [`MIN_SCORED_SEGMENT`] pixels are dropped; each segment is matched to the
+/// ground-truth room it overlaps most (its precision: the share of all its pixels, in a
+/// room or not, that lie in that room), each room to the segment that overlaps it most
+/// (its recall: the share of all its pixels in that segment, so pixels no segment covers
+/// count against it).
 pub fn score(segments: &Labels, truth: &Labels) -> Score {
     let mut overlap: HashMap<(u32, u32), usize> = HashMap::new();
     let mut seg_area: HashMap<u32, usize> = HashMap::new();
@@ -557,12 +562,17 @@ pub fn score(segments: &Labels, truth: &Labels) -> Score {
             // Every pixel of a room counts for recall, covered by a segment or not.
             *room_area.entry(t).or_default() += 1;
         }
-        if s == 0 || t == 0 {
+        if s == 0 {
             continue;
         }
-        *overlap.entry((s, t)).or_default() += 1;
+        // Every pixel of a segment counts for its precision, in a room or not.
         *seg_area.entry(s).or_default() += 1;
+        if t != 0 {
+            *overlap.entry((s, t)).or_default() += 1;
+        }
     }
+    seg_area.retain(|_, &mut a| a > MIN_SCORED_SEGMENT);
+    overlap.retain(|(s, _), _| seg_area.contains_key(s));
     let mut best_for_seg: HashMap<u32, usize> = HashMap::new();
     let mut best_for_room: HashMap<u32, usize> = HashMap::new();
     for (&(s, t), &n) in &overlap {
@@ -575,7 +585,7 @@ pub fn score(segments: &Labels, truth: &Labels) -> Score {
     let precision_per_segment = mean(
         seg_area
             .iter()
-            .map(|(s, &a)| best_for_seg[s] as f64 / a as f64)
+            .map(|(s, &a)| best_for_seg.get(s).copied().unwrap_or(0) as f64 / a as f64)
             .collect(),
     );
     let recall_per_room = mean(

@@ -56,7 +56,8 @@ fn an_opening_wider_than_a_door_is_closed_by_the_walls_continuation() {
     let (g, truth) = two_rooms(40);
     let s = score(&segment(&g), &truth);
     assert_eq!(s.segments, 2, "{s:?}");
-    assert!(s.precision_pooled > 0.99 && s.recall_pooled > 0.97, "{s:?}");
+    // The opening's cells in the wall's line are in no room of the truth: 1.2 %.
+    assert!(s.precision_pooled > 0.98 && s.recall_pooled > 0.97, "{s:?}");
     // Without openings (and without widths, which see nothing here either) the two
     // rooms are one.
     let field = DistanceField::of_free_space(&g);
@@ -71,19 +72,44 @@ fn an_opening_wider_than_a_door_is_closed_by_the_walls_continuation() {
     assert!((s.precision_pooled - 0.5).abs() < 0.02, "{s:?}");
 }
 
+/// `cells`, each repeated `n` times: a row of runs (ipa's evaluation scores only
+/// segments of more than 100 pixels).
+fn runs(cells: &[u32], n: usize) -> Labels {
+    let row: Vec<u32> = cells
+        .iter()
+        .flat_map(|&c| std::iter::repeat_n(c, n))
+        .collect();
+    Labels::from_raw(row.len(), 1, &row)
+}
+
 #[test]
 fn score_of_over_and_under_segmentation() {
-    // Truth: two rooms of 4 cells. Over: room 1 split in two. Under: one segment.
-    let truth = Labels::from_raw(8, 1, &[1, 1, 1, 1, 2, 2, 2, 2]);
-    let over = Labels::from_raw(8, 1, &[1, 1, 3, 3, 2, 2, 2, 2]);
+    // Truth: two rooms of 4 runs. Over: room 1 split in two. Under: one segment.
+    let n = 101;
+    let truth = runs(&[1, 1, 1, 1, 2, 2, 2, 2], n);
+    let over = runs(&[1, 1, 3, 3, 2, 2, 2, 2], n);
     let s = score(&over, &truth);
     assert_eq!((s.precision_pooled, s.recall_pooled), (1.0, 0.75));
-    let under = Labels::from_raw(8, 1, &[1; 8]);
+    let under = runs(&[1; 8], n);
     let s = score(&under, &truth);
     assert_eq!((s.precision_pooled, s.recall_per_room), (0.5, 1.0));
     // Pixels no segment covers count against recall.
-    let partial = Labels::from_raw(8, 1, &[1, 1, 0, 0, 2, 2, 2, 2]);
+    let partial = runs(&[1, 1, 0, 0, 2, 2, 2, 2], n);
     assert_eq!(score(&partial, &truth).recall_pooled, 0.75);
+}
+
+#[test]
+fn score_as_ipas_evaluation_counts_pixels() {
+    // A segment's pixels outside every room count against its precision.
+    let truth = runs(&[1, 1, 1, 0], 101);
+    let s = score(&runs(&[1; 4], 101), &truth);
+    assert_eq!((s.precision_pooled, s.recall_pooled), (0.75, 1.0));
+    // Segments of 100 pixels or fewer are not scored: neither their precision nor the
+    // recall they would give.
+    let truth = runs(&[1, 1, 2], 100);
+    let s = score(&runs(&[1, 1, 2], 100), &truth);
+    assert_eq!((s.segments, s.recall_pooled), (1, 2.0 / 3.0));
+    assert_eq!(s.precision_per_segment, 1.0);
 }
 
 /// A 6 m × 6 m hall with a corridor `width` cells wide and 5 m long leaving the middle

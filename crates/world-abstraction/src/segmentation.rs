@@ -454,22 +454,31 @@ pub fn segment_rooms(
         let widths = width_regions(grid, params);
         intersect(&mut label, &mut count, &widths);
     }
-    merge_small(
+    merge_regions(
         &mut label,
         count,
-        w,
-        h,
+        field,
         (params.min_room_area / grid.resolution.powi(2)) as usize,
     );
     (Labels::from_raw(w, h, &label), lines)
 }
 
-/// Merges regions smaller than `min_cells` into the neighbour with the longest shared
-/// border, smallest first, until none is left (or a small region has no neighbour).
-/// Areas and borders are counted once; merging updates them.
-fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usize) {
+/// A region with two neighbours whose area is at most this many times the square of its
+/// shorter border is a piece of a passage, not a room: no longer than about twice as
+/// wide as where it is entered and left (the stretch of corridor between two cuts).
+const PASSAGE_PIECE: usize = 2;
+
+/// Merges regions that are not rooms into a neighbour, one at a time, until none is
+/// left: first regions smaller than `min_cells` (smallest first) into the neighbour
+/// with the longest shared border; then pieces of passage ([`PASSAGE_PIECE`], smallest
+/// first) into the neighbour whose mean clearance is nearest theirs (a corridor's piece
+/// into the corridor, not into the hall it opens onto). Areas, clearances and borders
+/// are counted once; merging updates them.
+fn merge_regions(label: &mut [u32], count: u32, field: &DistanceField, min_cells: usize) {
+    let (w, h) = (field.width(), field.height());
     let n = count as usize + 1;
     let mut area = vec![0usize; n];
+    let mut clearance = vec![0f64; n];
     let mut border: Vec<FxHashMap<u32, usize>> = vec![FxHashMap::default(); n];
     for y in 0..h {
         for x in 0..w {
@@ -478,6 +487,7 @@ fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usi
                 continue;
             }
             area[a as usize] += 1;
+            clearance[a as usize] += field.distance(x, y);
             for (nx, ny) in [(x + 1, y), (x, y + 1)] {
                 if nx < w && ny < h {
                     let b = label[ny * w + nx];
@@ -491,16 +501,36 @@ fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usi
     }
     let mut into: Vec<u32> = (0..n as u32).collect();
     let mut alive: Vec<bool> = (0..n).map(|r| r > 0 && area[r] > 0).collect();
-    // The smallest region below the limit that has a neighbour (ties: lowest label).
-    while let Some(r) = (1..n)
-        .filter(|&r| alive[r] && area[r] < min_cells && !border[r].is_empty())
-        .min_by_key(|&r| (area[r], r))
-    {
-        let to = *border[r]
-            .iter()
-            .max_by_key(|&(&b, &len)| (len, std::cmp::Reverse(b)))
-            .map(|(b, _)| b)
-            .expect("a neighbour");
+    let mean = |clearance: &[f64], area: &[usize], r: usize| clearance[r] / area[r] as f64;
+    loop {
+        // The smallest region below the limit that has a neighbour (ties: lowest label).
+        let small = (1..n)
+            .filter(|&r| alive[r] && area[r] < min_cells && !border[r].is_empty())
+            .min_by_key(|&r| (area[r], r));
+        let (r, to) = if let Some(r) = small {
+            let to = *border[r]
+                .iter()
+                .max_by_key(|&(&b, &len)| (len, std::cmp::Reverse(b)))
+                .map(|(b, _)| b)
+                .expect("a neighbour");
+            (r, to)
+        } else {
+            let piece = (1..n)
+                .filter(|&r| {
+                    alive[r]
+                        && border[r].len() == 2
+                        && area[r] <= PASSAGE_PIECE * border[r].values().min().unwrap().pow(2)
+                })
+                .min_by_key(|&r| (area[r], r));
+            let Some(r) = piece else { break };
+            let c = mean(&clearance, &area, r);
+            let alike = |b: u32| (mean(&clearance, &area, b as usize) / c).ln().abs();
+            let to = *border[r]
+                .keys()
+                .min_by(|&&a, &&b| alike(a).total_cmp(&alike(b)).then(a.cmp(&b)))
+                .expect("two neighbours");
+            (r, to)
+        };
         let edges = std::mem::take(&mut border[r]);
         for (b, len) in edges {
             border[b as usize].remove(&(r as u32));
@@ -510,6 +540,7 @@ fn merge_small(label: &mut [u32], count: u32, w: usize, h: usize, min_cells: usi
             }
         }
         area[to as usize] += area[r];
+        clearance[to as usize] += clearance[r];
         alive[r] = false;
         into[r] = to;
     }
@@ -731,4 +762,66 @@ fn blocks(grid: &OccupancyGrid, k: usize) -> OccupancyGrid {
         }
     }
     coarse
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 5 m hall (label 1), a stretch `len` cells long and `wide` cells wide leaving its
+    /// east side (2), and a 2 m corridor running north–south past the stretch's end (3);
+    /// the stretch's first and last columns are walls but for `door` cells in the middle;
+    /// the labels are cut by hand at the stretch's ends.
+    fn hall_stretch_corridor(len: usize, wide: usize, door: usize) -> (DistanceField, Vec<u32>) {
+        let (x0, x1) = (101, 101 + len);
+        let (y0, y1) = (51 - wide / 2, 51 - wide / 2 + wide);
+        let (d0, d1) = (51 - door / 2, 51 - door / 2 + door);
+        let w = x1 + 41;
+        let grid = OccupancyGrid::from_fn(w, 102, |x, y| {
+            let hall = (1..x0).contains(&x) && (1..101).contains(&y);
+            let jamb = (x == x0 || x == x1 - 1) && !(d0..d1).contains(&y);
+            let stretch = (x0..x1).contains(&x) && (y0..y1).contains(&y) && !jamb;
+            let corridor = (x1..x1 + 40).contains(&x) && (1..101).contains(&y);
+            !(hall || stretch || corridor)
+        });
+        let label = (0..w * 102)
+            .map(|i| match (i % w, grid.is_free(i % w, i / w)) {
+                (_, false) => 0,
+                (x, _) if x < x0 => 1,
+                (x, _) if x < x1 => 2,
+                _ => 3,
+            })
+            .collect();
+        (DistanceField::of_free_space(&grid), label)
+    }
+
+    fn regions(label: &[u32]) -> Vec<u32> {
+        let mut r: Vec<u32> = label.iter().copied().filter(|&l| l != 0).collect();
+        r.sort_unstable();
+        r.dedup();
+        r
+    }
+
+    #[test]
+    fn a_stretch_of_passage_joins_the_corridor_not_the_hall() {
+        // 2 m long, 1.5 m wide, open at both ends: a piece of passage, alike in width to
+        // the corridor, not to the hall.
+        let (field, mut label) = hall_stretch_corridor(40, 30, 30);
+        merge_regions(&mut label, 3, &field, 800);
+        assert_eq!(regions(&label), [1, 3]);
+        let w = field.width();
+        assert_eq!(label[51 * w + 120], 3, "the stretch is the corridor's");
+    }
+
+    #[test]
+    fn a_room_with_two_doors_stays() {
+        // 3 m × 3 m, entered and left through 1 m doors: a room, though it has two
+        // neighbours (and, were its sides open, it would be a passage's piece).
+        let (field, mut label) = hall_stretch_corridor(60, 60, 20);
+        merge_regions(&mut label, 3, &field, 800);
+        assert_eq!(regions(&label), [1, 2, 3]);
+        let (field, mut label) = hall_stretch_corridor(60, 60, 60);
+        merge_regions(&mut label, 3, &field, 800);
+        assert_eq!(regions(&label), [1, 3]);
+    }
 }

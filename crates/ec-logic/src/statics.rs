@@ -13,6 +13,7 @@ use crate::term::Term;
 use crate::term::Var;
 use crate::theory::Literal;
 use rustc_hash::FxHashMap as HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// A static fact or rule `head <- body`, stored with local variables.
 #[derive(Clone, Debug)]
@@ -168,10 +169,102 @@ pub enum StaticGoal {
     Compare(CmpOp, Term, Term, bool),
 }
 
+/// Ground facts of static predicates produced when a goal first asks for them, by the
+/// value of their first argument, instead of all stored up front: a building's `Rotation`
+/// facts at the few nodes a plan passes, out of every node of the region.
+///
+/// The answers must be those of storing [`FactSource::all_facts`] as facts: for every
+/// value `v`, `facts_with_first(v)` is the sub-list of `all_facts` whose first argument
+/// is `v`, in the same order.
+pub trait FactSource: Send + Sync {
+    /// Appends the facts of `name/arity` whose first argument is `first` (a constant or
+    /// an integer), in the order they are to be tried.
+    fn facts_with_first(&self, name: Sym, arity: usize, first: &Term, out: &mut Vec<Term>);
+    /// Appends every fact of `name/arity`, in the order they are to be tried (for goals
+    /// whose first argument is unbound or compound).
+    fn all_facts(&self, name: Sym, arity: usize, out: &mut Vec<Term>);
+}
+
+/// A predicate of a [`FactSource`], and the facts it has produced so far.
+struct OnDemand {
+    source: Arc<dyn FactSource>,
+    by_first: Mutex<HashMap<Key, Arc<[Term]>>>,
+    all: OnceLock<Arc<[Term]>>,
+}
+
+impl OnDemand {
+    fn new(source: Arc<dyn FactSource>) -> OnDemand {
+        OnDemand {
+            source,
+            by_first: Mutex::default(),
+            all: OnceLock::new(),
+        }
+    }
+
+    /// The facts whose first argument has key `first` (all of them for `None`).
+    fn facts(&self, (name, arity): (Sym, usize), first: Option<(Key, &Term)>) -> Arc<[Term]> {
+        let Some((key, term)) = first else {
+            return self
+                .all
+                .get_or_init(|| {
+                    let mut out = Vec::new();
+                    self.source.all_facts(name, arity, &mut out);
+                    out.into()
+                })
+                .clone();
+        };
+        let lock = || self.by_first.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(facts) = lock().get(&key) {
+            return facts.clone();
+        }
+        let mut out = Vec::new();
+        self.source.facts_with_first(name, arity, term, &mut out);
+        let facts: Arc<[Term]> = out.into();
+        lock().insert(key, facts.clone());
+        facts
+    }
+
+    /// How many facts have been produced (counting the lists by first argument and the
+    /// whole list separately).
+    fn produced(&self) -> usize {
+        let by_first: usize = self
+            .by_first
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .values()
+            .map(|f| f.len())
+            .sum();
+        by_first + self.all.get().map_or(0, |f| f.len())
+    }
+}
+
+impl Clone for OnDemand {
+    fn clone(&self) -> OnDemand {
+        let by_first = self
+            .by_first
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
+        OnDemand {
+            source: self.source.clone(),
+            by_first: Mutex::new(by_first),
+            all: self.all.clone(),
+        }
+    }
+}
+
+impl std::fmt::Debug for OnDemand {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "OnDemand({} produced)", self.produced())
+    }
+}
+
 /// The static facts and rules of a theory.
 #[derive(Clone, Debug, Default)]
 pub struct StaticDb {
     preds: HashMap<(Sym, usize), Predicate>,
+    /// Predicates whose facts (after their stored clauses) come from a [`FactSource`].
+    on_demand: HashMap<(Sym, usize), OnDemand>,
 }
 
 struct Cont<'a> {
@@ -201,7 +294,18 @@ impl StaticDb {
         });
     }
 
-    /// Number of clauses, all predicates together.
+    /// Takes the facts of `name/arity` from `source`, when a goal asks for them; they are
+    /// tried after the predicate's stored clauses. Replaces an earlier source of it.
+    pub fn add_source(&mut self, name: Sym, arity: usize, source: Arc<dyn FactSource>) {
+        self.on_demand.insert((name, arity), OnDemand::new(source));
+    }
+
+    /// How many facts the predicates' sources have produced so far.
+    pub fn produced_on_demand(&self) -> usize {
+        self.on_demand.values().map(OnDemand::produced).sum()
+    }
+
+    /// Number of clauses stored, all predicates together (not those of sources).
     pub fn len(&self) -> usize {
         self.preds.values().map(|p| p.clauses.len()).sum()
     }
@@ -317,62 +421,121 @@ impl StaticDb {
                 let Some((f, n)) = atom.functor() else {
                     return Ok(Flow::Continue);
                 };
-                let Some(pred) = self.preds.get(&(f, n)) else {
+                let pred = self.preds.get(&(f, n));
+                let on_demand = self.on_demand.get(&(f, n));
+                if pred.is_none() && on_demand.is_none() {
                     return Ok(Flow::Continue);
-                };
+                }
                 let first = atom.args().first().map(|a| b.deref(a).clone());
                 let mut env = Env::default();
-                let mut try_clause = |id: u32, b: &mut Bindings, steps: &mut u64| {
-                    let clause = &pred.clauses[id as usize];
-                    env.reset(clause.nvars);
-                    let mark = b.mark();
-                    if !b.unify_pattern(&clause.head, &mut env, &atom) {
-                        b.undo(mark);
-                        return Ok(Flow::Continue);
-                    }
-                    let flow = if clause.body.is_empty() {
-                        self.solve_cont(&rest, b, depth, limits, steps, on_solution)
-                    } else {
-                        let body: Vec<StaticGoal> = clause
-                            .body
-                            .iter()
-                            .map(|l| l.to_static_goal(b, &mut env))
-                            .collect();
-                        let inner = Cont {
-                            goals: &body,
-                            next: Some(&rest),
-                        };
-                        self.solve_cont(&inner, b, depth + 1, limits, steps, on_solution)
-                    };
-                    b.undo(mark);
-                    flow
-                };
-                let indexable = |t: Option<&Term>| {
+                let indexable = |t: Option<&Term>, b: &Bindings| {
                     t.map(|a| b.deref(a))
                         .and_then(key_of)
                         .filter(|k| !matches!(k, Key::Functor(..)))
                 };
-                let first_key = indexable(first.as_ref());
-                let second_key = match first_key {
-                    None if pred.clauses.len() > 8 => indexable(atom.args().get(1)),
-                    _ => None,
+                let first_key = indexable(first.as_ref(), b);
+                if let Some(pred) = pred {
+                    let flow = self.try_stored(
+                        pred,
+                        &atom,
+                        first_key,
+                        &rest,
+                        b,
+                        depth,
+                        limits,
+                        steps,
+                        on_solution,
+                    )?;
+                    if flow == Flow::Stop {
+                        return Ok(Flow::Stop);
+                    }
+                }
+                let Some(on_demand) = on_demand else {
+                    return Ok(Flow::Continue);
                 };
-                let index = match (first_key, second_key) {
-                    (Some(k), _) => Some((&pred.by_first, k)),
-                    (None, Some(k)) => Some((pred.second_index(), k)),
-                    (None, None) => None,
-                };
-                if let Some((index, k)) = index {
-                    merged(index.hits(&k), &index.open, |id| try_clause(id, b, steps))
-                } else {
-                    for id in 0..pred.clauses.len() as u32 {
-                        if try_clause(id, b, steps)? == Flow::Stop {
+                let facts = on_demand.facts((f, n), first_key.zip(first.as_ref()));
+                for fact in facts.iter() {
+                    env.reset(0);
+                    let mark = b.mark();
+                    if b.unify_pattern(fact, &mut env, &atom) {
+                        let flow = self.solve_cont(&rest, b, depth, limits, steps, on_solution);
+                        b.undo(mark);
+                        if flow? == Flow::Stop {
                             return Ok(Flow::Stop);
                         }
+                    } else {
+                        b.undo(mark);
                     }
-                    Ok(Flow::Continue)
+                }
+                Ok(Flow::Continue)
+            }
+        }
+    }
+
+    /// Tries the stored clauses of `pred` on `atom` (its first argument's key
+    /// `first_key`), in clause order, each solution continued with `rest`.
+    #[allow(clippy::too_many_arguments)]
+    fn try_stored(
+        &self,
+        pred: &Predicate,
+        atom: &Term,
+        first_key: Option<Key>,
+        rest: &Cont<'_>,
+        b: &mut Bindings,
+        depth: usize,
+        limits: StaticLimits,
+        steps: &mut u64,
+        on_solution: &mut dyn FnMut(&mut Bindings) -> Flow,
+    ) -> Result<Flow, StaticError> {
+        let mut env = Env::default();
+        let mut try_clause = |id: u32, b: &mut Bindings, steps: &mut u64| {
+            let clause = &pred.clauses[id as usize];
+            env.reset(clause.nvars);
+            let mark = b.mark();
+            if !b.unify_pattern(&clause.head, &mut env, atom) {
+                b.undo(mark);
+                return Ok(Flow::Continue);
+            }
+            let flow = if clause.body.is_empty() {
+                self.solve_cont(rest, b, depth, limits, steps, on_solution)
+            } else {
+                let body: Vec<StaticGoal> = clause
+                    .body
+                    .iter()
+                    .map(|l| l.to_static_goal(b, &mut env))
+                    .collect();
+                let inner = Cont {
+                    goals: &body,
+                    next: Some(rest),
+                };
+                self.solve_cont(&inner, b, depth + 1, limits, steps, on_solution)
+            };
+            b.undo(mark);
+            flow
+        };
+        let second_key = match first_key {
+            None if pred.clauses.len() > 8 => atom
+                .args()
+                .get(1)
+                .map(|a| b.deref(a))
+                .and_then(key_of)
+                .filter(|k| !matches!(k, Key::Functor(..))),
+            _ => None,
+        };
+        let index = match (first_key, second_key) {
+            (Some(k), _) => Some((&pred.by_first, k)),
+            (None, Some(k)) => Some((pred.second_index(), k)),
+            (None, None) => None,
+        };
+        if let Some((index, k)) = index {
+            merged(index.hits(&k), &index.open, |id| try_clause(id, b, steps))
+        } else {
+            for id in 0..pred.clauses.len() as u32 {
+                if try_clause(id, b, steps)? == Flow::Stop {
+                    return Ok(Flow::Stop);
                 }
             }
+            Ok(Flow::Continue)
         }
     }
 
@@ -490,5 +653,75 @@ mod tests {
         db.add_fact(fact("P", "later", "x"));
         assert!(!pred(&db));
         assert_eq!(firsts(&db, "x").0.last().map(String::as_str), Some("later"));
+    }
+
+    /// `P(aI, bJ)` for I in 0..4, J in 0..3, produced on demand; counts its calls.
+    struct Grid(std::sync::atomic::AtomicUsize);
+
+    impl FactSource for Grid {
+        fn facts_with_first(&self, name: Sym, _: usize, first: &Term, out: &mut Vec<Term>) {
+            self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let mut all = Vec::new();
+            self.all_facts(name, 2, &mut all);
+            out.extend(all.into_iter().filter(|f| f.args()[0] == *first));
+        }
+        fn all_facts(&self, _: Sym, _: usize, out: &mut Vec<Term>) {
+            for j in 0..3 {
+                for i in 0..4 {
+                    out.push(fact("P", &format!("a{i}"), &format!("b{j}")));
+                }
+            }
+        }
+    }
+
+    /// The solutions of `P(first, second)` (a variable for `None`), as text, in order.
+    fn answers(db: &StaticDb, first: Option<&str>, second: Option<&str>) -> Vec<String> {
+        let mut b = Bindings::new();
+        let (x, y) = (b.fresh(), b.fresh());
+        let arg = |v: Option<&str>, var: &Term| v.map_or(var.clone(), Term::sym);
+        let atom = Term::app("P", [arg(first, &x), arg(second, &y)]);
+        let goal = [StaticGoal::Atom(atom.clone(), true)];
+        let mut out = Vec::new();
+        db.solve(&goal, &mut b, StaticLimits::default(), &mut 0, &mut |b| {
+            out.push(b.resolve(&atom).to_string());
+            Flow::Continue
+        })
+        .unwrap();
+        out
+    }
+
+    #[test]
+    fn facts_on_demand_answer_as_stored_facts_do() {
+        let source = Arc::new(Grid(Default::default()));
+        let mut lazy = StaticDb::default();
+        let mut eager = StaticDb::default();
+        // A stored clause of the same predicate comes first in both.
+        for db in [&mut lazy, &mut eager] {
+            db.add_fact(fact("P", "a1", "first"));
+        }
+        lazy.add_source(Sym::new("P"), 2, source.clone());
+        let mut all = Vec::new();
+        source.all_facts(Sym::new("P"), 2, &mut all);
+        for f in all {
+            eager.add_fact(f);
+        }
+        for first in [None, Some("a0"), Some("a1"), Some("a9")] {
+            for second in [None, Some("b2"), Some("first")] {
+                assert_eq!(
+                    answers(&lazy, first, second),
+                    answers(&eager, first, second),
+                    "P({first:?}, {second:?})"
+                );
+            }
+        }
+        assert_eq!(
+            answers(&lazy, Some("a1"), None)[..2],
+            ["P(a1, first)", "P(a1, b0)"]
+        );
+        // Each first argument asked of the source once (a0, a1, a9), then kept; the
+        // whole list once.
+        assert_eq!(source.0.load(std::sync::atomic::Ordering::Relaxed), 3);
+        assert_eq!(lazy.produced_on_demand(), 3 + 3 + 12);
+        assert_eq!(lazy.clone().produced_on_demand(), 18);
     }
 }

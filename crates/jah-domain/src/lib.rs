@@ -37,6 +37,7 @@
 pub mod hierarchy;
 pub mod jah;
 pub mod model;
+mod node_facts;
 pub mod vocabulary;
 
 pub use hierarchy::{Hierarchy, LegRule, LegTarget, Level, load_hierarchy};

@@ -23,7 +23,9 @@
 //! knowledge from the world model (distances to a target); they decide which choice the
 //! planner tries first, never what it accepts: every step is still proved.
 
-use crate::model::{WorldLevel, WorldModel, turn_between};
+use crate::model::{WorldLevel, WorldModel};
+use crate::node_facts::{NodeFacts, Toward, Wanted};
+use ec_logic::statics::FactSource;
 use ec_logic::{NameKind, Sym, Term, Theory};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::cmp::Reverse;
@@ -158,9 +160,15 @@ pub fn update_domain_theory(
     scope: &Scope,
 ) -> Option<(Theory, Generated)> {
     let mut theory = base.clone();
-    let facts = facts(&theory, model, scope)?;
-    let count = facts.len();
-    let mut rest = facts.into_iter();
+    let Facts { stored, on_demand } = split_facts(&theory, model, scope)?;
+    let count = stored.len();
+    if let Some(source) = on_demand {
+        let source = Arc::new(source);
+        for (name, arity) in source.predicates() {
+            theory.statics.add_source(name, arity, source.clone());
+        }
+    }
+    let mut rest = stored.into_iter();
     let mut i = 0usize;
     while let Some(f) = rest.next() {
         i += 1;
@@ -181,8 +189,28 @@ pub fn update_domain_theory(
 }
 
 /// The facts of `scope`, for the predicates `theory` declares, in the order they are to
-/// be tried; `None` if the scope's deadline passed first.
+/// be tried; `None` if the scope's deadline passed first. (A sub-problem's theory gets
+/// the L0 ones of [`crate::node_facts`] on demand instead.)
 pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<Term>> {
+    let Facts {
+        mut stored,
+        on_demand,
+    } = split_facts(theory, model, scope)?;
+    if let Some(source) = on_demand {
+        for (name, arity) in source.predicates() {
+            source.all_facts(name, arity, &mut stored);
+        }
+    }
+    Some(stored)
+}
+
+/// A scope's facts: those to store, and the L0 ones to produce on demand.
+struct Facts {
+    stored: Vec<Term>,
+    on_demand: Option<NodeFacts>,
+}
+
+fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Facts> {
     let mut ticks = 0u32;
     let mut late = || {
         ticks = ticks.wrapping_add(1);
@@ -199,7 +227,9 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
         |name: &str, arity: usize| theory.kind_of(Sym::new(name), arity) == Some(NameKind::Static);
     let lv = &model.levels[k];
     let term = |e: u32| lv.terms[e as usize].clone();
-    let region = Region::new(model, k, &scope.elements);
+    let region = Arc::new(Region::new(model, k, &scope.elements));
+    let mut wanted = Wanted::default();
+    let mut towards = Vec::new();
     let in_scope: FxHashSet<u32> = scope.elements.iter().copied().collect();
     let mut out = Vec::new();
 
@@ -284,6 +314,15 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
             } else {
                 Some(shortest(&[(source, 0.0)]))
             };
+            if k == 0 {
+                wanted.toward = Some(toward_s);
+                towards.push(Toward {
+                    target: t,
+                    to_target: dt,
+                    from_source: ds.unwrap_or_else(|| from_robot.clone()),
+                });
+                continue;
+            }
             let base = |x: u32| region.get(ds.as_ref().unwrap_or(&from_robot), x);
             for &a in &scope.elements {
                 if late() {
@@ -416,61 +455,27 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
         }
     }
 
-    if k == 0 {
-        let (dist_s, bearing_s, rotation_s) = (sym("Dist"), sym("Bearing"), sym("Rotation"));
-        let (left, right) = (Term::Sym(sym("left")), Term::Sym(sym("right")));
-        let (dist, bearing, rotation) =
-            (wants("Dist", 3), wants("Bearing", 3), wants("Rotation", 5));
-        for &a in &scope.elements {
-            if late() {
-                return None;
-            }
-            for &(b, w) in &model.edges[a as usize] {
-                if !in_scope.contains(&b) {
-                    continue;
-                }
-                if dist {
-                    let cm = (w * 100.0).round() as i64;
-                    out.push(app(dist_s, [term(a), term(b), Term::Int(cm)]));
-                }
-                if bearing {
-                    let h = model.heading_toward(a, b);
-                    out.push(app(bearing_s, [term(a), term(b), Term::Int(h)]));
-                }
-            }
-            if rotation {
-                // The headings the robot can have at A: arrived from a neighbour, or its
-                // present heading if it stands there.
-                let mut headings: Vec<i64> = model.edges[a as usize]
-                    .iter()
-                    .map(|&(p, _)| model.heading_toward(p, a))
-                    .collect();
-                if a == scope.node {
-                    headings.push(scope.heading);
-                }
-                headings.sort_unstable();
-                headings.dedup();
-                for h in headings {
-                    for &(b, _) in &model.edges[a as usize] {
-                        if !in_scope.contains(&b) {
-                            continue;
-                        }
-                        let (lr, r) = turn_between(h, model.heading_toward(a, b));
-                        let lr = if lr == "left" { &left } else { &right };
-                        out.push(app(
-                            rotation_s,
-                            [term(a), Term::Int(h), term(b), lr.clone(), Term::Int(r)],
-                        ));
-                    }
-                }
-            }
-        }
-    }
-    Some(out)
+    let on_demand = (k == 0).then(|| {
+        let name = |n: &str, arity| wants(n, arity).then(|| sym(n));
+        wanted.dist = name("Dist", 3);
+        wanted.bearing = name("Bearing", 3);
+        wanted.rotation = name("Rotation", 5);
+        NodeFacts::new(
+            model,
+            region.clone(),
+            (scope.node, scope.heading),
+            wanted,
+            towards,
+        )
+    });
+    Some(Facts {
+        stored: out,
+        on_demand,
+    })
 }
 
 /// The L0 nodes of a region, with shortest-path distances computed inside it.
-struct Region {
+pub(crate) struct Region {
     local: LocalIndex,
     nodes: Vec<u32>,
 }
@@ -517,11 +522,22 @@ impl Region {
         Region { local, nodes }
     }
 
-    fn contains(&self, n: u32) -> bool {
+    pub(crate) fn contains(&self, n: u32) -> bool {
         self.local.get(n).is_some()
     }
 
-    fn get(&self, d: &[f64], n: u32) -> f64 {
+    /// The region's nodes, ascending.
+    pub(crate) fn nodes(&self) -> &[u32] {
+        &self.nodes
+    }
+
+    /// Node `n`'s position in [`Region::nodes`].
+    pub(crate) fn position(&self, n: u32) -> Option<u32> {
+        self.local.get(n)
+    }
+
+    /// `d`'s value at node `n` (`d` is indexed by position; infinite outside).
+    pub(crate) fn get(&self, d: &[f64], n: u32) -> f64 {
         self.local.get(n).map_or(f64::INFINITY, |i| d[i as usize])
     }
 
@@ -611,5 +627,185 @@ mod tests {
         let again = distances_from(&model, &[0]);
         assert!(!Arc::ptr_eq(&first, &again));
         assert_eq!(first, again);
+    }
+
+    /// Every solution of `name(first, X, …)` (or with the first argument open), as text.
+    fn answers(theory: &Theory, name: &str, arity: usize, first: Option<Term>) -> Vec<String> {
+        use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
+        let mut b = ec_logic::Bindings::new();
+        let mut args: Vec<Term> = (0..arity).map(|_| b.fresh()).collect();
+        if let Some(f) = first {
+            args[0] = f;
+        }
+        let atom = Term::app(name, args);
+        let mut out = Vec::new();
+        let goal = [StaticGoal::Atom(atom.clone(), true)];
+        let limits = StaticLimits::default();
+        theory
+            .statics
+            .solve(&goal, &mut b, limits, &mut 0, &mut |b| {
+                out.push(b.resolve(&atom).to_string());
+                Flow::Continue
+            })
+            .unwrap();
+        out
+    }
+
+    #[test]
+    fn node_facts_on_demand_answer_as_stored_ones() {
+        // A building of 2 × 2 rooms, 2 spaces each, with diagonals: nodes of several
+        // degrees and headings.
+        let params = BuildingParams {
+            rooms: (2, 2),
+            room_nodes: (4, 3),
+            spaces_per_room: 2,
+            diagonals: 0.5,
+            ..BuildingParams::default()
+        };
+        let model = WorldModel::new(check_world(building(&params), "generated").unwrap());
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report");
+        let h = crate::load_hierarchy(&dir).unwrap();
+        let base = &h.levels[0].theory;
+        // The nodes of two adjacent spaces, the robot in the first facing 30°, two
+        // targets (one of them outside: no facts for it), one with a source elsewhere.
+        let lv = &model.levels[1];
+        let (s0, s1) = (0, lv.neighbours[0][0]);
+        let mut elements: Vec<u32> = [s0, s1]
+            .iter()
+            .flat_map(|&s| lv.members[s as usize].clone())
+            .collect();
+        elements.sort_unstable();
+        let outside = (0..model.node_count() as u32)
+            .find(|n| !elements.contains(n))
+            .unwrap();
+        let scope = Scope {
+            level: WorldLevel::Nodes,
+            node: elements[0],
+            heading: 30,
+            leg: None,
+            targets: vec![elements[elements.len() - 1], outside, elements[2]],
+            goal_nodes: Vec::new(),
+            goal_spaces: Vec::new(),
+            sources: vec![(elements[2], elements[1])],
+            task_nodes: Vec::new(),
+            deadline: None,
+            elements: elements.clone(),
+        };
+        let (lazy, generated) = update_domain_theory(base, &model, &scope).unwrap();
+        let mut eager = base.clone();
+        let all = facts(base, &model, &scope).unwrap();
+        assert!(all.len() > 3 * generated.facts, "most facts are on demand");
+        for f in all {
+            eager.statics.add_fact(f);
+        }
+        let mut asked = 0;
+        for (name, arity) in [
+            ("Dist", 3),
+            ("Bearing", 3),
+            ("Rotation", 5),
+            ("NextNodeToward", 3),
+        ] {
+            for n in elements.iter().chain([&outside]) {
+                let first = Some(model.levels[0].terms[*n as usize].clone());
+                let want = answers(&eager, name, arity, first.clone());
+                asked += want.len();
+                assert_eq!(
+                    answers(&lazy, name, arity, first),
+                    want,
+                    "{name} at node {n}"
+                );
+            }
+            assert_eq!(
+                answers(&lazy, name, arity, None),
+                answers(&eager, name, arity, None)
+            );
+        }
+        assert!(asked > 100, "{asked} answers compared");
+        // And the facts are those of the first version, which stored them all (its code,
+        // as the reference): per predicate, the same list in the same order.
+        let all = facts(base, &model, &scope).unwrap();
+        let of = |name: &str, list: &[Term]| -> Vec<String> {
+            list.iter()
+                .filter(|f| f.functor().is_some_and(|(s, _)| s.as_str() == name))
+                .map(Term::to_string)
+                .collect()
+        };
+        let want = reference_node_facts(&model, &scope);
+        for name in ["Dist", "Bearing", "Rotation", "NextNodeToward"] {
+            assert_eq!(of(name, &all), of(name, &want), "{name}");
+        }
+    }
+
+    /// The L0 facts as the first version generated them, up front (no leg, no late
+    /// check).
+    fn reference_node_facts(model: &WorldModel, scope: &Scope) -> Vec<Term> {
+        use crate::model::turn_between;
+        let lv = &model.levels[0];
+        let term = |e: u32| lv.terms[e as usize].clone();
+        let region = Region::new(model, 0, &scope.elements);
+        let in_scope: FxHashSet<u32> = scope.elements.iter().copied().collect();
+        let mut out = Vec::new();
+        for &t in &scope.targets {
+            if !in_scope.contains(&t) {
+                continue;
+            }
+            let dt = region.dijkstra_seeded(model, &[(t, 0.0)]);
+            let source = scope
+                .sources
+                .iter()
+                .find(|s| s.0 == t)
+                .map_or(scope.node, |s| s.1);
+            let ds = region.dijkstra_seeded(model, &[(source, 0.0)]);
+            for &a in &scope.elements {
+                if a == t {
+                    continue;
+                }
+                let mut choices: Vec<(f64, u32)> = Vec::new();
+                for &(b, w) in &model.edges[a as usize] {
+                    if in_scope.contains(&b) {
+                        let best = region.get(&ds, a) + w + region.get(&dt, b);
+                        if best.is_finite() {
+                            choices.push((best, b));
+                        }
+                    }
+                }
+                choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+                for (_, b) in choices {
+                    out.push(Term::app("NextNodeToward", [term(a), term(b), term(t)]));
+                }
+            }
+        }
+        for &a in &scope.elements {
+            for &(b, w) in &model.edges[a as usize] {
+                if in_scope.contains(&b) {
+                    let cm = (w * 100.0).round() as i64;
+                    out.push(Term::app("Dist", [term(a), term(b), Term::Int(cm)]));
+                    let h = model.heading_toward(a, b);
+                    out.push(Term::app("Bearing", [term(a), term(b), Term::Int(h)]));
+                }
+            }
+            let mut headings: Vec<i64> = model.edges[a as usize]
+                .iter()
+                .map(|&(p, _)| model.heading_toward(p, a))
+                .collect();
+            if a == scope.node {
+                headings.push(scope.heading);
+            }
+            headings.sort_unstable();
+            headings.dedup();
+            for h in headings {
+                for &(b, _) in &model.edges[a as usize] {
+                    if in_scope.contains(&b) {
+                        let (lr, r) = turn_between(h, model.heading_toward(a, b));
+                        out.push(Term::app(
+                            "Rotation",
+                            [term(a), Term::Int(h), term(b), Term::sym(lr), Term::Int(r)],
+                        ));
+                    }
+                }
+            }
+        }
+        out
     }
 }

@@ -1,0 +1,253 @@
+//! The L0 facts of a sub-problem that are produced when the planner first asks for them
+//! (an [`ec_logic::statics::FactSource`]): `Dist`, `Bearing`, `Rotation` and
+//! `NextNodeToward`, by their first argument, a node.
+//!
+//! These are most of a region's facts (`Rotation` alone is one per heading the robot can
+//! have at a node and neighbour to face), and a plan asks about the few nodes its search
+//! passes: on a 10,000-node building, about 130 nodes' worth of the 101,000 facts that
+//! were generated up front. The answers are those of the facts stored up front, in the
+//! same order ([`NodeFacts::all_facts`] is that list; the lists by first argument are its
+//! sub-lists).
+
+use crate::model::{WorldModel, turn_between};
+use crate::vocabulary::Region;
+use ec_logic::statics::FactSource;
+use ec_logic::{Sym, Term};
+use rustc_hash::FxHashMap;
+use std::sync::Arc;
+
+/// An edge from a node of the region to a neighbour in it.
+#[derive(Clone, Copy)]
+struct Edge {
+    /// The neighbour (world node index).
+    to: u32,
+    /// Length, metres.
+    length: f64,
+    /// Heading when facing the neighbour.
+    heading: i64,
+}
+
+/// `NextNodeToward(·, ·, T)` for one target T: the distances that order the moves.
+pub(crate) struct Toward {
+    /// T (world node index).
+    pub target: u32,
+    /// Distance inside the region from each node to T (the leg's cost through T).
+    pub to_target: Arc<Vec<f64>>,
+    /// Distance inside the region from where the robot comes from on its way to T.
+    pub from_source: Arc<Vec<f64>>,
+}
+
+/// Which predicates are produced, by their interned names (`None`: not declared).
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Wanted {
+    pub dist: Option<Sym>,
+    pub bearing: Option<Sym>,
+    pub rotation: Option<Sym>,
+    pub toward: Option<Sym>,
+}
+
+/// The L0 facts of one region, on demand.
+pub(crate) struct NodeFacts {
+    wanted: Wanted,
+    region: Arc<Region>,
+    /// Node constant → position in the region.
+    local: FxHashMap<Sym, u32>,
+    terms: Vec<Term>,
+    /// The edges of each node (by position) to neighbours in the region, in edge order.
+    edge_start: Vec<u32>,
+    edges: Vec<Edge>,
+    /// The headings the robot can have at each node, ascending: arrived from any
+    /// neighbour, or its present heading where it stands.
+    heading_start: Vec<u32>,
+    headings: Vec<i64>,
+    towards: Vec<Toward>,
+    left: Term,
+    right: Term,
+}
+
+impl NodeFacts {
+    /// The facts of `region` (an L0 region: its nodes are the scope's elements) with the
+    /// robot at `robot` facing `heading`; `towards` for the targets of `NextNodeToward`,
+    /// in their order.
+    pub(crate) fn new(
+        model: &WorldModel,
+        region: Arc<Region>,
+        (robot, heading): (u32, i64),
+        wanted: Wanted,
+        towards: Vec<Toward>,
+    ) -> NodeFacts {
+        let lv = &model.levels[0];
+        let nodes = region.nodes();
+        let mut local = FxHashMap::default();
+        local.reserve(nodes.len());
+        let mut terms = Vec::with_capacity(nodes.len());
+        let (mut edge_start, mut edges) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
+        let (mut heading_start, mut headings) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
+        edge_start.push(0);
+        heading_start.push(0);
+        for (i, &a) in nodes.iter().enumerate() {
+            let term = lv.terms[a as usize].clone();
+            if let Term::Sym(s) = term {
+                local.insert(s, i as u32);
+            }
+            terms.push(term);
+            let all = &model.edges[a as usize];
+            for (e, &(b, length)) in all.iter().enumerate() {
+                if region.contains(b) {
+                    edges.push(Edge {
+                        to: b,
+                        length,
+                        heading: model.edge_headings[a as usize][e],
+                    });
+                }
+            }
+            edge_start.push(edges.len() as u32);
+            let first = headings.len();
+            headings.extend(all.iter().map(|&(p, _)| model.heading_toward(p, a)));
+            if a == robot {
+                headings.push(heading);
+            }
+            headings[first..].sort_unstable();
+            let mut kept = first;
+            for j in first..headings.len() {
+                if j == first || headings[j] != headings[kept - 1] {
+                    headings[kept] = headings[j];
+                    kept += 1;
+                }
+            }
+            headings.truncate(kept);
+            heading_start.push(headings.len() as u32);
+        }
+        NodeFacts {
+            wanted,
+            region,
+            local,
+            terms,
+            edge_start,
+            edges,
+            heading_start,
+            headings,
+            towards,
+            left: Term::sym("left"),
+            right: Term::sym("right"),
+        }
+    }
+
+    fn edges_of(&self, i: usize) -> &[Edge] {
+        &self.edges[self.edge_start[i] as usize..self.edge_start[i + 1] as usize]
+    }
+
+    fn term_of(&self, node: u32) -> Term {
+        let i = self.region.position(node).expect("a node of the region");
+        self.terms[i as usize].clone()
+    }
+
+    /// The facts of predicate `name` at the node in position `i`, appended to `out`;
+    /// for `NextNodeToward`, those of target `towards[t]` only.
+    fn facts_at(&self, name: Sym, i: usize, t: Option<usize>, out: &mut Vec<Term>) {
+        let w = self.wanted;
+        let a = &self.terms[i];
+        if Some(name) == w.dist {
+            for e in self.edges_of(i) {
+                let cm = (e.length * 100.0).round() as i64;
+                out.push(app(name, [a.clone(), self.term_of(e.to), Term::Int(cm)]));
+            }
+        } else if Some(name) == w.bearing {
+            for e in self.edges_of(i) {
+                let h = Term::Int(e.heading);
+                out.push(app(name, [a.clone(), self.term_of(e.to), h]));
+            }
+        } else if Some(name) == w.rotation {
+            let hs =
+                &self.headings[self.heading_start[i] as usize..self.heading_start[i + 1] as usize];
+            for &h in hs {
+                for e in self.edges_of(i) {
+                    let (lr, r) = turn_between(h, e.heading);
+                    let lr = if lr == "left" {
+                        &self.left
+                    } else {
+                        &self.right
+                    };
+                    out.push(app(
+                        name,
+                        [
+                            a.clone(),
+                            Term::Int(h),
+                            self.term_of(e.to),
+                            lr.clone(),
+                            Term::Int(r),
+                        ],
+                    ));
+                }
+            }
+        } else if Some(name) == w.toward {
+            let range = t.map_or(0..self.towards.len(), |t| t..t + 1);
+            for tw in &self.towards[range] {
+                self.toward_at(name, i, tw, out);
+            }
+        }
+    }
+
+    /// `NextNodeToward(A, B, T)` for A in position `i`: the neighbours B, the move's best
+    /// route to T (from where the robot comes from, through A and B) shortest first.
+    fn toward_at(&self, name: Sym, i: usize, tw: &Toward, out: &mut Vec<Term>) {
+        let a = self.region.nodes()[i];
+        if a == tw.target {
+            return;
+        }
+        let base = self.region.get(&tw.from_source, a);
+        let mut choices: Vec<(f64, u32)> = Vec::new();
+        for e in self.edges_of(i) {
+            let best = base + e.length + self.region.get(&tw.to_target, e.to);
+            if best.is_finite() {
+                choices.push((best, e.to));
+            }
+        }
+        choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+        let t = self.term_of(tw.target);
+        for (_, b) in choices {
+            out.push(app(
+                name,
+                [self.terms[i].clone(), self.term_of(b), t.clone()],
+            ));
+        }
+    }
+
+    /// The predicates produced, with their arities.
+    pub(crate) fn predicates(&self) -> Vec<(Sym, usize)> {
+        let w = self.wanted;
+        [(w.dist, 3), (w.bearing, 3), (w.rotation, 5), (w.toward, 3)]
+            .into_iter()
+            .filter_map(|(s, n)| s.map(|s| (s, n)))
+            .collect()
+    }
+}
+
+impl FactSource for NodeFacts {
+    fn facts_with_first(&self, name: Sym, _arity: usize, first: &Term, out: &mut Vec<Term>) {
+        if let Some(&i) = first.as_sym().and_then(|s| self.local.get(&s)) {
+            self.facts_at(name, i as usize, None, out);
+        }
+    }
+
+    fn all_facts(&self, name: Sym, _arity: usize, out: &mut Vec<Term>) {
+        let n = self.terms.len();
+        if Some(name) == self.wanted.toward {
+            // Target by target, as the planner is to try them.
+            for t in 0..self.towards.len() {
+                for i in 0..n {
+                    self.facts_at(name, i, Some(t), out);
+                }
+            }
+        } else {
+            for i in 0..n {
+                self.facts_at(name, i, None, out);
+            }
+        }
+    }
+}
+
+/// `f(args…)` for an interned functor.
+fn app<const N: usize>(f: Sym, args: [Term; N]) -> Term {
+    Term::App(f, Arc::from(args))
+}

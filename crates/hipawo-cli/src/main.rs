@@ -38,7 +38,8 @@ mod plan_command;
 mod shipped;
 
 /// mimalloc: the planner allocates and frees many small terms and goal lists; glibc's
-/// allocator was a fifth of the time on large worlds (docs/performance.md).
+/// allocator was a fifth of the time on large worlds (docs/performance.md). Built
+/// without transparent huge pages (the workspace's `no_thp` feature).
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

@@ -102,8 +102,6 @@ pub struct WorldModel {
     /// Each node's neighbours with the edge length in metres, ascending by node, without
     /// duplicates or self-loops.
     pub edges: Vec<Vec<(u32, f64)>>,
-    /// For each edge of `edges`, `heading_toward` along it (computed once).
-    pub edge_headings: Vec<Vec<i64>>,
     /// The robot's start node.
     pub start: u32,
     /// The robot's start heading, degrees.
@@ -259,18 +257,7 @@ impl WorldModel {
             .collect();
         let start = world.node(&w.robot.node).expect("checked world") as u32;
         let heading = w.robot.heading;
-        let quantise = |a: usize, b: usize| {
-            let (p, q) = (xy[a], xy[b]);
-            let bearing = (q.1 - p.1).atan2(q.0 - p.0).to_degrees();
-            ((bearing - heading).round() as i64).rem_euclid(360)
-        };
-        let edge_headings = edges
-            .iter()
-            .enumerate()
-            .map(|(a, l)| l.iter().map(|&(b, _)| quantise(a, b as usize)).collect())
-            .collect();
         WorldModel {
-            edge_headings,
             objects: object_list.iter().cloned().collect(),
             object_list,
             levels,
@@ -305,11 +292,15 @@ impl WorldModel {
     /// the robot's heading is always its start heading plus a whole number, and the turn
     /// toward `b` ends at the one of those nearest to the bearing (`Bearing(a, b, K)`).
     pub fn heading_toward(&self, a: u32, b: u32) -> i64 {
-        match self.edges[a as usize].binary_search_by_key(&b, |e| e.0) {
-            Ok(i) => self.edge_headings[a as usize][i],
-            Err(_) => ((self.bearing(a, b) - self.heading).round() as i64).rem_euclid(360),
-        }
+        quantised_heading(self.xy[a as usize], self.xy[b as usize], self.heading)
     }
+}
+
+/// [`WorldModel::heading_toward`] from the positions: facing `to` from `from`, in whole
+/// degrees counter-clockwise from the start heading `start`, in `0..360`.
+pub fn quantised_heading(from: (f64, f64), to: (f64, f64), start: f64) -> i64 {
+    let bearing = (to.1 - from.1).atan2(to.0 - from.0).to_degrees();
+    ((bearing - start).round() as i64).rem_euclid(360)
 }
 
 /// `(left_or_right, degrees)` of the turn from heading `from` to heading `to`, both in

@@ -9,7 +9,7 @@
 //! same order ([`NodeFacts::all_facts`] is that list; the lists by first argument are its
 //! sub-lists).
 
-use crate::model::{WorldModel, turn_between};
+use crate::model::{WorldModel, quantised_heading, turn_between};
 use crate::vocabulary::Region;
 use ec_logic::statics::FactSource;
 use ec_logic::{Sym, Term};
@@ -23,8 +23,8 @@ struct Edge {
     to: u32,
     /// Length, metres.
     length: f64,
-    /// Heading when facing the neighbour.
-    heading: i64,
+    /// The neighbour's position.
+    at: (f64, f64),
 }
 
 /// `NextNodeToward(·, ·, T)` for one target T: the distances that order the moves.
@@ -53,13 +53,19 @@ pub(crate) struct NodeFacts {
     /// Node constant → position in the region.
     local: FxHashMap<Sym, u32>,
     terms: Vec<Term>,
-    /// The edges of each node (by position) to neighbours in the region, in edge order.
+    /// Each node's position (by position in the region).
+    xy: Vec<(f64, f64)>,
+    /// The edges of each node to neighbours in the region, in edge order.
     edge_start: Vec<u32>,
     edges: Vec<Edge>,
-    /// The headings the robot can have at each node, ascending: arrived from any
-    /// neighbour, or its present heading where it stands.
-    heading_start: Vec<u32>,
-    headings: Vec<i64>,
+    /// The positions of all of each node's neighbours, in the region or not: the robot
+    /// can arrive from any of them (headings are computed when asked for, as
+    /// [`WorldModel::heading_toward`] does).
+    from_start: Vec<u32>,
+    from: Vec<(f64, f64)>,
+    /// The robot's node (position) and heading; the start heading.
+    robot: (Option<u32>, i64),
+    start_heading: f64,
     towards: Vec<Toward>,
     left: Term,
     right: Term,
@@ -81,52 +87,41 @@ impl NodeFacts {
         let mut local = FxHashMap::default();
         local.reserve(nodes.len());
         let mut terms = Vec::with_capacity(nodes.len());
+        let mut xy = Vec::with_capacity(nodes.len());
         let (mut edge_start, mut edges) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
-        let (mut heading_start, mut headings) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
+        let (mut from_start, mut from) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
         edge_start.push(0);
-        heading_start.push(0);
+        from_start.push(0);
+        let robot_at = region.position(robot);
         for (i, &a) in nodes.iter().enumerate() {
             let term = lv.terms[a as usize].clone();
             if let Term::Sym(s) = term {
                 local.insert(s, i as u32);
             }
             terms.push(term);
-            let all = &model.edges[a as usize];
-            for (e, &(b, length)) in all.iter().enumerate() {
+            xy.push(model.xy[a as usize]);
+            for &(b, length) in &model.edges[a as usize] {
+                let at = model.xy[b as usize];
                 if region.contains(b) {
-                    edges.push(Edge {
-                        to: b,
-                        length,
-                        heading: model.edge_headings[a as usize][e],
-                    });
+                    edges.push(Edge { to: b, length, at });
                 }
+                from.push(at);
             }
             edge_start.push(edges.len() as u32);
-            let first = headings.len();
-            headings.extend(all.iter().map(|&(p, _)| model.heading_toward(p, a)));
-            if a == robot {
-                headings.push(heading);
-            }
-            headings[first..].sort_unstable();
-            let mut kept = first;
-            for j in first..headings.len() {
-                if j == first || headings[j] != headings[kept - 1] {
-                    headings[kept] = headings[j];
-                    kept += 1;
-                }
-            }
-            headings.truncate(kept);
-            heading_start.push(headings.len() as u32);
+            from_start.push(from.len() as u32);
         }
         NodeFacts {
             wanted,
             region,
             local,
             terms,
+            xy,
             edge_start,
             edges,
-            heading_start,
-            headings,
+            from_start,
+            from,
+            robot: (robot_at, heading),
+            start_heading: model.heading,
             towards,
             left: Term::sym("left"),
             right: Term::sym("right"),
@@ -135,6 +130,27 @@ impl NodeFacts {
 
     fn edges_of(&self, i: usize) -> &[Edge] {
         &self.edges[self.edge_start[i] as usize..self.edge_start[i + 1] as usize]
+    }
+
+    /// The heading of facing `e`'s neighbour from the node in position `i`.
+    fn heading_along(&self, i: usize, e: &Edge) -> i64 {
+        quantised_heading(self.xy[i], e.at, self.start_heading)
+    }
+
+    /// The headings the robot can have at the node in position `i`, ascending: arrived
+    /// from a neighbour, or its present heading if it stands there.
+    fn headings_at(&self, i: usize) -> Vec<i64> {
+        let from = &self.from[self.from_start[i] as usize..self.from_start[i + 1] as usize];
+        let mut hs: Vec<i64> = from
+            .iter()
+            .map(|&p| quantised_heading(p, self.xy[i], self.start_heading))
+            .collect();
+        if self.robot.0 == Some(i as u32) {
+            hs.push(self.robot.1);
+        }
+        hs.sort_unstable();
+        hs.dedup();
+        hs
     }
 
     fn term_of(&self, node: u32) -> Term {
@@ -154,15 +170,18 @@ impl NodeFacts {
             }
         } else if Some(name) == w.bearing {
             for e in self.edges_of(i) {
-                let h = Term::Int(e.heading);
+                let h = Term::Int(self.heading_along(i, e));
                 out.push(app(name, [a.clone(), self.term_of(e.to), h]));
             }
         } else if Some(name) == w.rotation {
-            let hs =
-                &self.headings[self.heading_start[i] as usize..self.heading_start[i + 1] as usize];
-            for &h in hs {
-                for e in self.edges_of(i) {
-                    let (lr, r) = turn_between(h, e.heading);
+            let toward: Vec<i64> = self
+                .edges_of(i)
+                .iter()
+                .map(|e| self.heading_along(i, e))
+                .collect();
+            for h in self.headings_at(i) {
+                for (e, &to) in self.edges_of(i).iter().zip(&toward) {
+                    let (lr, r) = turn_between(h, to);
                     let lr = if lr == "left" {
                         &self.left
                     } else {

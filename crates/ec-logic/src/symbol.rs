@@ -49,6 +49,50 @@ impl Sym {
         Sym(id)
     }
 
+    /// The symbols for `names`, in order, interning those not yet interned: the same as
+    /// [`Sym::new`] on each, under one lock, with the new names' text kept in one block
+    /// (a world model's hundred thousand node names).
+    pub fn new_all<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<Sym> {
+        let names: Vec<&str> = names.into_iter().collect();
+        let mut table = interner().write().unwrap_or_else(|e| e.into_inner());
+        let known: Vec<Option<u32>> = names.iter().map(|n| table.ids.get(n).copied()).collect();
+        let mut text = String::new();
+        for (n, k) in names.iter().zip(&known) {
+            if k.is_none() {
+                text.push_str(n);
+            }
+        }
+        let text: &'static str = Box::leak(text.into_boxed_str());
+        let mut at = 0;
+        let mut out = Vec::with_capacity(names.len());
+        for (n, k) in names.iter().zip(known) {
+            if let Some(id) = k {
+                out.push(Sym(id));
+                continue;
+            }
+            let name = &text[at..at + n.len()];
+            at += n.len();
+            let next = u32::try_from(table.names.len()).expect("more than 2^32 distinct names");
+            // A name given twice in `names` is interned at its first.
+            let id = *table.ids.entry(name).or_insert(next);
+            if id == next {
+                table.names.push(name);
+            }
+            out.push(Sym(id));
+        }
+        out
+    }
+
+    /// The symbol for `name` if it has been interned (it is not interned otherwise).
+    pub fn lookup(name: &str) -> Option<Sym> {
+        interner()
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .ids
+            .get(name)
+            .map(|&id| Sym(id))
+    }
+
     /// Makes room in the table for `additional` names about to be interned (a world
     /// model's hundred thousand node names), so that it does not grow step by step.
     pub fn reserve(additional: usize) {
@@ -89,5 +133,31 @@ impl Ord for Sym {
         } else {
             self.as_str().cmp(other.as_str())
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interning_many_is_interning_each() {
+        let before = Sym::new("sym-test-known");
+        let names = [
+            "sym-test-a",
+            "sym-test-known",
+            "sym-test-b",
+            "sym-test-a",
+            "",
+        ];
+        let all = Sym::new_all(names);
+        assert_eq!(all[1], before);
+        assert_eq!(all[0], all[3]);
+        for (s, n) in all.iter().zip(names) {
+            assert_eq!(*s, Sym::new(n));
+            assert_eq!(s.as_str(), n);
+            assert_eq!(Sym::lookup(n), Some(*s));
+        }
+        assert_eq!(Sym::lookup("sym-test-never"), None);
     }
 }

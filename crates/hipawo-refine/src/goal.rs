@@ -73,16 +73,16 @@ pub fn parse_goal(text: &str, model: &WorldModel) -> Result<Goal, String> {
             goal.sites.push(n);
             known = true;
         }
-        if let Some(&n) = model.levels[0].index.get(*a) {
+        if let Some(n) = model.levels[0].find(a) {
             goal.nodes.push(n);
             goal.sites.push(n);
             known = true;
         }
-        if let Some(&s) = model.levels[1].index.get(*a) {
+        if let Some(s) = model.levels[1].find(a) {
             goal.spaces.push(s);
             known = true;
         }
-        if model.levels[2].index.contains_key(*a) || model.levels[3].index.contains_key(*a) {
+        if model.levels[2].find(a).is_some() || model.levels[3].find(a).is_some() {
             known = true;
         }
         if !known {

@@ -121,7 +121,7 @@ pub fn export(model: &WorldModel, goal: &Goal) -> Result<PddlTask, String> {
     let rooms = pddl_names(&l2.names, "r", &mut taken);
     let object_names: Vec<String> = model.object_list.iter().map(|(n, _)| n.clone()).collect();
     let objects = pddl_names(&object_names, "o", &mut taken);
-    let node_of = |n: &str| l0.index.get(n).map(|&i| nodes[i as usize].clone());
+    let node_of = |n: &str| l0.find(n).map(|i| nodes[i as usize].clone());
     let object_of = |o: &str| {
         object_names
             .iter()

@@ -62,12 +62,7 @@ pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<Pdd
     let nodes = pddl_names(&model.levels[0].names, "n", &mut taken);
     let object_names: Vec<String> = model.object_list.iter().map(|(n, _)| n.clone()).collect();
     let objects = pddl_names(&object_names, "o", &mut taken);
-    let node_of = |n: &str| {
-        model.levels[0]
-            .index
-            .get(n)
-            .map(|&i| nodes[i as usize].clone())
-    };
+    let node_of = |n: &str| model.levels[0].find(n).map(|i| nodes[i as usize].clone());
     let object_of = |o: &str| {
         object_names
             .iter()

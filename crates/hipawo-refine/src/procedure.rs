@@ -500,12 +500,10 @@ impl Run<'_> {
         match rule.target {
             LegTarget::Home => Some(vec![m.start]),
             LegTarget::Object(i) => arg(i).and_then(|o| m.objects.get(o)).map(|&n| vec![n]),
-            LegTarget::Node(i) => arg(i)
-                .and_then(|n| m.levels[0].index.get(n))
-                .map(|&n| vec![n]),
+            LegTarget::Node(i) => arg(i).and_then(|n| m.levels[0].find(n)).map(|n| vec![n]),
             LegTarget::Space(i) => arg(i)
-                .and_then(|s| m.levels[1].index.get(s))
-                .map(|&s| m.levels[1].members[s as usize].clone()),
+                .and_then(|s| m.levels[1].find(s))
+                .map(|s| m.levels[1].members[s as usize].clone()),
         }
     }
 
@@ -612,7 +610,7 @@ impl Run<'_> {
         let mut entries = Vec::new();
         for a in step.args() {
             let Some(name) = a.as_sym() else { continue };
-            let Some(&e) = up.index.get(name.as_str()) else {
+            let Some(e) = up.find(name.as_str()) else {
                 continue;
             };
             if e == here {
@@ -712,9 +710,9 @@ impl Run<'_> {
                 Some("AtNode") => {
                     if let Some(n) = f.args()[0]
                         .as_sym()
-                        .and_then(|s| self.model.levels[0].index.get(s.as_str()))
+                        .and_then(|s| self.model.levels[0].find(s.as_str()))
                     {
-                        self.node = *n;
+                        self.node = n;
                     }
                 }
                 Some("Heading") => {

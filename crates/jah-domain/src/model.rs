@@ -74,11 +74,16 @@ pub struct Elements {
     pub neighbours: Vec<Vec<u32>>,
     /// Each element's children at the level below, ascending (empty at L0).
     pub children: Vec<Vec<u32>>,
-    /// Element index by name.
-    pub index: FxHashMap<String, u32>,
+    /// Element index by name (its symbol).
+    index: FxHashMap<Sym, u32>,
 }
 
 impl Elements {
+    /// The element called `name`.
+    pub fn find(&self, name: &str) -> Option<u32> {
+        Sym::lookup(name).and_then(|s| self.index.get(&s).copied())
+    }
+
     /// Number of elements.
     pub fn len(&self) -> usize {
         self.names.len()
@@ -145,7 +150,10 @@ impl WorldModel {
         // L0: every node is its own element.
         let nodes = Elements {
             names: w.nodes.iter().map(|v| v.name.clone()).collect(),
-            terms: w.nodes.iter().map(|v| Term::sym(&v.name)).collect(),
+            terms: Sym::new_all(w.nodes.iter().map(|v| v.name.as_str()))
+                .into_iter()
+                .map(Term::Sym)
+                .collect(),
             of_node: (0..n as u32).collect(),
             parent: Vec::new(),
             members: (0..n as u32).map(|i| vec![i]).collect(),
@@ -239,10 +247,10 @@ impl WorldModel {
         let mut levels = [nodes, spaces, rooms, floors];
         for l in &mut levels {
             l.index = l
-                .names
+                .terms
                 .iter()
                 .enumerate()
-                .map(|(i, n)| (n.clone(), i as u32))
+                .map(|(i, t)| (t.as_sym().expect("element names are constants"), i as u32))
                 .collect();
         }
         let object_list: Vec<(String, u32)> = w

@@ -183,8 +183,9 @@ pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWor
 /// Reads a world from its binary form; `path` is used in messages (which have no line
 /// and column: there are none in the binary form).
 pub fn decode_world(bytes: &[u8], path: &Path) -> Result<CheckedWorld, WorldError> {
-    let world = crate::world_binary::decode(bytes).map_err(|m| FileError::whole(path, m))?;
-    check(world, "", path)
+    let (world, edges) =
+        crate::world_binary::decode_indexed(bytes).map_err(|m| FileError::whole(path, m))?;
+    check_resolved(world, "", path, edges.as_deref())
 }
 
 /// Reads a world file (`.ron`, `.json` or `.hwb`).
@@ -232,6 +233,18 @@ pub fn check_world(world: World, name: &str) -> Result<CheckedWorld, WorldError>
 }
 
 fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldError> {
+    check_resolved(world, text, path, None)
+}
+
+/// [`check`], with the edges' nodes given by index when they are known (a version-2
+/// binary file names them so): `edge_nodes[k]` are the indices of the nodes `edges[k]`
+/// names.
+fn check_resolved(
+    world: World,
+    text: &str,
+    path: &Path,
+    edge_nodes: Option<&[(u32, u32)]>,
+) -> Result<CheckedWorld, WorldError> {
     let error_at = |section: &str, name: &str, message: String| {
         let (line, column) = locate_quoted(text, Some(section), name, 0);
         WorldError {
@@ -341,21 +354,26 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
         }
     }
     let mut adjacency = vec![Vec::new(); world.nodes.len()];
-    for (a, b) in &world.edges {
-        let ia = *node_index.get(a).ok_or_else(|| {
-            error_at(
-                "edges",
-                a,
-                format!("edge ({a}, {b}) names node `{a}`, which is not in `nodes`"),
-            )
-        })?;
-        let ib = *node_index.get(b).ok_or_else(|| {
-            error_at(
-                "edges",
-                b,
-                format!("edge ({a}, {b}) names node `{b}`, which is not in `nodes`"),
-            )
-        })?;
+    for (k, (a, b)) in world.edges.iter().enumerate() {
+        let (ia, ib) = if let Some(&(ia, ib)) = edge_nodes.and_then(|e| e.get(k)) {
+            (ia as usize, ib as usize)
+        } else {
+            let ia = *node_index.get(a).ok_or_else(|| {
+                error_at(
+                    "edges",
+                    a,
+                    format!("edge ({a}, {b}) names node `{a}`, which is not in `nodes`"),
+                )
+            })?;
+            let ib = *node_index.get(b).ok_or_else(|| {
+                error_at(
+                    "edges",
+                    b,
+                    format!("edge ({a}, {b}) names node `{b}`, which is not in `nodes`"),
+                )
+            })?;
+            (ia, ib)
+        };
         if ia == ib {
             return Err(error_at(
                 "edges",

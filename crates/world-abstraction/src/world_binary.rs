@@ -2,18 +2,24 @@
 //! encoded with [postcard](https://docs.rs/postcard), for worlds of 10⁵ nodes that should
 //! load in a few milliseconds rather than a tenth of a second.
 //!
-//! Layout: the eight bytes `HIPAWO-W`, a format version (one byte, now 1), then the
-//! postcard encoding of the world (strings and lists length-prefixed, numbers as
-//! varints, coordinates as IEEE doubles). Reading checks the header, decodes, refuses
-//! trailing bytes, and then runs the same checks as for the text forms.
+//! Layout: the eight bytes `HIPAWO-W`, a format version (one byte), then the postcard
+//! encoding of the world (strings and lists length-prefixed, numbers as varints,
+//! coordinates as IEEE doubles). Version 2 (written since session 6) names each element
+//! once: a space's room, a node's space, an edge's two nodes, an object's node, the
+//! robot's node and a floor's rooms are indices into the lists before them, so a
+//! 100,000-node world decodes 100,000 names instead of 600,000 and its edges need no look-up.
+//! Version 1 (every reference a name) is still read. Reading checks the header,
+//! decodes, refuses trailing bytes and out-of-range indices, and then runs the same
+//! checks as for the text forms.
 
 use crate::world::{Floor, Node, Object, Robot, Space, World};
+use rustc_hash::FxHashMap;
 use serde::{Deserialize, Serialize};
 
 /// The first bytes of every binary world file.
 pub const MAGIC: &[u8; 8] = b"HIPAWO-W";
-/// The format version written, and the only one read.
-pub const VERSION: u8 = 1;
+/// The format version written (version 1 is read too).
+pub const VERSION: u8 = 2;
 
 /// A node as encoded: every field always present (postcard has no field names, so the
 /// text forms' optional `clearance` is an explicit option here).
@@ -38,8 +44,103 @@ struct Encoded<R, Sp, N, E, O, Ro, F> {
     floors: F,
 }
 
-/// The binary form of `world`.
+/// A node in version 2: its space by index.
+#[derive(Serialize, Deserialize)]
+struct NodeV2<S> {
+    name: S,
+    space: u32,
+    x: f64,
+    y: f64,
+    clearance: Option<f64>,
+}
+
+/// The world in version 2: every reference an index into an earlier list.
+#[derive(Serialize, Deserialize)]
+struct EncodedV2<S> {
+    rooms: Vec<S>,
+    /// Name, room.
+    spaces: Vec<(S, u32)>,
+    nodes: Vec<NodeV2<S>>,
+    edges: Vec<(u32, u32)>,
+    /// Name, node.
+    objects: Vec<(S, u32)>,
+    /// Node, heading.
+    robot: (u32, f64),
+    /// Name, rooms.
+    floors: Vec<(S, Vec<u32>)>,
+}
+
+/// The binary form of `world` (version 2). Every reference must name an element of
+/// its list (a world that passed the checks does).
 pub fn encode(world: &World) -> Result<Vec<u8>, String> {
+    fn index<'a>(names: impl Iterator<Item = &'a str>) -> FxHashMap<&'a str, u32> {
+        let mut m = FxHashMap::default();
+        for (i, n) in names.enumerate() {
+            m.entry(n).or_insert(i as u32);
+        }
+        m
+    }
+    let rooms = index(world.rooms.iter().map(String::as_str));
+    let spaces = index(world.spaces.iter().map(|s| s.name.as_str()));
+    let nodes = index(world.nodes.iter().map(|n| n.name.as_str()));
+    let find = |m: &FxHashMap<&str, u32>, what: &str, name: &str| {
+        m.get(name).copied().ok_or_else(|| {
+            format!("cannot encode: {what} `{name}` is not in the world's list of them")
+        })
+    };
+    let encoded = EncodedV2 {
+        rooms: world.rooms.iter().map(String::as_str).collect(),
+        spaces: world
+            .spaces
+            .iter()
+            .map(|s| Ok((s.name.as_str(), find(&rooms, "room", &s.room)?)))
+            .collect::<Result<_, String>>()?,
+        nodes: world
+            .nodes
+            .iter()
+            .map(|n| {
+                Ok(NodeV2 {
+                    name: n.name.as_str(),
+                    space: find(&spaces, "space", &n.space)?,
+                    x: n.x,
+                    y: n.y,
+                    clearance: n.clearance,
+                })
+            })
+            .collect::<Result<_, String>>()?,
+        edges: world
+            .edges
+            .iter()
+            .map(|(a, b)| Ok((find(&nodes, "node", a)?, find(&nodes, "node", b)?)))
+            .collect::<Result<_, String>>()?,
+        objects: world
+            .objects
+            .iter()
+            .map(|o| Ok((o.name.as_str(), find(&nodes, "node", &o.node)?)))
+            .collect::<Result<_, String>>()?,
+        robot: (
+            find(&nodes, "node", &world.robot.node)?,
+            world.robot.heading,
+        ),
+        floors: world
+            .floors
+            .iter()
+            .map(|f| {
+                let rs = f.rooms.iter().map(|r| find(&rooms, "room", r));
+                Ok((f.name.as_str(), rs.collect::<Result<_, String>>()?))
+            })
+            .collect::<Result<_, String>>()?,
+    };
+    let mut out = MAGIC.to_vec();
+    out.push(VERSION);
+    postcard::to_io(&encoded, &mut out).map_err(|e| format!("cannot encode: {e}"))?;
+    Ok(out)
+}
+
+/// The binary form of `world` in version 1 (every reference a name), as sessions 4–5
+/// wrote it: for reading old files in tests.
+#[doc(hidden)]
+pub fn encode_v1(world: &World) -> Result<Vec<u8>, String> {
     let nodes: Vec<EncodedNode<&str>> = world
         .nodes
         .iter()
@@ -61,7 +162,7 @@ pub fn encode(world: &World) -> Result<Vec<u8>, String> {
         floors: &world.floors,
     };
     let mut out = MAGIC.to_vec();
-    out.push(VERSION);
+    out.push(1);
     postcard::to_io(&encoded, &mut out).map_err(|e| format!("cannot encode: {e}"))?;
     Ok(out)
 }
@@ -78,6 +179,15 @@ type Decoded = Encoded<
 
 /// The world in `bytes`, or what is wrong with them (not yet the world's own checks).
 pub fn decode(bytes: &[u8]) -> Result<World, String> {
+    decode_indexed(bytes).map(|(w, _)| w)
+}
+
+/// Edges as the indices of their two nodes.
+pub type EdgeIndices = Vec<(u32, u32)>;
+
+/// [`decode`], and for a version-2 file the edges as node indices (the names of
+/// `World::edges` are those nodes' names).
+pub fn decode_indexed(bytes: &[u8]) -> Result<(World, Option<EdgeIndices>), String> {
     let Some(rest) = bytes.strip_prefix(&MAGIC[..]) else {
         return Err(format!(
             "not a binary world file: it should start with `{}`",
@@ -85,26 +195,30 @@ pub fn decode(bytes: &[u8]) -> Result<World, String> {
         ));
     };
     match rest.first() {
-        Some(&VERSION) => {}
-        Some(v) => {
-            return Err(format!(
-                "binary world format version {v}; this hipawo reads version {VERSION}"
-            ));
-        }
-        None => return Err("truncated binary world file: no format version".into()),
+        Some(1) => take_all::<Decoded>(&rest[1..]).map(|d| (v1_world(d), None)),
+        Some(2) => v2_world(take_all(&rest[1..])?).map(|(w, e)| (w, Some(e))),
+        Some(v) => Err(format!(
+            "binary world format version {v}; this hipawo reads versions 1 and {VERSION}"
+        )),
+        None => Err("truncated binary world file: no format version".into()),
     }
-    let (d, trailing): (Decoded, &[u8]) = postcard::take_from_bytes(&rest[1..])
+}
+
+/// The value encoded in `bytes`, which must be all of them.
+fn take_all<'a, T: Deserialize<'a>>(bytes: &'a [u8]) -> Result<T, String> {
+    let (d, trailing): (T, &[u8]) = postcard::take_from_bytes(bytes)
         .map_err(|e| format!("corrupt or truncated binary world file: {e}"))?;
     match trailing.len() {
-        0 => {}
-        1 => return Err("corrupt binary world file: 1 byte after the world".into()),
-        n => {
-            return Err(format!(
-                "corrupt binary world file: {n} bytes after the world"
-            ));
-        }
+        0 => Ok(d),
+        1 => Err("corrupt binary world file: 1 byte after the world".into()),
+        n => Err(format!(
+            "corrupt binary world file: {n} bytes after the world"
+        )),
     }
-    Ok(World {
+}
+
+fn v1_world(d: Decoded) -> World {
+    World {
         rooms: d.rooms,
         spaces: d.spaces,
         nodes: d
@@ -122,5 +236,91 @@ pub fn decode(bytes: &[u8]) -> Result<World, String> {
         objects: d.objects,
         robot: d.robot,
         floors: d.floors,
-    })
+    }
+}
+
+/// The world of a version-2 file, its references resolved (an index out of range is a
+/// corrupt file), and its edges by index.
+fn v2_world(d: EncodedV2<String>) -> Result<(World, EdgeIndices), String> {
+    fn name<'a, T>(
+        list: &'a [T],
+        i: u32,
+        what: &str,
+        of: impl Fn(&T) -> &String,
+    ) -> Result<&'a String, String>
+    where
+        T: 'a,
+    {
+        list.get(i as usize).map(&of).ok_or_else(|| {
+            format!(
+                "corrupt binary world file: {what} {i} does not exist (there are {})",
+                list.len()
+            )
+        })
+    }
+    let rooms = d.rooms;
+    let spaces: Vec<Space> = d
+        .spaces
+        .into_iter()
+        .map(|(n, r)| {
+            Ok(Space {
+                name: n,
+                room: name(&rooms, r, "room", |r| r)?.clone(),
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    let nodes: Vec<Node> = d
+        .nodes
+        .into_iter()
+        .map(|n| {
+            Ok(Node {
+                space: name(&spaces, n.space, "space", |s| &s.name)?.clone(),
+                name: n.name,
+                x: n.x,
+                y: n.y,
+                clearance: n.clearance,
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    let node = |i: u32| name(&nodes, i, "node", |n| &n.name).cloned();
+    let edges = d
+        .edges
+        .iter()
+        .map(|&(a, b)| Ok((node(a)?, node(b)?)))
+        .collect::<Result<_, String>>()?;
+    let objects = d
+        .objects
+        .into_iter()
+        .map(|(n, at)| {
+            Ok(Object {
+                name: n,
+                node: node(at)?,
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    let robot = Robot {
+        node: node(d.robot.0)?,
+        heading: d.robot.1,
+    };
+    let floors = d
+        .floors
+        .into_iter()
+        .map(|(n, rs)| {
+            let rooms = rs
+                .into_iter()
+                .map(|r| name(&rooms, r, "room", |r| r).cloned())
+                .collect::<Result<_, String>>()?;
+            Ok(Floor { name: n, rooms })
+        })
+        .collect::<Result<_, String>>()?;
+    let world = World {
+        rooms,
+        spaces,
+        nodes,
+        edges,
+        objects,
+        robot,
+        floors,
+    };
+    Ok((world, d.edges))
 }

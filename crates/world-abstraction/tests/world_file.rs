@@ -2,7 +2,9 @@
 //! malformed files.
 
 use std::path::{Path, PathBuf};
-use world_abstraction::world::{Format, decode_world, load_world, parse_world, save_world};
+use world_abstraction::world::{
+    Format, check_world, decode_world, load_world, parse_world, save_world,
+};
 use world_abstraction::world_binary;
 
 const CONTRACT_EXAMPLE: &str = r#"(
@@ -186,9 +188,44 @@ fn malformed_binary_worlds() {
     longer.push(0);
     let e = err(&longer);
     assert!(e.message.contains("1 byte after the world"), "{e}");
-    // A binary world is checked like a text one.
+    // An index past its list (the last byte is the last floor's last room's index).
+    let mut bad = bytes.clone();
+    *bad.last_mut().unwrap() = 9;
+    let e = err(&bad);
+    assert!(
+        e.message.contains("room 9 does not exist (there are 2)"),
+        "{e}"
+    );
+    // A world whose references do not resolve has no binary form.
     let mut w = full_world();
     w.edges.push(("n4".into(), "n9".into()));
-    let e = err(&world_binary::encode(&w).unwrap());
+    let e = world_binary::encode(&w).unwrap_err();
+    assert!(e.contains("node `n9`"), "{e}");
+    // A binary world is checked like a text one: version 1 names its references, and a
+    // version-2 world can break the rules its indices cannot (a name given twice).
+    let e = err(&world_binary::encode_v1(&w).unwrap());
     assert!(e.message.contains("n9"), "{e}");
+    let mut w = full_world();
+    let twice = w.objects[0].clone();
+    w.objects.push(twice);
+    let e = err(&world_binary::encode(&w).unwrap());
+    assert!(e.message.contains("defined twice"), "{e}");
+}
+
+#[test]
+fn version_1_binary_worlds_are_still_read() {
+    let w = full_world();
+    let v1 = world_binary::encode_v1(&w).unwrap();
+    assert_eq!(v1[8], 1);
+    let v2 = world_binary::encode(&w).unwrap();
+    assert_eq!(v2[8], world_binary::VERSION);
+    assert!(v2.len() < v1.len());
+    for bytes in [v1, v2] {
+        let back = decode_world(&bytes, Path::new("w.hwb")).unwrap();
+        assert_eq!(back.world, w);
+        assert_eq!(
+            back.adjacency,
+            check_world(w.clone(), "w").unwrap().adjacency
+        );
+    }
 }

@@ -4,6 +4,7 @@ turn (A, B, A, B, ...) so that the machine's changes of speed fall on all of the
 
     python3 benches/peers/timeab.py --world W.hwb --reps 21 BIN_A [BIN_B ...]
 
+`BIN::WORLD` runs that binary on another world file (the same world in another form).
 Prints the minimum and the median per binary, in milliseconds (spawn included).
 """
 import argparse
@@ -14,7 +15,7 @@ import time
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--world", required=True)
+    ap.add_argument("--world")
     ap.add_argument("--goal", default="Reported(cup)")
     ap.add_argument("--reps", type=int, default=21)
     ap.add_argument("binaries", nargs="+")
@@ -22,9 +23,11 @@ def main():
     times = {b: [] for b in args.binaries}
     for _ in range(args.reps):
         for b in args.binaries:
+            binary, _, world = b.partition("::")
             start = time.perf_counter()
             subprocess.run(
-                [b, "plan", "--world", args.world, "--goal", args.goal, "--format", "json"],
+                [binary, "plan", "--world", world or args.world, "--goal", args.goal,
+                 "--format", "json"],
                 stdout=subprocess.DEVNULL,
                 check=True,
             )

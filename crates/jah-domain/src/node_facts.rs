@@ -6,7 +6,7 @@
 //! have at a node and neighbour to face), and a plan asks about the few nodes its search
 //! passes: on a 10,000-node building, about 130 nodes' worth of the 101,000 facts that
 //! were generated up front. The answers are those of the facts stored up front, in the
-//! same order ([`NodeFacts::all_facts`] is that list; the lists by first argument are its
+//! same order ([`FactSource::all_facts`] is that list; the lists by first argument are its
 //! sub-lists).
 
 use crate::model::{WorldModel, quantised_heading, turn_between};

@@ -140,7 +140,8 @@ pub struct Scope {
 /// Counts of what was generated, for the statistics.
 #[derive(Clone, Debug, Default)]
 pub struct Generated {
-    /// Static facts added.
+    /// Static facts stored up front (those produced on demand are counted as they are
+    /// produced: `StaticDb::produced_on_demand`).
     pub facts: usize,
 }
 
@@ -190,7 +191,8 @@ pub fn update_domain_theory(
 
 /// The facts of `scope`, for the predicates `theory` declares, in the order they are to
 /// be tried; `None` if the scope's deadline passed first. (A sub-problem's theory gets
-/// the L0 ones of [`crate::node_facts`] on demand instead.)
+/// the L0 ones about nodes — `Dist`, `Bearing`, `Rotation`, `NextNodeToward` — on demand
+/// instead.)
 pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<Term>> {
     let Facts {
         mut stored,

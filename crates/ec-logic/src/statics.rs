@@ -112,6 +112,14 @@ fn key_of(t: &Term) -> Option<Key> {
     }
 }
 
+/// The index key of argument `t` under `b`: a constant or an integer (compound terms and
+/// variables are not indexed).
+fn index_key(t: Option<&Term>, b: &Bindings) -> Option<Key> {
+    t.map(|a| b.deref(a))
+        .and_then(key_of)
+        .filter(|k| !matches!(k, Key::Functor(..)))
+}
+
 /// Why a static proof stopped without an answer.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum StaticError {
@@ -428,12 +436,7 @@ impl StaticDb {
                 }
                 let first = atom.args().first().map(|a| b.deref(a).clone());
                 let mut env = Env::default();
-                let indexable = |t: Option<&Term>, b: &Bindings| {
-                    t.map(|a| b.deref(a))
-                        .and_then(key_of)
-                        .filter(|k| !matches!(k, Key::Functor(..)))
-                };
-                let first_key = indexable(first.as_ref(), b);
+                let first_key = index_key(first.as_ref(), b);
                 if let Some(pred) = pred {
                     let flow = self.try_stored(
                         pred,
@@ -514,12 +517,7 @@ impl StaticDb {
             flow
         };
         let second_key = match first_key {
-            None if pred.clauses.len() > 8 => atom
-                .args()
-                .get(1)
-                .map(|a| b.deref(a))
-                .and_then(key_of)
-                .filter(|k| !matches!(k, Key::Functor(..))),
+            None if pred.clauses.len() > 8 => index_key(atom.args().get(1), b),
             _ => None,
         };
         let index = match (first_key, second_key) {

@@ -291,8 +291,7 @@ impl WorldModel {
 
     /// Bearing of node `b` seen from node `a`, degrees counter-clockwise from +x.
     pub fn bearing(&self, a: u32, b: u32) -> f64 {
-        let (p, q) = (self.xy[a as usize], self.xy[b as usize]);
-        (q.1 - p.1).atan2(q.0 - p.0).to_degrees()
+        bearing_between(self.xy[a as usize], self.xy[b as usize])
     }
 
     /// The heading the robot has after turning at `a` to face `b`, in whole degrees
@@ -307,8 +306,12 @@ impl WorldModel {
 /// [`WorldModel::heading_toward`] from the positions: facing `to` from `from`, in whole
 /// degrees counter-clockwise from the start heading `start`, in `0..360`.
 pub fn quantised_heading(from: (f64, f64), to: (f64, f64), start: f64) -> i64 {
-    let bearing = (to.1 - from.1).atan2(to.0 - from.0).to_degrees();
-    ((bearing - start).round() as i64).rem_euclid(360)
+    ((bearing_between(from, to) - start).round() as i64).rem_euclid(360)
+}
+
+/// Bearing of position `to` seen from `from`, degrees counter-clockwise from +x.
+fn bearing_between(from: (f64, f64), to: (f64, f64)) -> f64 {
+    (to.1 - from.1).atan2(to.0 - from.0).to_degrees()
 }
 
 /// `(left_or_right, degrees)` of the turn from heading `from` to heading `to`, both in

@@ -610,7 +610,7 @@ impl Run<'_> {
         let mut entries = Vec::new();
         for a in step.args() {
             let Some(name) = a.as_sym() else { continue };
-            let Some(e) = up.find(name.as_str()) else {
+            let Some(e) = up.find_sym(name) else {
                 continue;
             };
             if e == here {
@@ -710,7 +710,7 @@ impl Run<'_> {
                 Some("AtNode") => {
                     if let Some(n) = f.args()[0]
                         .as_sym()
-                        .and_then(|s| self.model.levels[0].find(s.as_str()))
+                        .and_then(|s| self.model.levels[0].find_sym(s))
                     {
                         self.node = n;
                     }

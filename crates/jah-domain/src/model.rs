@@ -81,7 +81,12 @@ pub struct Elements {
 impl Elements {
     /// The element called `name`.
     pub fn find(&self, name: &str) -> Option<u32> {
-        Sym::lookup(name).and_then(|s| self.index.get(&s).copied())
+        Sym::lookup(name).and_then(|s| self.find_sym(s))
+    }
+
+    /// The element whose name is the symbol `name`.
+    pub fn find_sym(&self, name: Sym) -> Option<u32> {
+        self.index.get(&name).copied()
     }
 
     /// Number of elements.

@@ -46,6 +46,16 @@ pub(crate) struct Wanted {
     pub toward: Option<Sym>,
 }
 
+impl Wanted {
+    /// Whether any is produced.
+    pub fn any(&self) -> bool {
+        self.dist.is_some()
+            || self.bearing.is_some()
+            || self.rotation.is_some()
+            || self.toward.is_some()
+    }
+}
+
 /// The L0 facts of one region, on demand.
 pub(crate) struct NodeFacts {
     wanted: Wanted,

@@ -457,11 +457,14 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
         }
     }
 
-    let on_demand = (k == 0).then(|| {
+    if k == 0 {
         let name = |n: &str, arity| wants(n, arity).then(|| sym(n));
         wanted.dist = name("Dist", 3);
         wanted.bearing = name("Bearing", 3);
         wanted.rotation = name("Rotation", 5);
+    }
+    // (A theory that declares none of them gets no source.)
+    let on_demand = wanted.any().then(|| {
         NodeFacts::new(
             model,
             region.clone(),

@@ -107,6 +107,9 @@ impl<'t> Planner<'t> {
             b: Bindings::new(),
             r: Residue::new(),
             choices: Vec::new(),
+            cells: Vec::new(),
+            pending: Vec::new(),
+            holds_alts: Vec::new(),
             bound: 0,
             hit_depth: false,
             hit_events: false,
@@ -131,22 +134,20 @@ impl<'t> Planner<'t> {
     }
 }
 
-type Goals = Option<Rc<Cell>>;
+/// A goal list: the index of its first cell in [`Search::cells`], or [`NO_GOALS`].
+///
+/// Goal lists share their tails, as in a Prolog machine's heap: a cell is made once and
+/// never changed, and every cell made after a choice point is dropped when the search
+/// backtracks to it (the cells vector is cut back to the choice point's mark), so a list
+/// costs no reference counting and no allocation of its own.
+type Goals = u32;
+
+/// The empty goal list.
+const NO_GOALS: Goals = u32::MAX;
 
 struct Cell {
     goal: Goal,
     next: Goals,
-}
-
-fn cons(goal: Goal, next: Goals) -> Goals {
-    Some(Rc::new(Cell { goal, next }))
-}
-
-fn prepend(goals: Vec<Goal>, mut next: Goals) -> Goals {
-    for g in goals.into_iter().rev() {
-        next = cons(g, next);
-    }
-    next
 }
 
 #[derive(Clone, Debug)]
@@ -181,7 +182,7 @@ enum Goal {
     LoopCheck(EventId, Vec<Term>),
 }
 
-#[derive(Clone, Debug)]
+#[derive(Copy, Clone, Debug)]
 enum HoldsAlt {
     Initially(usize),
     Reuse(EventId, usize),
@@ -189,30 +190,44 @@ enum HoldsAlt {
 }
 
 #[derive(Clone)]
-enum Alts {
+enum Alts<'a> {
     One,
-    Holds(Rc<[HoldsAlt]>),
+    /// `len` alternatives from `start` in [`Search::holds_alts`].
+    Holds {
+        start: u32,
+        len: u32,
+    },
     Solutions(Rc<(Vec<Term>, Vec<Vec<Term>>)>),
-    Axioms(Rc<[usize]>),
+    Axioms(&'a [usize]),
     Two,
 }
 
-impl Alts {
+impl Alts<'_> {
     fn len(&self) -> usize {
         match self {
             Alts::One => 1,
             Alts::Two => 2,
-            Alts::Holds(a) => a.len(),
+            Alts::Holds { len, .. } => *len as usize,
             Alts::Solutions(s) => s.1.len(),
             Alts::Axioms(a) => a.len(),
         }
     }
 }
 
-struct Choice {
-    mark: (Mark, ResidueMark),
-    cell: Rc<Cell>,
-    alts: Alts,
+/// Where the search was, to undo to: bindings, residue, and the lengths of the goal
+/// cells and `HoldsAt` alternatives made so far.
+#[derive(Copy, Clone)]
+struct SearchMark {
+    bindings: Mark,
+    residue: ResidueMark,
+    cells: usize,
+    holds_alts: usize,
+}
+
+struct Choice<'a> {
+    mark: SearchMark,
+    cell: Goals,
+    alts: Alts<'a>,
     next: usize,
 }
 
@@ -239,7 +254,13 @@ struct Search<'a> {
     tasks: Vec<Term>,
     b: Bindings,
     r: Residue,
-    choices: Vec<Choice>,
+    choices: Vec<Choice<'a>>,
+    /// Every goal cell of the current proof (see [`Goals`]).
+    cells: Vec<Cell>,
+    /// The goals an alternative adds, in order, before they are put in front of the rest.
+    pending: Vec<Goal>,
+    /// The alternatives of the `HoldsAt` goals being tried, cut back like `cells`.
+    holds_alts: Vec<HoldsAlt>,
     bound: usize,
     hit_depth: bool,
     hit_events: bool,
@@ -307,13 +328,30 @@ impl<'a> Search<'a> {
         }
     }
 
-    fn mark(&self) -> (Mark, ResidueMark) {
-        (self.b.mark(), self.r.mark())
+    fn mark(&self) -> SearchMark {
+        SearchMark {
+            bindings: self.b.mark(),
+            residue: self.r.mark(),
+            cells: self.cells.len(),
+            holds_alts: self.holds_alts.len(),
+        }
     }
 
-    fn undo(&mut self, m: (Mark, ResidueMark)) {
-        self.b.undo(m.0);
-        self.r.undo(m.1);
+    fn undo(&mut self, m: SearchMark) {
+        self.b.undo(m.bindings);
+        self.r.undo(m.residue);
+        self.cells.truncate(m.cells);
+        self.holds_alts.truncate(m.holds_alts);
+    }
+
+    /// Puts the pending goals, in order, in front of `rest`.
+    fn push_pending(&mut self, mut rest: Goals) -> Goals {
+        while let Some(goal) = self.pending.pop() {
+            let id = u32::try_from(self.cells.len()).expect("fewer than 2^32 goal cells");
+            self.cells.push(Cell { goal, next: rest });
+            rest = id;
+        }
+        rest
     }
 
     fn tick(&mut self) -> Result<(), Stop> {
@@ -339,6 +377,9 @@ impl<'a> Search<'a> {
         self.b.clear();
         self.r.reset();
         self.choices.clear();
+        self.cells.clear();
+        self.pending.clear();
+        self.holds_alts.clear();
         // The problem's variables (`At(X)`) become run-time variables of this round, one
         // per name, shared between the goal and the tasks.
         let mut nvars = 0u32;
@@ -364,42 +405,37 @@ impl<'a> Search<'a> {
             .iter()
             .map(|t| self.b.instantiate(t, &mut env))
             .collect();
-        let goals: Vec<Goal> = self
-            .goal
-            .clone()
-            .into_iter()
-            .map(|g| Goal::HoldsAt {
-                fluent: g.fluent,
-                time: Term::Time(END),
-                positive: g.positive,
-            })
-            .collect();
-        let mut goals = prepend(goals, None);
         // Tasks first, in order: each a fresh interval after the previous one.
-        let mut task_goals = Vec::with_capacity(2 * self.tasks.len());
         let mut previous: Option<TimePoint> = None;
         for task in self.tasks.clone() {
             let (start, end) = (self.r.new_time(), self.r.new_time());
             if let Some(p) = previous {
-                task_goals.push(Goal::Before(Term::Time(p), Term::Time(start)));
+                self.pending
+                    .push(Goal::Before(Term::Time(p), Term::Time(start)));
             }
             previous = Some(end);
-            task_goals.push(Goal::Happens {
+            self.pending.push(Goal::Happens {
                 action: task,
                 start: Term::Time(start),
                 end: Term::Time(end),
                 parent: None,
             });
         }
-        goals = prepend(task_goals, goals);
+        for g in &self.goal {
+            self.pending.push(Goal::HoldsAt {
+                fluent: g.fluent.clone(),
+                time: Term::Time(END),
+                positive: g.positive,
+            });
+        }
+        let mut goals = self.push_pending(NO_GOALS);
         loop {
             let cell = match goals {
-                Some(c) => c,
-                None => match self.next_stage_goal() {
-                    Some(g) => Rc::new(Cell {
-                        goal: g,
-                        next: None,
-                    }),
+                NO_GOALS => match self.next_stage_goal() {
+                    Some(g) => {
+                        self.pending.push(g);
+                        self.push_pending(NO_GOALS)
+                    }
                     None => {
                         if let Some(plan) = self.finish() {
                             return Ok(Some(plan));
@@ -414,8 +450,11 @@ impl<'a> Search<'a> {
                         }
                     }
                 },
+                c => c,
             };
-            let alts = self.alternatives(&cell.goal);
+            let cells = std::mem::take(&mut self.cells);
+            let alts = self.alternatives(&cells[cell as usize].goal);
+            self.cells = cells;
             goals = match self.try_alts(cell, alts, 0)? {
                 Some(g) => g,
                 None => match self.backtrack()? {
@@ -428,15 +467,21 @@ impl<'a> Search<'a> {
 
     fn try_alts(
         &mut self,
-        cell: Rc<Cell>,
-        alts: Alts,
+        cell: Goals,
+        alts: Alts<'a>,
         start: usize,
     ) -> Result<Option<Goals>, Stop> {
         let n = alts.len();
         for i in start..n {
             self.tick()?;
             let mark = self.mark();
-            if let Some(new_goals) = self.apply(&cell, &alts, i) {
+            // The cells are not changed while an alternative is applied (its new goals
+            // wait in `pending`), so the goal is borrowed from them, not copied.
+            let cells = std::mem::take(&mut self.cells);
+            let applied = self.apply(&cells[cell as usize], &alts, i);
+            self.cells = cells;
+            if let Some(rest) = applied {
+                let new_goals = self.push_pending(rest);
                 if i + 1 < n {
                     self.choices.push(Choice {
                         mark,
@@ -447,6 +492,7 @@ impl<'a> Search<'a> {
                 }
                 return Ok(Some(new_goals));
             }
+            self.pending.clear();
             self.undo(mark);
         }
         Ok(None)
@@ -494,7 +540,7 @@ impl<'a> Search<'a> {
         }
     }
 
-    fn alternatives(&mut self, goal: &Goal) -> Alts {
+    fn alternatives(&mut self, goal: &Goal) -> Alts<'a> {
         match goal {
             Goal::HoldsAt {
                 fluent,
@@ -502,7 +548,8 @@ impl<'a> Search<'a> {
                 positive,
             } => {
                 let fluent = self.b.deref(fluent).clone();
-                let mut alts = Vec::with_capacity(self.r.events.len() + self.initially.len() + 4);
+                let first = self.holds_alts.len();
+                let mut alts = std::mem::take(&mut self.holds_alts);
                 let at_start = matches!(self.b.deref(time), Term::Time(TimePoint::START));
                 let axioms = if at_start {
                     Rc::from(Vec::new())
@@ -573,7 +620,11 @@ impl<'a> Search<'a> {
                         alts.push(HoldsAlt::New(ax));
                     }
                 }
-                Alts::Holds(alts.into())
+                self.holds_alts = alts;
+                Alts::Holds {
+                    start: first as u32,
+                    len: (self.holds_alts.len() - first) as u32,
+                }
             }
             Goal::Static(StaticGoal::Atom(atom, true)) => {
                 let atom = self.b.resolve(atom);
@@ -604,10 +655,10 @@ impl<'a> Search<'a> {
                 }
                 Alts::Solutions(Rc::new((vars, sols)))
             }
-            Goal::Refine(e) => {
-                let action = self.r.events[*e as usize].action.clone();
-                Alts::Axioms(self.theory.decompositions_of(&action).to_vec().into())
-            }
+            Goal::Refine(e) => Alts::Axioms(
+                self.theory
+                    .decompositions_of(&self.r.events[*e as usize].action),
+            ),
             Goal::Resolve(e, l) => {
                 if self.threat(*e, *l) == Threat::No {
                     Alts::One
@@ -619,9 +670,10 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Tries alternative `i` of the goal in `cell`; the new goal list on success.
-    fn apply(&mut self, cell: &Rc<Cell>, alts: &Alts, i: usize) -> Option<Goals> {
-        let rest = cell.next.clone();
+    /// Tries alternative `i` of the goal in `cell`. On success, the goals it adds are in
+    /// `pending`, in order, and the list they go in front of is returned.
+    fn apply(&mut self, cell: &Cell, alts: &Alts, i: usize) -> Option<Goals> {
+        let rest = cell.next;
         match (&cell.goal, alts) {
             (
                 Goal::HoldsAt {
@@ -629,10 +681,11 @@ impl<'a> Search<'a> {
                     time,
                     positive,
                 },
-                Alts::Holds(list),
+                Alts::Holds { start, .. },
             ) => {
                 let t = self.time(time)?;
-                self.holds_alt(fluent, t, *positive, &list[i], rest)
+                let alt = self.holds_alts[*start as usize + i];
+                self.holds_alt(fluent, t, *positive, alt, rest)
             }
             (
                 Goal::Happens {
@@ -652,16 +705,17 @@ impl<'a> Search<'a> {
                         return self.b.unify(&other, action).then_some(rest);
                     }
                     let id = self.add_event(action.clone(), s, s, kind, *parent, false)?;
-                    Some(prepend(
-                        vec![Goal::Preconditions(id, None), Goal::CheckEvent(id)],
-                        rest,
-                    ))
+                    self.pending.push(Goal::Preconditions(id, None));
+                    self.pending.push(Goal::CheckEvent(id));
+                    Some(rest)
                 } else {
                     if !self.r.add_before(s, e) {
                         return None;
                     }
                     let id = self.add_event(action.clone(), s, e, kind, *parent, false)?;
-                    Some(prepend(vec![Goal::CheckEvent(id), Goal::Refine(id)], rest))
+                    self.pending.push(Goal::CheckEvent(id));
+                    self.pending.push(Goal::Refine(id));
+                    Some(rest)
                 }
             }
             (Goal::Before(a, b), _) => {
@@ -686,7 +740,8 @@ impl<'a> Search<'a> {
                     ground: false,
                     term_id: 0,
                 });
-                Some(cons(Goal::CheckLink(l), rest))
+                self.pending.push(Goal::CheckLink(l));
+                Some(rest)
             }
             (Goal::Static(StaticGoal::Atom(_, true)), Alts::Solutions(s)) => {
                 let (vars, sols) = &**s;
@@ -720,7 +775,6 @@ impl<'a> Search<'a> {
             }
             (Goal::Preconditions(e, skip), _) => {
                 let ev = self.r.events[*e as usize].clone();
-                let mut goals = Vec::new();
                 for &ax_id in self.theory.effects_of(&ev.action) {
                     let ax = &self.theory.effects[ax_id];
                     if ax.kind != EffectKind::Initiates || Some(ax_id) == *skip {
@@ -736,30 +790,28 @@ impl<'a> Search<'a> {
                     }
                     let fluent = self.b.instantiate(&ax.fluent, &mut env);
                     self.r.add_instance(*e, ax_id, fluent);
-                    goals.extend(self.body_goals(&ax.body, &mut env, None));
+                    self.body_goals(&ax.body, &mut env, None);
                 }
                 self.r.set_supported(*e);
-                Some(prepend(goals, rest))
+                Some(rest)
             }
             (Goal::CheckEvent(e), _) => {
                 self.work += self.r.links.len() as u64;
-                let mut goals = Vec::new();
                 for l in 0..self.r.links.len() as LinkId {
                     if self.threat(*e, l) == Threat::Yes {
-                        goals.push(Goal::Resolve(*e, l));
+                        self.pending.push(Goal::Resolve(*e, l));
                     }
                 }
-                Some(prepend(goals, rest))
+                Some(rest)
             }
             (Goal::CheckLink(l), _) => {
                 self.work += self.r.events.len() as u64;
-                let mut goals = Vec::new();
                 for e in 0..self.r.events.len() as EventId {
                     if self.threat(e, *l) == Threat::Yes {
-                        goals.push(Goal::Resolve(e, *l));
+                        self.pending.push(Goal::Resolve(e, *l));
                     }
                 }
-                Some(prepend(goals, rest))
+                Some(rest)
             }
             (Goal::Resolve(..), Alts::One) => Some(rest),
             (Goal::Resolve(e, l), Alts::Two) => {
@@ -824,10 +876,10 @@ impl<'a> Search<'a> {
         fluent: &Term,
         t: TimePoint,
         positive: bool,
-        alt: &HoldsAlt,
+        alt: HoldsAlt,
         rest: Goals,
     ) -> Option<Goals> {
-        match *alt {
+        match alt {
             HoldsAlt::Initially(i) => {
                 if positive {
                     let f = self.initially[i].clone();
@@ -846,7 +898,8 @@ impl<'a> Search<'a> {
                     ground: false,
                     term_id: 0,
                 });
-                Some(cons(Goal::CheckLink(l), rest))
+                self.pending.push(Goal::CheckLink(l));
+                Some(rest)
             }
             HoldsAlt::Reuse(e, ax_id) => {
                 let ev = self.r.events[e as usize].clone();
@@ -876,11 +929,9 @@ impl<'a> Search<'a> {
                             }
                             None => false,
                         });
-                let mut goals = if proved {
-                    Vec::new()
-                } else {
-                    self.body_goals(&ax.body, &mut env, None)
-                };
+                if !proved {
+                    self.body_goals(&ax.body, &mut env, None);
+                }
                 let l = self.r.add_link(Link {
                     from: ev.end,
                     fluent: fluent.clone(),
@@ -889,8 +940,8 @@ impl<'a> Search<'a> {
                     ground: false,
                     term_id: 0,
                 });
-                goals.push(Goal::CheckLink(l));
-                Some(prepend(goals, rest))
+                self.pending.push(Goal::CheckLink(l));
+                Some(rest)
             }
             HoldsAlt::New(ax_id) => {
                 if self.r.abduced() >= self.bound {
@@ -918,7 +969,7 @@ impl<'a> Search<'a> {
                 let e = self.add_event(action, start, end, kind, None, true)?;
                 self.r.set_supported(e);
                 env.set(ax.time, Term::Time(start));
-                let mut goals = self.body_goals(&ax.body, &mut env, None);
+                self.body_goals(&ax.body, &mut env, None);
                 let l = self.r.add_link(Link {
                     from: end,
                     fluent: fluent.clone(),
@@ -927,11 +978,11 @@ impl<'a> Search<'a> {
                     ground: false,
                     term_id: 0,
                 });
-                goals.push(Goal::Preconditions(e, Some(ax_id)));
-                goals.push(Goal::CheckEvent(e));
-                goals.push(Goal::CheckLink(l));
+                self.pending.push(Goal::Preconditions(e, Some(ax_id)));
+                self.pending.push(Goal::CheckEvent(e));
+                self.pending.push(Goal::CheckLink(l));
                 self.stats.abduced_events += 1;
-                Some(prepend(goals, rest))
+                Some(rest)
             }
         }
     }
@@ -947,10 +998,12 @@ impl<'a> Search<'a> {
         }
         self.r.set_refined(e);
         self.stats.refinements += 1;
-        let mut goals = self.body_goals(&d.body, &mut env, Some(e));
+        let first = self.pending.len();
+        self.body_goals(&d.body, &mut env, Some(e));
         if self.config.loop_check {
             // The key is the action and its guards (HoldsAt at the start); check it as
             // soon as the guards are proved, before any sub-action is decomposed.
+            let goals = &self.pending[first..];
             let guards: Vec<Term> = goals
                 .iter()
                 .filter_map(|g| match g {
@@ -964,21 +1017,14 @@ impl<'a> Search<'a> {
                 .iter()
                 .position(|g| matches!(g, Goal::Happens { .. }))
                 .unwrap_or(goals.len());
-            goals.insert(at, Goal::LoopCheck(e, guards));
+            self.pending.insert(first + at, Goal::LoopCheck(e, guards));
         }
-        Some(prepend(goals, rest))
+        Some(rest)
     }
 
-    /// Run-time goals for a clause body; `parent` is the compound event being decomposed.
-    fn body_goals(
-        &mut self,
-        body: &[Literal],
-        env: &mut Env,
-        parent: Option<EventId>,
-    ) -> Vec<Goal> {
-        // Room for the bookkeeping goals callers push after the body's (a link check,
-        // the preconditions, an event check).
-        let mut goals = Vec::with_capacity(body.len() + 3);
+    /// Adds to `pending` the run-time goals for a clause body; `parent` is the compound
+    /// event being decomposed.
+    fn body_goals(&mut self, body: &[Literal], env: &mut Env, parent: Option<EventId>) {
         for lit in body {
             let g = match lit {
                 Literal::HoldsAt {
@@ -1010,9 +1056,8 @@ impl<'a> Search<'a> {
                     Goal::Static(lit.to_static_goal(&mut self.b, env))
                 }
             };
-            goals.push(g);
+            self.pending.push(g);
         }
-        goals
     }
 
     /// The effect axioms that may initiate (`positive`) or terminate a fluent like

@@ -49,17 +49,21 @@ pub struct Bindings {
     trail: Vec<u32>,
 }
 
+/// Local variables an [`Env`] holds without allocating: clauses of the shipped domains
+/// have at most this many (the planner makes one environment per clause it tries).
+const ENV_INLINE: usize = 8;
+
 /// The run-time values of one stored clause's local variables.
 #[derive(Clone, Debug, Default)]
 pub struct Env {
-    slots: Vec<Option<Term>>,
+    slots: smallvec::SmallVec<[Option<Term>; ENV_INLINE]>,
 }
 
 impl Env {
     /// An environment for a clause with `n` local variables, all unset.
     pub fn new(n: usize) -> Env {
         Env {
-            slots: vec![None; n],
+            slots: smallvec::smallvec![None; n],
         }
     }
 
@@ -156,9 +160,24 @@ impl Bindings {
     /// Unifies two run-time terms, with occurs check. On failure some bindings may have
     /// been made: undo to a mark taken before.
     pub fn unify(&mut self, a: &Term, b: &Term) -> bool {
-        let a = self.deref(a).clone();
-        let b = self.deref(b).clone();
-        match (&a, &b) {
+        // Only a variable's value lives in the store, and only it must be copied out
+        // (for a compound term: one reference count) before the store is changed.
+        let (a_value, b_value);
+        let a = match a {
+            Term::Var(_) => {
+                a_value = self.deref(a).clone();
+                &a_value
+            }
+            _ => a,
+        };
+        let b = match b {
+            Term::Var(_) => {
+                b_value = self.deref(b).clone();
+                &b_value
+            }
+            _ => b,
+        };
+        match (a, b) {
             (Term::Var(x), Term::Var(y)) if x == y => true,
             (Term::Var(x), other) | (other, Term::Var(x)) => {
                 if self.occurs(*x, other) {
@@ -181,18 +200,23 @@ impl Bindings {
     pub fn unify_pattern(&mut self, pat: &Term, env: &mut Env, t: &Term) -> bool {
         match pat {
             Term::Var(v) => match env.get(*v) {
-                Some(val) => {
-                    let val = val.clone();
-                    self.unify(&val, t)
-                }
+                Some(val) => self.unify(val, t),
                 None => {
                     env.set(*v, t.clone());
                     true
                 }
             },
             Term::App(f, pargs) => {
-                let t = self.deref(t).clone();
-                match &t {
+                // As in `unify`: only a variable's value is copied out of the store.
+                let t_value;
+                let t = match t {
+                    Term::Var(_) => {
+                        t_value = self.deref(t).clone();
+                        &t_value
+                    }
+                    _ => t,
+                };
+                match t {
                     Term::App(g, targs) => {
                         f == g
                             && pargs.len() == targs.len()
@@ -212,16 +236,14 @@ impl Bindings {
                     _ => false,
                 }
             }
-            atomic => {
-                let t = self.deref(t).clone();
-                match t {
-                    Term::Var(x) => {
-                        self.bind(x, atomic.clone());
-                        true
-                    }
-                    other => other == *atomic,
+            atomic => match self.deref(t) {
+                Term::Var(x) => {
+                    let x = *x;
+                    self.bind(x, atomic.clone());
+                    true
                 }
-            }
+                other => other == atomic,
+            },
         }
     }
 

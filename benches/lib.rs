@@ -1,4 +1,12 @@
 //! Problems shared by the criterion benchmarks and `cargo xtask` reports.
+//!
+//! Every program linking this crate (the benchmarks, their examples, `xtask`) allocates
+//! with mimalloc, as the `hipawo` binary does: the planner makes and drops many small
+//! terms, and the figures are to be those of the tool as shipped.
+
+/// The allocator of the `hipawo` binary (see the crate doc).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use ec_logic::DomainFile;
 use ec_logic::domain_file::load_str;

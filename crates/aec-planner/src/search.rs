@@ -106,10 +106,11 @@ impl<'t> Planner<'t> {
             tasks: Vec::new(),
             b: Bindings::new(),
             r: Residue::new(),
-            choices: Vec::new(),
-            cells: Vec::new(),
-            pending: Vec::new(),
-            holds_alts: Vec::new(),
+            // Room for a small search's goals and choices without regrowing.
+            choices: Vec::with_capacity(64),
+            cells: Vec::with_capacity(256),
+            pending: Vec::with_capacity(16),
+            holds_alts: Vec::with_capacity(64),
             bound: 0,
             hit_depth: false,
             hit_events: false,
@@ -197,7 +198,8 @@ enum Alts<'a> {
         start: u32,
         len: u32,
     },
-    Solutions(Rc<(Vec<Term>, Vec<Vec<Term>>)>),
+    /// A static atom's solutions.
+    Solutions(Rc<Solutions>),
     Axioms(&'a [usize]),
     Two,
 }
@@ -208,10 +210,18 @@ impl Alts<'_> {
             Alts::One => 1,
             Alts::Two => 2,
             Alts::Holds { len, .. } => *len as usize,
-            Alts::Solutions(s) => s.1.len(),
+            Alts::Solutions(s) => s.count,
             Alts::Axioms(a) => a.len(),
         }
     }
+}
+
+/// The solutions of a static atom: its variables, and their values, `vars.len()` per
+/// solution, in one vector.
+struct Solutions {
+    vars: Vec<Term>,
+    values: Vec<Term>,
+    count: usize,
 }
 
 /// Where the search was, to undo to: bindings, residue, and the lengths of the goal
@@ -282,6 +292,32 @@ struct Search<'a> {
     /// Work done since the clock was last read (threat scans, candidate scans): a step
     /// can be long in a large residue, so the clock is read by work as well as by steps.
     work: u64,
+}
+
+/// [`Search::statics_hold`], on the parts of the search it uses (so that a caller can
+/// keep borrowing the residue).
+fn statics_hold(
+    theory: &Theory,
+    b: &mut Bindings,
+    stats: &mut Stats,
+    body: &[Literal],
+    env: &mut Env,
+) -> bool {
+    let mut statics = body
+        .iter()
+        .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
+        .peekable();
+    if statics.peek().is_none() {
+        return true;
+    }
+    let statics: Vec<StaticGoal> = statics.map(|lit| lit.to_static_goal(b, env)).collect();
+    let mut steps = 0;
+    let ok = theory
+        .statics
+        .provable(&statics, b, StaticLimits::default(), &mut steps)
+        .unwrap_or(true);
+    stats.resolution_steps += steps;
+    ok
 }
 
 /// Units of scan work between two readings of the clock.
@@ -635,7 +671,7 @@ impl<'a> Search<'a> {
                         vars.push(t);
                     }
                 });
-                let mut sols = Vec::new();
+                let (mut values, mut count) = (Vec::new(), 0);
                 let mut steps = 0;
                 let goal = [StaticGoal::Atom(atom, true)];
                 let r = self.theory.statics.solve(
@@ -644,16 +680,21 @@ impl<'a> Search<'a> {
                     StaticLimits::default(),
                     &mut steps,
                     &mut |b| {
-                        sols.push(vars.iter().map(|v| b.resolve(v)).collect());
+                        values.extend(vars.iter().map(|v| b.resolve(v)));
+                        count += 1;
                         Flow::Continue
                     },
                 );
                 self.stats.resolution_steps += steps;
                 self.work += steps;
                 if r.is_err() {
-                    sols.clear();
+                    count = 0;
                 }
-                Alts::Solutions(Rc::new((vars, sols)))
+                Alts::Solutions(Rc::new(Solutions {
+                    vars,
+                    values,
+                    count,
+                }))
             }
             Goal::Refine(e) => Alts::Axioms(
                 self.theory
@@ -744,8 +785,8 @@ impl<'a> Search<'a> {
                 Some(rest)
             }
             (Goal::Static(StaticGoal::Atom(_, true)), Alts::Solutions(s)) => {
-                let (vars, sols) = &**s;
-                for (v, val) in vars.iter().zip(&sols[i]) {
+                let n = s.vars.len();
+                for (v, val) in s.vars.iter().zip(&s.values[i * n..(i + 1) * n]) {
                     if !self.b.unify(v, val) {
                         return None;
                     }
@@ -774,16 +815,18 @@ impl<'a> Search<'a> {
                 (holds == *positive).then_some(rest)
             }
             (Goal::Preconditions(e, skip), _) => {
-                let ev = self.r.events[*e as usize].clone();
-                for &ax_id in self.theory.effects_of(&ev.action) {
-                    let ax = &self.theory.effects[ax_id];
+                let theory = self.theory;
+                let start = self.r.events[*e as usize].start;
+                for &ax_id in theory.effects_of(&self.r.events[*e as usize].action) {
+                    let ax = &theory.effects[ax_id];
                     if ax.kind != EffectKind::Initiates || Some(ax_id) == *skip {
                         continue;
                     }
                     let mut env = Env::new(ax.nvars);
-                    env.set(ax.time, Term::Time(ev.start));
+                    env.set(ax.time, Term::Time(start));
                     let mark = self.b.mark();
-                    if !self.b.unify_pattern(&ax.action, &mut env, &ev.action) {
+                    let action = &self.r.events[*e as usize].action;
+                    if !self.b.unify_pattern(&ax.action, &mut env, action) {
                         // The axiom is about other instances of the action.
                         self.b.undo(mark);
                         continue;
@@ -902,16 +945,17 @@ impl<'a> Search<'a> {
                 Some(rest)
             }
             HoldsAlt::Reuse(e, ax_id) => {
-                let ev = self.r.events[e as usize].clone();
                 let ax = &self.theory.effects[ax_id];
+                let ev = &self.r.events[e as usize];
+                let (ev_start, ev_end) = (ev.start, ev.end);
                 let mut env = Env::new(ax.nvars);
-                env.set(ax.time, Term::Time(ev.start));
+                env.set(ax.time, Term::Time(ev_start));
                 if !self.b.unify_pattern(&ax.action, &mut env, &ev.action)
                     || !self.b.unify_pattern(&ax.fluent, &mut env, fluent)
                 {
                     return None;
                 }
-                if !self.r.add_before(ev.end, t) {
+                if !self.r.add_before(ev_end, t) {
                     return None;
                 }
                 // The event's preconditions for this axiom are proved (and protected)
@@ -933,7 +977,7 @@ impl<'a> Search<'a> {
                     self.body_goals(&ax.body, &mut env, None);
                 }
                 let l = self.r.add_link(Link {
-                    from: ev.end,
+                    from: ev_end,
                     fluent: fluent.clone(),
                     to: t,
                     positive,
@@ -988,8 +1032,9 @@ impl<'a> Search<'a> {
     }
 
     fn refine(&mut self, e: EventId, decomposition: usize, rest: Goals) -> Option<Goals> {
-        let ev = self.r.events[e as usize].clone();
         let d = &self.theory.decompositions[decomposition];
+        let ev = &self.r.events[e as usize];
+        let ev_start = ev.start;
         let mut env = Env::new(d.nvars);
         env.set(d.start, Term::Time(ev.start));
         env.set(d.end, Term::Time(ev.end));
@@ -1007,7 +1052,7 @@ impl<'a> Search<'a> {
             let guards: Vec<Term> = goals
                 .iter()
                 .filter_map(|g| match g {
-                    Goal::HoldsAt { fluent, time, .. } if *time == Term::Time(ev.start) => {
+                    Goal::HoldsAt { fluent, time, .. } if *time == Term::Time(ev_start) => {
                         Some(fluent.clone())
                     }
                     _ => None,
@@ -1082,22 +1127,7 @@ impl<'a> Search<'a> {
     /// holding: both err on the side of seeing an effect (a threat). Callers undo the
     /// bindings.
     fn statics_hold(&mut self, body: &[Literal], env: &mut Env) -> bool {
-        let statics: Vec<StaticGoal> = body
-            .iter()
-            .filter(|lit| matches!(lit, Literal::Static { .. } | Literal::Compare { .. }))
-            .map(|lit| lit.to_static_goal(&mut self.b, env))
-            .collect();
-        if statics.is_empty() {
-            return true;
-        }
-        let mut steps = 0;
-        let ok = self
-            .theory
-            .statics
-            .provable(&statics, &mut self.b, StaticLimits::default(), &mut steps)
-            .unwrap_or(true);
-        self.stats.resolution_steps += steps;
-        ok
+        statics_hold(self.theory, &mut self.b, &mut self.stats, body, env)
     }
 
     /// Caches event `e`'s action in resolved form once it is ground.
@@ -1285,11 +1315,18 @@ impl<'a> Search<'a> {
     /// [`Self::threat`] with variables still unbound: a match that needs a binding is a
     /// possible threat (`Maybe`), decided later.
     fn general_threat(&mut self, e: EventId, l: LinkId) -> Threat {
-        let ev = &self.r.events[e as usize];
-        let at = ev.end;
-        let action = ev.action.clone();
-        let link = self.r.links[l as usize].clone();
-        if at == link.from || at == link.to {
+        // The event and the link are borrowed from the residue while the bindings change.
+        let Search {
+            theory,
+            r,
+            b,
+            env,
+            stats,
+            ..
+        } = self;
+        let (ev, link) = (&r.events[e as usize], &r.links[l as usize]);
+        let (at, from, to) = (ev.end, link.from, link.to);
+        if at == from || at == to {
             return Threat::No;
         }
         let wanted = if link.positive {
@@ -1298,28 +1335,26 @@ impl<'a> Search<'a> {
             EffectKind::Initiates
         };
         let mut result = Threat::No;
-        for &ax_id in self.theory.effects_of(&action) {
-            let ax = &self.theory.effects[ax_id];
+        for &ax_id in theory.effects_of(&ev.action) {
+            let ax = &theory.effects[ax_id];
             if ax.kind != wanted {
                 continue;
             }
-            let mark = self.b.mark();
-            self.env.reset(ax.nvars);
-            let mut env = std::mem::take(&mut self.env);
-            let matched = self.b.unify_pattern(&ax.action, &mut env, &action)
-                && self.b.unify_pattern(&ax.fluent, &mut env, &link.fluent);
-            let bound_runtime = self.b.mark() != mark;
+            let mark = b.mark();
+            env.reset(ax.nvars);
+            let matched = b.unify_pattern(&ax.action, env, &ev.action)
+                && b.unify_pattern(&ax.fluent, env, &link.fluent);
+            let bound_runtime = b.mark() != mark;
             let verdict = if !matched {
                 Threat::No
             } else {
-                match (self.statics_hold(&ax.body, &mut env), bound_runtime) {
+                match (statics_hold(theory, b, stats, &ax.body, env), bound_runtime) {
                     (false, _) => Threat::No,
                     (true, true) => Threat::Maybe,
                     (true, false) => Threat::Yes,
                 }
             };
-            self.b.undo(mark);
-            self.env = env;
+            b.undo(mark);
             if verdict == Threat::Yes {
                 result = Threat::Yes;
                 break;
@@ -1329,8 +1364,7 @@ impl<'a> Search<'a> {
             }
         }
         // Only an event that could affect the fluent needs the (costlier) ordering test.
-        if result != Threat::No && (self.r.precedes(at, link.from) || self.r.precedes(link.to, at))
-        {
+        if result != Threat::No && (self.r.precedes(at, from) || self.r.precedes(to, at)) {
             return Threat::No;
         }
         result

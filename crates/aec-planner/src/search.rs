@@ -111,6 +111,7 @@ impl<'t> Planner<'t> {
             cells: Vec::with_capacity(256),
             pending: Vec::with_capacity(16),
             holds_alts: Vec::with_capacity(64),
+            maybe: Vec::new(),
             bound: 0,
             hit_depth: false,
             hit_events: false,
@@ -232,6 +233,7 @@ struct SearchMark {
     residue: ResidueMark,
     cells: usize,
     holds_alts: usize,
+    maybe: usize,
 }
 
 struct Choice<'a> {
@@ -271,6 +273,11 @@ struct Search<'a> {
     pending: Vec<Goal>,
     /// The alternatives of the `HoldsAt` goals being tried, cut back like `cells`.
     holds_alts: Vec<HoldsAlt>,
+    /// The (link, event) pairs whose threat check answered `Maybe`, cut back like
+    /// `cells`. Every other pair checked is settled: a threat was resolved by an
+    /// ordering, and `No` stays `No` as bindings and orderings only grow (a check made
+    /// after a choice point is made again when the search backtracks to it).
+    maybe: Vec<(LinkId, EventId)>,
     bound: usize,
     hit_depth: bool,
     hit_events: bool,
@@ -370,6 +377,7 @@ impl<'a> Search<'a> {
             residue: self.r.mark(),
             cells: self.cells.len(),
             holds_alts: self.holds_alts.len(),
+            maybe: self.maybe.len(),
         }
     }
 
@@ -378,6 +386,7 @@ impl<'a> Search<'a> {
         self.r.undo(m.residue);
         self.cells.truncate(m.cells);
         self.holds_alts.truncate(m.holds_alts);
+        self.maybe.truncate(m.maybe);
     }
 
     /// Puts the pending goals, in order, in front of `rest`.
@@ -416,6 +425,7 @@ impl<'a> Search<'a> {
         self.cells.clear();
         self.pending.clear();
         self.holds_alts.clear();
+        self.maybe.clear();
         // The problem's variables (`At(X)`) become run-time variables of this round, one
         // per name, shared between the goal and the tasks.
         let mut nvars = 0u32;
@@ -551,15 +561,16 @@ impl<'a> Search<'a> {
         if let Some(e) = self.r.first_unrefined() {
             return Some(Goal::Refine(e));
         }
-        self.work += (self.r.links.len() * self.r.events.len()) as u64;
-        for l in 0..self.r.links.len() as LinkId {
-            for e in 0..self.r.events.len() as EventId {
-                if self.threat(e, l) != Threat::No {
-                    return Some(Goal::Resolve(e, l));
-                }
-            }
-        }
-        None
+        // Only the pairs left undecided can threaten now (see `maybe`); the first of them
+        // in link-then-event order, as a scan of every pair would find it.
+        let mut pairs = self.maybe.clone();
+        pairs.sort_unstable();
+        pairs.dedup();
+        self.work += pairs.len() as u64;
+        pairs
+            .into_iter()
+            .find(|&(l, e)| self.threat(e, l) != Threat::No)
+            .map(|(l, e)| Goal::Resolve(e, l))
     }
 
     /// Time point of a time term, making one for an unbound variable.
@@ -841,18 +852,14 @@ impl<'a> Search<'a> {
             (Goal::CheckEvent(e), _) => {
                 self.work += self.r.links.len() as u64;
                 for l in 0..self.r.links.len() as LinkId {
-                    if self.threat(*e, l) == Threat::Yes {
-                        self.pending.push(Goal::Resolve(*e, l));
-                    }
+                    self.check_pair(*e, l);
                 }
                 Some(rest)
             }
             (Goal::CheckLink(l), _) => {
                 self.work += self.r.events.len() as u64;
                 for e in 0..self.r.events.len() as EventId {
-                    if self.threat(e, *l) == Threat::Yes {
-                        self.pending.push(Goal::Resolve(e, *l));
-                    }
+                    self.check_pair(e, *l);
                 }
                 Some(rest)
             }
@@ -1214,6 +1221,16 @@ impl<'a> Search<'a> {
         let id = self.term_id(&f);
         self.r.set_ground_fluent(l, f, id);
         true
+    }
+
+    /// Checks event `e` against link `l`: a threat is to be resolved next (a pending
+    /// goal), a possible one is left for when the plan is otherwise complete.
+    fn check_pair(&mut self, e: EventId, l: LinkId) {
+        match self.threat(e, l) {
+            Threat::Yes => self.pending.push(Goal::Resolve(e, l)),
+            Threat::Maybe => self.maybe.push((l, e)),
+            Threat::No => {}
+        }
     }
 
     /// Whether event `e` may clip (or declip) link `l` inside its interval.

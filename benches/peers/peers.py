@@ -9,8 +9,11 @@ Each task is a generated building (`cargo xtask gen-world`), goal Reported(cup).
 plans the world file (binary `.hwb` by default, `--world-format json` for JSON); the peers plan the same task exported by `hipawo export-pddl`
 (flat STRIPS, turns folded into moves, unit costs), and Aries its HDDL form (rooms >
 spaces > nodes as compound tasks, `benches/peers/htn.py`). Times are whole processes (start to
-exit, parsing included), the median of --reps runs; a run over --timeout seconds counts
-as a timeout. Writes a Markdown table to stdout (and --out).
+exit, parsing included), the median of at least --reps runs, and of more for a fast
+planner until its runs add up to --min-time seconds (at most --max-reps runs: a median
+of three runs of a few milliseconds is at the mercy of one slow process start); a run
+over --timeout seconds counts as a timeout. The table gives the number of runs. Writes a
+Markdown table to stdout (and --out).
 """
 
 import argparse
@@ -58,7 +61,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--hipawo", required=True)
     ap.add_argument("--xtask", default="cargo xtask")
-    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--reps", type=int, default=3, help="least number of runs per planner and task")
+    ap.add_argument("--min-time", type=float, default=1.0,
+                    help="more runs, up to --max-reps, until a planner's runs add up to this many seconds")
+    ap.add_argument("--max-reps", type=int, default=30)
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--out")
     ap.add_argument("--seed", default="3")
@@ -89,7 +95,8 @@ def main():
                 planners = {n: v for n, v in planners.items() if n == "hipawo" or any(k in n for k in keep)}
             for name, (cmd, kind) in planners.items():
                 times, length = [], None
-                for _ in range(a.reps):
+                while times is not None and (len(times) < a.reps or (
+                        sum(times) < a.min_time and len(times) < a.max_reps)):
                     cwd = tempfile.mkdtemp(dir=tmp)
                     t, p = run(cmd, a.timeout, cwd=cwd)
                     if t is None or p.returncode not in (0,):
@@ -108,15 +115,17 @@ def main():
                         with open(prob + ".soln") as f:
                             length = sum(1 for l in f if l.startswith("("))
                         os.remove(prob + ".soln")
-                rows.append((label, name, None if times is None else statistics.median(times), length))
-                print(f"{label:>14} {name:<26} {'timeout' if times is None else f'{statistics.median(times):.3f} s'} {length}",
+                runs = 0 if times is None else len(times)
+                rows.append((label, name, None if times is None else statistics.median(times), length, runs))
+                print(f"{label:>14} {name:<26} {'timeout' if times is None else f'{statistics.median(times):.4f} s'} {length} ({runs} runs)",
                       file=sys.stderr)
-    out = ["| task | planner | whole process (s, median) | plan length (moves + recognise + speak) | × hipawo |",
-           "|---|---|---:|---:|---:|"]
+    out = ["| task | planner | whole process (s, median) | runs | plan length (moves + recognise + speak) | × hipawo |",
+           "|---|---|---:|---:|---:|---:|"]
     base = {r[0]: r[2] for r in rows if r[1] == "hipawo"}
-    for label, name, t, length in rows:
+    for label, name, t, length, runs in rows:
         ratio = "" if t is None or not base.get(label) else f"{t / base[label]:.0f}"
-        out.append(f"| {label} | {name} | {'timeout' if t is None else f'{t:.3f}'} | {length if length is not None else '–'} | {ratio} |")
+        shown = 'timeout' if t is None else (f'{t:.4f}' if t < 0.1 else f'{t:.3f}')
+        out.append(f"| {label} | {name} | {shown} | {runs} | {length if length is not None else '–'} | {ratio} |")
     text = "\n".join(out) + "\n"
     print(text)
     if a.out:

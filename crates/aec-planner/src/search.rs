@@ -1273,13 +1273,16 @@ impl<'a> Search<'a> {
             }
             return Threat::Yes;
         }
-        let key = (ev.term_id, link.term_id, link.positive);
-        let (at, from, to) = (ev.end, link.from, link.to);
+        let (at, from, to, positive) = (ev.end, link.from, link.to, link.positive);
+        let key = (ev.term_id, link.term_id, positive);
         let affects = match self.affects_memo.get(&key) {
             Some(&a) => a,
             None => {
-                let (action, fluent) = (ev.action.clone(), link.fluent.clone());
-                let a = self.may_affect(&action, &fluent, link.positive);
+                let (action, fluent) = (
+                    self.r.events[e as usize].action.clone(),
+                    self.r.links[l as usize].fluent.clone(),
+                );
+                let a = self.may_affect(&action, &fluent, positive);
                 self.affects_memo.insert(key, a);
                 a
             }
@@ -1346,6 +1349,13 @@ impl<'a> Search<'a> {
         if at == from || at == to {
             return Threat::No;
         }
+        // An event ordered outside the interval is no threat whatever it does: that test
+        // first, before matching its effects (the orderings only grow, the matching may
+        // bind variables).
+        if r.precedes(at, from) || r.precedes(to, at) {
+            return Threat::No;
+        }
+        let (ev, link) = (&r.events[e as usize], &r.links[l as usize]);
         let wanted = if link.positive {
             EffectKind::Terminates
         } else {
@@ -1379,10 +1389,6 @@ impl<'a> Search<'a> {
             if verdict == Threat::Maybe {
                 result = Threat::Maybe;
             }
-        }
-        // Only an event that could affect the fluent needs the (costlier) ordering test.
-        if result != Threat::No && (self.r.precedes(at, from) || self.r.precedes(to, at)) {
-            return Threat::No;
         }
         result
     }

@@ -225,8 +225,8 @@ struct Solutions {
     count: usize,
 }
 
-/// Where the search was, to undo to: bindings, residue, and the lengths of the goal
-/// cells and `HoldsAt` alternatives made so far.
+/// Where the search was, to undo to: bindings, residue, and how many goal cells,
+/// `HoldsAt` alternatives and undecided threat pairs there were.
 #[derive(Copy, Clone)]
 struct SearchMark {
     bindings: Mark,
@@ -1273,16 +1273,13 @@ impl<'a> Search<'a> {
             }
             return Threat::Yes;
         }
-        let (at, from, to, positive) = (ev.end, link.from, link.to, link.positive);
-        let key = (ev.term_id, link.term_id, positive);
+        let key = (ev.term_id, link.term_id, link.positive);
+        let (at, from, to) = (ev.end, link.from, link.to);
         let affects = match self.affects_memo.get(&key) {
             Some(&a) => a,
             None => {
-                let (action, fluent) = (
-                    self.r.events[e as usize].action.clone(),
-                    self.r.links[l as usize].fluent.clone(),
-                );
-                let a = self.may_affect(&action, &fluent, positive);
+                let (action, fluent) = (ev.action.clone(), link.fluent.clone());
+                let a = self.may_affect(&action, &fluent, link.positive);
                 self.affects_memo.insert(key, a);
                 a
             }

@@ -148,6 +148,18 @@ impl Bindings {
         self.trail.push(v.0);
     }
 
+    /// `t` followed through the bindings, as a term that stays valid while the store
+    /// changes: `t` itself unless it is a variable, whose value is copied out into `slot`
+    /// (for a compound term: one reference count). Only a variable's value lives in the
+    /// store, so only it needs copying.
+    #[inline]
+    fn outside<'t>(&self, t: &'t Term, slot: &'t mut Option<Term>) -> &'t Term {
+        match t {
+            Term::Var(_) => slot.insert(self.deref(t).clone()),
+            _ => t,
+        }
+    }
+
     /// Whether variable `v` occurs in `t` (under the current bindings).
     fn occurs(&self, v: Var, t: &Term) -> bool {
         match self.deref(t) {
@@ -160,23 +172,9 @@ impl Bindings {
     /// Unifies two run-time terms, with occurs check. On failure some bindings may have
     /// been made: undo to a mark taken before.
     pub fn unify(&mut self, a: &Term, b: &Term) -> bool {
-        // Only a variable's value lives in the store, and only it must be copied out
-        // (for a compound term: one reference count) before the store is changed.
-        let (a_value, b_value);
-        let a = match a {
-            Term::Var(_) => {
-                a_value = self.deref(a).clone();
-                &a_value
-            }
-            _ => a,
-        };
-        let b = match b {
-            Term::Var(_) => {
-                b_value = self.deref(b).clone();
-                &b_value
-            }
-            _ => b,
-        };
+        let (mut a_value, mut b_value) = (None, None);
+        let a = self.outside(a, &mut a_value);
+        let b = self.outside(b, &mut b_value);
         match (a, b) {
             (Term::Var(x), Term::Var(y)) if x == y => true,
             (Term::Var(x), other) | (other, Term::Var(x)) => {
@@ -207,16 +205,8 @@ impl Bindings {
                 }
             },
             Term::App(f, pargs) => {
-                // As in `unify`: only a variable's value is copied out of the store.
-                let t_value;
-                let t = match t {
-                    Term::Var(_) => {
-                        t_value = self.deref(t).clone();
-                        &t_value
-                    }
-                    _ => t,
-                };
-                match t {
+                let mut t_value = None;
+                match self.outside(t, &mut t_value) {
                     Term::App(g, targs) => {
                         f == g
                             && pargs.len() == targs.len()

@@ -317,3 +317,28 @@ fn a_goal_with_a_variable_is_any_instance() {
     let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
     assert!(outcome.plan().is_none(), "{}", outcome.status());
 }
+
+/// `Use(X)` spends `P(X)`; the goal wants `P(a)` kept, something used, and the used
+/// thing `Ok`. When `Use(X)` is abduced its argument is still open, so its threat to the
+/// protected `P(a)` is only possible (it is one if X = a); `Ok(X)` then binds X = a first
+/// (the initial state's order), which makes it a real threat that no ordering can resolve.
+const SPEND: &str = r#"(
+    fluents: ["P(thing)", "Used(thing)", "Ok(thing)"],
+    primitives: ["Use(thing)"],
+    axioms: [
+        "Initiates(Use(X), Used(X), T)",
+        "Terminates(Use(X), P(X), T)",
+    ],
+    initially: ["P(a)", "Ok(a)", "Ok(b)"],
+    goal: ["P(a)", "Used(X)", "Ok(X)"],
+)"#;
+
+#[test]
+fn a_threat_undecided_when_found_is_resolved_before_the_plan_is_accepted() {
+    let d = load_str(SPEND, Path::new("spend.ron"), "spend").unwrap();
+    // `solve` replays the plan and asserts that no complete candidate failed its replay:
+    // the threat of Use(a) to P(a), possible when Use was abduced and real once Ok(X)
+    // chose X = a, is found by the search itself, which then tries X = b.
+    let (plan, _) = solve(&d);
+    assert_eq!(texts(&plan), ["Use(b)"]);
+}

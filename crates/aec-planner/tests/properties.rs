@@ -78,7 +78,10 @@ proptest! {
     fn flat_plan_found_iff_reachable_within_cap((n, edges, goal) in graph()) {
         let d = domain(&edges, goal, false);
         let config = Config { max_depth: CAP, max_steps: Some(5_000_000), ..Config::default() };
-        let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+        let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
+        // Every threat is found and ordered away during the search: no complete candidate
+        // fails the replay (a missed threat would show here first).
+        prop_assert_eq!(stats.validation_failures, 0);
         let dist = distance(n, &edges, 0, goal);
         match (&outcome, dist) {
             (Outcome::Found(p), Some(k)) if k <= CAP => {
@@ -97,7 +100,8 @@ proptest! {
     fn compound_plan_found_iff_reachable((n, edges, goal) in graph()) {
         let d = domain(&edges, goal, true);
         let config = Config { max_depth: 2, max_steps: Some(5_000_000), ..Config::default() };
-        let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+        let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
+        prop_assert_eq!(stats.validation_failures, 0);
         let dist = distance(n, &edges, 0, goal);
         match (&outcome, dist) {
             (Outcome::Found(p), Some(_)) => {

@@ -112,6 +112,7 @@ impl<'t> Planner<'t> {
             pending: Vec::with_capacity(16),
             holds_alts: Vec::with_capacity(64),
             maybe: Vec::new(),
+            unsettled: false,
             bound: 0,
             hit_depth: false,
             hit_events: false,
@@ -273,11 +274,17 @@ struct Search<'a> {
     pending: Vec<Goal>,
     /// The alternatives of the `HoldsAt` goals being tried, cut back like `cells`.
     holds_alts: Vec<HoldsAlt>,
-    /// The (link, event) pairs whose threat check answered `Maybe`, cut back like
-    /// `cells`. Every other pair checked is settled: a threat was resolved by an
-    /// ordering, and `No` stays `No` as bindings and orderings only grow (a check made
-    /// after a choice point is made again when the search backtracks to it).
+    /// The (link, event) pairs whose threat check is not settled, cut back like `cells`:
+    /// those that answered `Maybe`, and those that answered `No` only because an effect
+    /// axiom's static conditions failed while variables were open (a negation or a `!=`
+    /// may hold once they are bound). Every other pair checked is settled: a threat was
+    /// resolved by an ordering, and the other `No`s (no match, ordered outside the
+    /// interval, the known effects of ground terms) stay `No` as bindings and orderings
+    /// only grow (a check made after a choice point is made again when the search
+    /// backtracks to it).
     maybe: Vec<(LinkId, EventId)>,
+    /// Set by a threat check whose `No` is not settled (see `maybe`).
+    unsettled: bool,
     bound: usize,
     hit_depth: bool,
     hit_events: bool,
@@ -1226,9 +1233,11 @@ impl<'a> Search<'a> {
     /// Checks event `e` against link `l`: a threat is to be resolved next (a pending
     /// goal), a possible one is left for when the plan is otherwise complete.
     fn check_pair(&mut self, e: EventId, l: LinkId) {
+        self.unsettled = false;
         match self.threat(e, l) {
             Threat::Yes => self.pending.push(Goal::Resolve(e, l)),
             Threat::Maybe => self.maybe.push((l, e)),
+            Threat::No if self.unsettled => self.maybe.push((l, e)),
             Threat::No => {}
         }
     }
@@ -1339,6 +1348,7 @@ impl<'a> Search<'a> {
             b,
             env,
             stats,
+            unsettled,
             ..
         } = self;
         let (ev, link) = (&r.events[e as usize], &r.links[l as usize]);
@@ -1373,7 +1383,11 @@ impl<'a> Search<'a> {
                 Threat::No
             } else {
                 match (statics_hold(theory, b, stats, &ax.body, env), bound_runtime) {
-                    (false, _) => Threat::No,
+                    (false, _) => {
+                        // Under the open variables: it may hold once they are bound.
+                        *unsettled = true;
+                        Threat::No
+                    }
                     (true, true) => Threat::Maybe,
                     (true, false) => Threat::Yes,
                 }

@@ -342,3 +342,24 @@ fn a_threat_undecided_when_found_is_resolved_before_the_plan_is_accepted() {
     let (plan, _) = solve(&d);
     assert_eq!(texts(&plan), ["Use(b)"]);
 }
+
+/// As [`SPEND`], but whether `Use(X)` spends `P(a)` is a static condition, `X != b`: it
+/// fails while X is open (an open X equals b), so the threat check first answers no —
+/// an answer that is not final, because the condition holds once X = a.
+const SPEND_UNLESS_B: &str = r#"(
+    fluents: ["P(thing)", "Used(thing)", "Ok(thing)"],
+    primitives: ["Use(thing)"],
+    axioms: [
+        "Initiates(Use(X), Used(X), T)",
+        "Terminates(Use(X), P(a), T) <- X != b",
+    ],
+    initially: ["P(a)", "Ok(a)", "Ok(b)"],
+    goal: ["P(a)", "Used(X)", "Ok(X)"],
+)"#;
+
+#[test]
+fn a_no_threat_answer_under_open_variables_is_checked_again() {
+    let d = load_str(SPEND_UNLESS_B, Path::new("spend.ron"), "spend").unwrap();
+    let (plan, _) = solve(&d);
+    assert_eq!(texts(&plan), ["Use(b)"]);
+}

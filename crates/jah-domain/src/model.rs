@@ -170,25 +170,16 @@ impl WorldModel {
         };
 
         // L1: the spaces, split into connected pieces.
-        let space_of: Vec<usize> = w
-            .nodes
-            .iter()
-            .map(|v| world.space(&v.space).expect("checked world"))
-            .collect();
+        let space_of: Vec<usize> = world.node_space.iter().map(|&s| s as usize).collect();
         let space_names: Vec<String> = w.spaces.iter().map(|s| s.name.clone()).collect();
         let (spaces, space_origin) =
             pieces(n, &space_of, &space_names, &nodes.neighbours, &mut splits);
 
         // L2: rooms, over space pieces, split likewise.
         let room_names: Vec<String> = w.rooms.clone();
-        let room_index: FxHashMap<&str, usize> = room_names
-            .iter()
-            .enumerate()
-            .map(|(i, r)| (r.as_str(), i))
-            .collect();
         let room_of_piece: Vec<usize> = space_origin
             .iter()
-            .map(|&s| room_index[w.spaces[s].room.as_str()])
+            .map(|&s| world.space_room[s] as usize)
             .collect();
         let piece_neighbours = neighbours_of(&spaces.of_node, spaces.len(), &nodes.neighbours);
         let (rooms_over_pieces, room_origin) = pieces(
@@ -217,9 +208,9 @@ impl WorldModel {
             (vec!["building".to_owned()], vec![0; room_names.len()])
         } else {
             let mut of = vec![0; room_names.len()];
-            for (f, floor) in w.floors.iter().enumerate() {
-                for r in &floor.rooms {
-                    of[room_index[r.as_str()]] = f;
+            for (f, rooms) in world.floor_rooms.iter().enumerate() {
+                for &r in rooms {
+                    of[r as usize] = f;
                 }
             }
             (w.floors.iter().map(|f| f.name.clone()).collect(), of)
@@ -261,14 +252,10 @@ impl WorldModel {
         let object_list: Vec<(String, u32)> = w
             .objects
             .iter()
-            .map(|o| {
-                (
-                    o.name.clone(),
-                    world.node(&o.node).expect("checked world") as u32,
-                )
-            })
+            .zip(&world.object_node)
+            .map(|(o, &n)| (o.name.clone(), n))
             .collect();
-        let start = world.node(&w.robot.node).expect("checked world") as u32;
+        let start = world.robot_node;
         let heading = w.robot.heading;
         WorldModel {
             objects: object_list.iter().cloned().collect(),

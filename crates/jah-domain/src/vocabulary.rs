@@ -485,16 +485,19 @@ pub(crate) struct Region {
     nodes: Vec<u32>,
 }
 
-/// Node → position in the region: a table when the region is most of the world, a map
-/// when it is a small part of it.
+/// Node → position in the region: the node itself when the region is the whole world
+/// (of that many nodes), a table when it is most of it, a map when it is a small part.
 enum LocalIndex {
+    Whole(u32),
     Dense(Vec<u32>),
     Sparse(FxHashMap<u32, u32>),
 }
 
 impl LocalIndex {
+    #[inline]
     fn get(&self, n: u32) -> Option<u32> {
         match self {
+            LocalIndex::Whole(count) => (n < *count).then_some(n),
             LocalIndex::Dense(v) => v.get(n as usize).copied().filter(|&i| i != u32::MAX),
             LocalIndex::Sparse(m) => m.get(&n).copied(),
         }
@@ -503,6 +506,14 @@ impl LocalIndex {
 
 impl Region {
     fn new(model: &WorldModel, level: usize, elements: &[u32]) -> Region {
+        // `elements` are ascending and distinct: all of them are the whole world.
+        if elements.len() == model.levels[level].len() {
+            let count = model.node_count() as u32;
+            return Region {
+                local: LocalIndex::Whole(count),
+                nodes: (0..count).collect(),
+            };
+        }
         let mut nodes = Vec::new();
         for &e in elements {
             nodes.extend_from_slice(&model.levels[level].members[e as usize]);
@@ -548,6 +559,27 @@ impl Region {
 
     /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
     fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
+        // One loop per kind of index, so that the whole world's needs no look-up.
+        match &self.local {
+            LocalIndex::Whole(count) => {
+                let count = *count;
+                self.dijkstra_with(model, seeds, |n| (n < count).then_some(n))
+            }
+            LocalIndex::Dense(v) => self.dijkstra_with(model, seeds, |n| {
+                v.get(n as usize).copied().filter(|&i| i != u32::MAX)
+            }),
+            LocalIndex::Sparse(m) => self.dijkstra_with(model, seeds, |n| m.get(&n).copied()),
+        }
+    }
+
+    /// [`Region::dijkstra_seeded`] with `position` for [`Region::position`].
+    #[inline]
+    fn dijkstra_with(
+        &self,
+        model: &WorldModel,
+        seeds: &[(u32, f64)],
+        position: impl Fn(u32) -> Option<u32>,
+    ) -> Vec<f64> {
         // Keys are the distances' bits: for the non-negative numbers here they order as
         // the numbers do. Which of two equally near nodes is settled first does not change
         // any distance.
@@ -555,7 +587,7 @@ impl Region {
         let mut heap = BinaryHeap::new();
         for &(s, c) in seeds {
             debug_assert!(c >= 0.0, "a seed's cost is a distance");
-            if let Some(i) = self.local.get(s)
+            if let Some(i) = position(s)
                 && c < d[i as usize]
             {
                 d[i as usize] = c;
@@ -568,7 +600,7 @@ impl Region {
                 continue;
             }
             for &(m, w) in &model.edges[self.nodes[i as usize] as usize] {
-                if let Some(j) = self.local.get(m) {
+                if let Some(j) = position(m) {
                     let nd = dist + w;
                     if nd < d[j as usize] {
                         d[j as usize] = nd;

@@ -8,7 +8,6 @@
 
 use crate::error::parse_ron;
 use crate::error::{FileError, locate_quoted};
-use rustc_hash::FxHashMap as HashMap;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -122,34 +121,45 @@ impl Format {
     }
 }
 
-/// A world with its derived relations: indices by name, adjacency, entry nodes.
+/// A world with its derived relations: indices by name, every reference resolved to an
+/// index, adjacency, entry nodes.
 #[derive(Clone, Debug)]
 pub struct CheckedWorld {
     /// The world as read.
     pub world: World,
-    node_index: HashMap<String, usize>,
-    space_index: HashMap<String, usize>,
+    node_index: NameIndex,
+    space_index: NameIndex,
     /// Neighbours of each node (by index), in edge order.
     pub adjacency: Vec<Vec<usize>>,
+    /// Each node's space, by index into `world.spaces`.
+    pub node_space: Vec<u32>,
+    /// Each space's room, by index into `world.rooms`.
+    pub space_room: Vec<u32>,
+    /// Each floor's rooms, by index into `world.rooms`.
+    pub floor_rooms: Vec<Vec<u32>>,
+    /// Each object's node, by index into `world.nodes`.
+    pub object_node: Vec<u32>,
+    /// The robot's start node, by index into `world.nodes`.
+    pub robot_node: u32,
 }
 
 impl CheckedWorld {
     /// Index of the node called `name`.
     pub fn node(&self, name: &str) -> Option<usize> {
-        self.node_index.get(name).copied()
+        self.node_index
+            .get(name, |i| self.world.nodes[i].name.as_str())
     }
 
     /// Index of the space called `name`.
     pub fn space(&self, name: &str) -> Option<usize> {
-        self.space_index.get(name).copied()
+        self.space_index
+            .get(name, |i| self.world.spaces[i].name.as_str())
     }
 
     /// Whether node `i` is an entry node: it has a neighbour in another space.
     pub fn is_entry(&self, i: usize) -> bool {
-        let s = &self.world.nodes[i].space;
-        self.adjacency[i]
-            .iter()
-            .any(|&j| &self.world.nodes[j].space != s)
+        let s = self.node_space[i];
+        self.adjacency[i].iter().any(|&j| self.node_space[j] != s)
     }
 
     /// The entry nodes, in node order.
@@ -158,6 +168,64 @@ impl CheckedWorld {
             .filter(|&i| self.is_entry(i))
             .collect()
     }
+}
+
+/// Positions in a list of names by name, holding no copy of the names: the list is given
+/// to each look-up.
+#[derive(Clone, Debug, Default)]
+struct NameIndex(hashbrown::HashTable<u32>);
+
+fn name_hash(name: &str) -> u64 {
+    use std::hash::BuildHasher;
+    rustc_hash::FxBuildHasher.hash_one(name)
+}
+
+impl NameIndex {
+    /// The index of the `count` names `name(0)`, `name(1)`, …; `Err(i)` if `name(i)` is
+    /// the first that came before.
+    fn new<'a>(count: usize, name: impl Fn(usize) -> &'a str) -> Result<NameIndex, usize> {
+        let mut table = hashbrown::HashTable::with_capacity(count);
+        for i in 0..count {
+            let n = name(i);
+            match table.entry(
+                name_hash(n),
+                |&j| name(j as usize) == n,
+                |&j| name_hash(name(j as usize)),
+            ) {
+                hashbrown::hash_table::Entry::Occupied(_) => return Err(i),
+                hashbrown::hash_table::Entry::Vacant(slot) => {
+                    slot.insert(i as u32);
+                }
+            }
+        }
+        Ok(NameIndex(table))
+    }
+
+    /// The position of `n` in the list `name` gives.
+    fn get<'a>(&self, n: &str, name: impl Fn(usize) -> &'a str) -> Option<usize> {
+        self.0
+            .find(name_hash(n), |&j| name(j as usize) == n)
+            .map(|&j| j as usize)
+    }
+}
+
+/// A world's references as indices, when its file gives them so (a version-2 binary
+/// file; [`crate::world_binary`]): the names in the [`World`] are those the indices point
+/// to, and every index is in range.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct References {
+    /// Each space's room.
+    pub space_room: Vec<u32>,
+    /// Each node's space.
+    pub node_space: Vec<u32>,
+    /// Each edge's two nodes.
+    pub edges: Vec<(u32, u32)>,
+    /// Each object's node.
+    pub object_node: Vec<u32>,
+    /// The robot's node.
+    pub robot_node: u32,
+    /// Each floor's rooms.
+    pub floor_rooms: Vec<Vec<u32>>,
 }
 
 /// Parses a world from text in `format`; `path` is used in messages.
@@ -183,9 +251,9 @@ pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWor
 /// Reads a world from its binary form; `path` is used in messages (which have no line
 /// and column: there are none in the binary form).
 pub fn decode_world(bytes: &[u8], path: &Path) -> Result<CheckedWorld, WorldError> {
-    let (world, edges) =
+    let (world, references) =
         crate::world_binary::decode_indexed(bytes).map_err(|m| FileError::whole(path, m))?;
-    check_resolved(world, "", path, edges.as_deref())
+    check_resolved(world, "", path, references)
 }
 
 /// Reads a world file (`.ron`, `.json` or `.hwb`).
@@ -236,14 +304,12 @@ fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldErr
     check_resolved(world, text, path, None)
 }
 
-/// [`check`], with the edges' nodes given by index when they are known (a version-2
-/// binary file names them so): `edge_nodes[k]` are the indices of the nodes `edges[k]`
-/// names.
+/// [`check`], with the references given by index when the file gives them so.
 fn check_resolved(
     world: World,
     text: &str,
     path: &Path,
-    edge_nodes: Option<&[(u32, u32)]>,
+    references: Option<References>,
 ) -> Result<CheckedWorld, WorldError> {
     let error_at = |section: &str, name: &str, message: String| {
         let (line, column) = locate_quoted(text, Some(section), name, 0);
@@ -254,93 +320,157 @@ fn check_resolved(
             message,
         }
     };
-    /// The index of `names`, or the first name given twice.
-    fn index_of<'a>(
-        names: impl ExactSizeIterator<Item = &'a str>,
+    // Every list's names are unique (the error points at a name's second occurrence);
+    // the rooms', spaces' and nodes' indexes are kept.
+    fn unique<'a>(
+        count: usize,
+        name: &dyn Fn(usize) -> &'a str,
         what: &str,
-    ) -> Result<HashMap<String, usize>, (String, String, usize)> {
-        let mut index = HashMap::with_capacity_and_hasher(names.len(), Default::default());
-        for (i, n) in names.enumerate() {
-            if index.insert(n.to_owned(), i).is_some() {
-                return Err((n.to_owned(), format!("{what} `{n}` is defined twice"), 1));
+        (text, section, path): (&str, &str, &Path),
+    ) -> Result<NameIndex, WorldError> {
+        NameIndex::new(count, name).map_err(|i| {
+            let n = name(i);
+            let (line, column) = locate_quoted(text, Some(section), n, 1);
+            WorldError {
+                file: path.to_owned(),
+                line,
+                column,
+                message: format!("{what} `{n}` is defined twice"),
             }
-        }
-        Ok(index)
+        })
     }
-    let duplicate = |(name, message, nth): (String, String, usize), section: &str| {
-        let (line, column) = locate_quoted(text, Some(section), &name, nth);
-        WorldError {
-            file: path.to_owned(),
-            line,
-            column,
-            message,
-        }
+    let rooms = unique(
+        world.rooms.len(),
+        &|i| &world.rooms[i],
+        "room",
+        (text, "rooms", path),
+    )?;
+    let space_index = unique(
+        world.spaces.len(),
+        &|i| &world.spaces[i].name,
+        "space",
+        (text, "spaces", path),
+    )?;
+    let node_index = unique(
+        world.nodes.len(),
+        &|i| &world.nodes[i].name,
+        "node",
+        (text, "nodes", path),
+    )?;
+    unique(
+        world.objects.len(),
+        &|i| &world.objects[i].name,
+        "object",
+        (text, "objects", path),
+    )?;
+    unique(
+        world.floors.len(),
+        &|i| &world.floors[i].name,
+        "floor",
+        (text, "floors", path),
+    )?;
+    let room = |n: &str| rooms.get(n, |i| &world.rooms[i]).map(|i| i as u32);
+    let node = |n: &str| {
+        node_index
+            .get(n, |i| &world.nodes[i].name)
+            .map(|i| i as u32)
     };
-    // Every list's names are unique; the rooms', spaces' and nodes' indexes are kept.
-    let rooms = index_of(world.rooms.iter().map(String::as_str), "room")
-        .map_err(|e| duplicate(e, "rooms"))?;
-    let space_index = index_of(world.spaces.iter().map(|s| s.name.as_str()), "space")
-        .map_err(|e| duplicate(e, "spaces"))?;
-    let node_index = index_of(world.nodes.iter().map(|n| n.name.as_str()), "node")
-        .map_err(|e| duplicate(e, "nodes"))?;
-    index_of(world.objects.iter().map(|o| o.name.as_str()), "object")
-        .map_err(|e| duplicate(e, "objects"))?;
-    index_of(world.floors.iter().map(|f| f.name.as_str()), "floor")
-        .map_err(|e| duplicate(e, "floors"))?;
-    for s in &world.spaces {
-        if !rooms.contains_key(s.room.as_str()) {
-            return Err(error_at(
-                "spaces",
-                &s.room,
-                format!(
-                    "space `{}` is in room `{}`, which is not in `rooms`",
-                    s.name, s.room
-                ),
-            ));
+    let (space_room, node_space, edges, object_node, robot_node, floor_rooms) = match references {
+        Some(r) => (
+            r.space_room,
+            r.node_space,
+            Some(r.edges),
+            r.object_node,
+            Some(r.robot_node),
+            Some(r.floor_rooms),
+        ),
+        None => Default::default(),
+    };
+
+    let space_room = if space_room.len() == world.spaces.len() {
+        space_room
+    } else {
+        let mut out = Vec::with_capacity(world.spaces.len());
+        for s in &world.spaces {
+            out.push(room(&s.room).ok_or_else(|| {
+                error_at(
+                    "spaces",
+                    &s.room,
+                    format!(
+                        "space `{}` is in room `{}`, which is not in `rooms`",
+                        s.name, s.room
+                    ),
+                )
+            })?);
         }
-    }
-    if !world.floors.is_empty() {
-        let mut floor_of: HashMap<&str, &str> = HashMap::default();
-        for f in &world.floors {
-            for r in &f.rooms {
-                if !rooms.contains_key(r.as_str()) {
-                    return Err(error_at(
+        out
+    };
+
+    // Each floor's rooms exist, and every room is on exactly one floor.
+    let given_floors = floor_rooms.filter(|f| f.len() == world.floors.len());
+    let mut floor_rooms = Vec::with_capacity(world.floors.len());
+    let mut floor_of = vec![u32::MAX; world.rooms.len()];
+    for (fi, f) in world.floors.iter().enumerate() {
+        let mut list = Vec::with_capacity(f.rooms.len());
+        for (k, r) in f.rooms.iter().enumerate() {
+            let ri = match &given_floors {
+                Some(given) => given[fi][k],
+                None => room(r).ok_or_else(|| {
+                    error_at(
                         "floors",
                         r,
                         format!("floor `{}` has room `{r}`, which is not in `rooms`", f.name),
-                    ));
-                }
-                if let Some(other) = floor_of.insert(r, &f.name) {
-                    return Err(error_at(
-                        "floors",
-                        &f.name,
-                        format!("room `{r}` is on floor `{other}` and on floor `{}`", f.name),
-                    ));
-                }
+                    )
+                })?,
+            };
+            let other = std::mem::replace(&mut floor_of[ri as usize], fi as u32);
+            if other != u32::MAX {
+                return Err(error_at(
+                    "floors",
+                    &f.name,
+                    format!(
+                        "room `{r}` is on floor `{}` and on floor `{}`",
+                        world.floors[other as usize].name, f.name
+                    ),
+                ));
             }
+            list.push(ri);
         }
-        if let Some(r) = world
-            .rooms
-            .iter()
-            .find(|r| !floor_of.contains_key(r.as_str()))
-        {
-            return Err(error_at(
-                "rooms",
-                r,
-                format!("room `{r}` is on no floor (with `floors`, every room is on one)"),
-            ));
-        }
+        floor_rooms.push(list);
     }
+    if !world.floors.is_empty()
+        && let Some(r) = floor_of.iter().position(|&f| f == u32::MAX)
+    {
+        let r = &world.rooms[r];
+        return Err(error_at(
+            "rooms",
+            r,
+            format!("room `{r}` is on no floor (with `floors`, every room is on one)"),
+        ));
+    }
+
+    let resolved_spaces = node_space.len() == world.nodes.len();
+    let mut spaces_out = Vec::with_capacity(if resolved_spaces {
+        0
+    } else {
+        world.nodes.len()
+    });
     for n in &world.nodes {
-        if !space_index.contains_key(&n.space) {
-            return Err(error_at(
-                "nodes",
-                &n.space,
-                format!(
-                    "node `{}` is in space `{}`, which is not in `spaces`",
-                    n.name, n.space
-                ),
-            ));
+        if !resolved_spaces {
+            spaces_out.push(
+                space_index
+                    .get(&n.space, |i| &world.spaces[i].name)
+                    .ok_or_else(|| {
+                        error_at(
+                            "nodes",
+                            &n.space,
+                            format!(
+                                "node `{}` is in space `{}`, which is not in `spaces`",
+                                n.name, n.space
+                            ),
+                        )
+                    })? as u32,
+            );
         }
         if !(n.x.is_finite() && n.y.is_finite()) {
             return Err(error_at(
@@ -353,26 +483,27 @@ fn check_resolved(
             ));
         }
     }
+    let node_space = if resolved_spaces {
+        node_space
+    } else {
+        spaces_out
+    };
+
     let mut adjacency = vec![Vec::new(); world.nodes.len()];
     for (k, (a, b)) in world.edges.iter().enumerate() {
-        let (ia, ib) = if let Some(&(ia, ib)) = edge_nodes.and_then(|e| e.get(k)) {
+        let (ia, ib) = if let Some(&(ia, ib)) = edges.as_ref().and_then(|e| e.get(k)) {
             (ia as usize, ib as usize)
         } else {
-            let ia = *node_index.get(a).ok_or_else(|| {
+            let missing = |n: &String| {
                 error_at(
                     "edges",
-                    a,
-                    format!("edge ({a}, {b}) names node `{a}`, which is not in `nodes`"),
+                    n,
+                    format!("edge ({a}, {b}) names node `{n}`, which is not in `nodes`"),
                 )
-            })?;
-            let ib = *node_index.get(b).ok_or_else(|| {
-                error_at(
-                    "edges",
-                    b,
-                    format!("edge ({a}, {b}) names node `{b}`, which is not in `nodes`"),
-                )
-            })?;
-            (ia, ib)
+            };
+            let ia = node(a).ok_or_else(|| missing(a))?;
+            let ib = node(b).ok_or_else(|| missing(b))?;
+            (ia as usize, ib as usize)
         };
         if ia == ib {
             return Err(error_at(
@@ -386,28 +517,38 @@ fn check_resolved(
             adjacency[ib].push(ia);
         }
     }
-    for o in &world.objects {
-        if !node_index.contains_key(&o.node) {
-            return Err(error_at(
-                "objects",
-                &o.node,
-                format!(
-                    "object `{}` is at node `{}`, which is not in `nodes`",
-                    o.name, o.node
-                ),
-            ));
+
+    let object_node = if object_node.len() == world.objects.len() {
+        object_node
+    } else {
+        let mut out = Vec::with_capacity(world.objects.len());
+        for o in &world.objects {
+            out.push(node(&o.node).ok_or_else(|| {
+                error_at(
+                    "objects",
+                    &o.node,
+                    format!(
+                        "object `{}` is at node `{}`, which is not in `nodes`",
+                        o.name, o.node
+                    ),
+                )
+            })?);
         }
-    }
-    if !node_index.contains_key(&world.robot.node) {
-        return Err(error_at(
-            "robot",
-            &world.robot.node,
-            format!(
-                "the robot starts at node `{}`, which is not in `nodes`",
-                world.robot.node
-            ),
-        ));
-    }
+        out
+    };
+    let robot_node = match robot_node {
+        Some(r) => r,
+        None => node(&world.robot.node).ok_or_else(|| {
+            error_at(
+                "robot",
+                &world.robot.node,
+                format!(
+                    "the robot starts at node `{}`, which is not in `nodes`",
+                    world.robot.node
+                ),
+            )
+        })?,
+    };
     if !world.robot.heading.is_finite() {
         return Err(error_at(
             "robot",
@@ -420,5 +561,10 @@ fn check_resolved(
         node_index,
         space_index,
         adjacency,
+        node_space,
+        space_room,
+        floor_rooms,
+        object_node,
+        robot_node,
     })
 }

@@ -12,7 +12,7 @@
 //! decodes, refuses trailing bytes and out-of-range indices, and then runs the same
 //! checks as for the text forms.
 
-use crate::world::{Floor, Node, Object, Robot, Space, World};
+use crate::world::{Floor, Node, Object, References, Robot, Space, World};
 use rustc_hash::FxHashMap;
 use serde::{Deserialize, Serialize};
 
@@ -182,12 +182,9 @@ pub fn decode(bytes: &[u8]) -> Result<World, String> {
     decode_indexed(bytes).map(|(w, _)| w)
 }
 
-/// Edges as the indices of their two nodes.
-pub type EdgeIndices = Vec<(u32, u32)>;
-
-/// [`decode`], and for a version-2 file the edges as node indices (the names of
-/// `World::edges` are those nodes' names).
-pub fn decode_indexed(bytes: &[u8]) -> Result<(World, Option<EdgeIndices>), String> {
+/// [`decode`], and for a version-2 file the references as indices (the names in the
+/// world are those they point to).
+pub(crate) fn decode_indexed(bytes: &[u8]) -> Result<(World, Option<References>), String> {
     let Some(rest) = bytes.strip_prefix(&MAGIC[..]) else {
         return Err(format!(
             "not a binary world file: it should start with `{}`",
@@ -196,7 +193,7 @@ pub fn decode_indexed(bytes: &[u8]) -> Result<(World, Option<EdgeIndices>), Stri
     };
     match rest.first() {
         Some(1) => take_all::<Decoded>(&rest[1..]).map(|d| (v1_world(d), None)),
-        Some(2) => v2_world(take_all(&rest[1..])?).map(|(w, e)| (w, Some(e))),
+        Some(2) => v2_world(take_all(&rest[1..])?).map(|(w, r)| (w, Some(r))),
         Some(v) => Err(format!(
             "binary world format version {v}; this hipawo reads versions 1 and {VERSION}"
         )),
@@ -240,18 +237,11 @@ fn v1_world(d: Decoded) -> World {
 }
 
 /// The world of a version-2 file, its references resolved (an index out of range is a
-/// corrupt file), and its edges by index.
-fn v2_world(d: EncodedV2<String>) -> Result<(World, EdgeIndices), String> {
-    fn name<'a, T>(
-        list: &'a [T],
-        i: u32,
-        what: &str,
-        of: impl Fn(&T) -> &String,
-    ) -> Result<&'a String, String>
-    where
-        T: 'a,
-    {
-        list.get(i as usize).map(&of).ok_or_else(|| {
+/// corrupt file), and the references by index.
+fn v2_world(d: EncodedV2<String>) -> Result<(World, References), String> {
+    /// `list[i]`, or the error that names what is missing.
+    fn at<'a, T>(list: &'a [T], i: u32, what: &str) -> Result<&'a T, String> {
+        list.get(i as usize).ok_or_else(|| {
             format!(
                 "corrupt binary world file: {what} {i} does not exist (there are {})",
                 list.len()
@@ -259,60 +249,53 @@ fn v2_world(d: EncodedV2<String>) -> Result<(World, EdgeIndices), String> {
         })
     }
     let rooms = d.rooms;
-    let spaces: Vec<Space> = d
-        .spaces
-        .into_iter()
-        .map(|(n, r)| {
-            Ok(Space {
-                name: n,
-                room: name(&rooms, r, "room", |r| r)?.clone(),
-            })
-        })
-        .collect::<Result<_, String>>()?;
-    let nodes: Vec<Node> = d
-        .nodes
-        .into_iter()
-        .map(|n| {
-            Ok(Node {
-                space: name(&spaces, n.space, "space", |s| &s.name)?.clone(),
-                name: n.name,
-                x: n.x,
-                y: n.y,
-                clearance: n.clearance,
-            })
-        })
-        .collect::<Result<_, String>>()?;
-    let node = |i: u32| name(&nodes, i, "node", |n| &n.name).cloned();
-    let edges = d
-        .edges
-        .iter()
-        .map(|&(a, b)| Ok((node(a)?, node(b)?)))
-        .collect::<Result<_, String>>()?;
-    let objects = d
-        .objects
-        .into_iter()
-        .map(|(n, at)| {
-            Ok(Object {
-                name: n,
-                node: node(at)?,
-            })
-        })
-        .collect::<Result<_, String>>()?;
+    let mut spaces = Vec::with_capacity(d.spaces.len());
+    let mut space_room = Vec::with_capacity(d.spaces.len());
+    for (name, r) in d.spaces {
+        let room = at(&rooms, r, "room")?.clone();
+        spaces.push(Space { name, room });
+        space_room.push(r);
+    }
+    let mut nodes: Vec<Node> = Vec::with_capacity(d.nodes.len());
+    let mut node_space = Vec::with_capacity(d.nodes.len());
+    for n in d.nodes {
+        nodes.push(Node {
+            space: at(&spaces, n.space, "space")?.name.clone(),
+            name: n.name,
+            x: n.x,
+            y: n.y,
+            clearance: n.clearance,
+        });
+        node_space.push(n.space);
+    }
+    let node = |i: u32| at(&nodes, i, "node").map(|n| n.name.clone());
+    let mut edges = Vec::with_capacity(d.edges.len());
+    for &(a, b) in &d.edges {
+        edges.push((node(a)?, node(b)?));
+    }
+    let mut objects = Vec::with_capacity(d.objects.len());
+    let mut object_node = Vec::with_capacity(d.objects.len());
+    for (name, n) in d.objects {
+        objects.push(Object {
+            name,
+            node: node(n)?,
+        });
+        object_node.push(n);
+    }
     let robot = Robot {
         node: node(d.robot.0)?,
         heading: d.robot.1,
     };
-    let floors = d
-        .floors
-        .into_iter()
-        .map(|(n, rs)| {
-            let rooms = rs
-                .into_iter()
-                .map(|r| name(&rooms, r, "room", |r| r).cloned())
-                .collect::<Result<_, String>>()?;
-            Ok(Floor { name: n, rooms })
-        })
-        .collect::<Result<_, String>>()?;
+    let mut floors = Vec::with_capacity(d.floors.len());
+    let mut floor_rooms = Vec::with_capacity(d.floors.len());
+    for (name, rs) in d.floors {
+        let names = rs
+            .iter()
+            .map(|&r| at(&rooms, r, "room").cloned())
+            .collect::<Result<_, String>>()?;
+        floors.push(Floor { name, rooms: names });
+        floor_rooms.push(rs);
+    }
     let world = World {
         rooms,
         spaces,
@@ -322,5 +305,13 @@ fn v2_world(d: EncodedV2<String>) -> Result<(World, EdgeIndices), String> {
         robot,
         floors,
     };
-    Ok((world, d.edges))
+    let references = References {
+        space_room,
+        node_space,
+        edges: d.edges,
+        object_node,
+        robot_node: d.robot.0,
+        floor_rooms,
+    };
+    Ok((world, references))
 }

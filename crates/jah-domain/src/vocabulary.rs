@@ -483,6 +483,10 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
 pub(crate) struct Region {
     local: LocalIndex,
     nodes: Vec<u32>,
+    /// For a part of the world, its edges by position: those of the node at position
+    /// `i` are `edges[starts[i]..starts[i + 1]]` (the whole world's are the model's).
+    starts: Vec<u32>,
+    edges: Vec<(u32, f64)>,
 }
 
 /// Node → position in the region: the node itself when the region is the whole world
@@ -512,6 +516,8 @@ impl Region {
             return Region {
                 local: LocalIndex::Whole(count),
                 nodes: (0..count).collect(),
+                starts: Vec::new(),
+                edges: Vec::new(),
             };
         }
         let mut nodes = Vec::new();
@@ -535,7 +541,23 @@ impl Region {
                     .collect(),
             )
         };
-        Region { local, nodes }
+        let mut starts = Vec::with_capacity(nodes.len() + 1);
+        let mut edges = Vec::new();
+        starts.push(0);
+        for &n in &nodes {
+            edges.extend(
+                model.edges[n as usize]
+                    .iter()
+                    .filter_map(|&(m, w)| Some((local.get(m)?, w))),
+            );
+            starts.push(edges.len() as u32);
+        }
+        Region {
+            local,
+            nodes,
+            starts,
+            edges,
+        }
     }
 
     pub(crate) fn contains(&self, n: u32) -> bool {
@@ -559,27 +581,6 @@ impl Region {
 
     /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
     fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
-        // One loop per kind of index, so that the whole world's needs no look-up.
-        match &self.local {
-            LocalIndex::Whole(count) => {
-                let count = *count;
-                self.dijkstra_with(model, seeds, |n| (n < count).then_some(n))
-            }
-            LocalIndex::Dense(v) => self.dijkstra_with(model, seeds, |n| {
-                v.get(n as usize).copied().filter(|&i| i != u32::MAX)
-            }),
-            LocalIndex::Sparse(m) => self.dijkstra_with(model, seeds, |n| m.get(&n).copied()),
-        }
-    }
-
-    /// [`Region::dijkstra_seeded`] with `position` for [`Region::position`].
-    #[inline]
-    fn dijkstra_with(
-        &self,
-        model: &WorldModel,
-        seeds: &[(u32, f64)],
-        position: impl Fn(u32) -> Option<u32>,
-    ) -> Vec<f64> {
         // Keys are the distances' bits: for the non-negative numbers here they order as
         // the numbers do. Which of two equally near nodes is settled first does not change
         // any distance.
@@ -587,25 +588,30 @@ impl Region {
         let mut heap = BinaryHeap::new();
         for &(s, c) in seeds {
             debug_assert!(c >= 0.0, "a seed's cost is a distance");
-            if let Some(i) = position(s)
+            if let Some(i) = self.local.get(s)
                 && c < d[i as usize]
             {
                 d[i as usize] = c;
                 heap.push(Reverse((c.to_bits(), i)));
             }
         }
+        let whole = matches!(self.local, LocalIndex::Whole(_));
         while let Some(Reverse((bits, i))) = heap.pop() {
             let dist = f64::from_bits(bits);
             if dist > d[i as usize] {
                 continue;
             }
-            for &(m, w) in &model.edges[self.nodes[i as usize] as usize] {
-                if let Some(j) = position(m) {
-                    let nd = dist + w;
-                    if nd < d[j as usize] {
-                        d[j as usize] = nd;
-                        heap.push(Reverse((nd.to_bits(), j)));
-                    }
+            // Positions are nodes in the whole world, whose edges are the model's.
+            let edges = if whole {
+                &model.edges[i as usize][..]
+            } else {
+                &self.edges[self.starts[i as usize] as usize..self.starts[i as usize + 1] as usize]
+            };
+            for &(j, w) in edges {
+                let nd = dist + w;
+                if nd < d[j as usize] {
+                    d[j as usize] = nd;
+                    heap.push(Reverse((nd.to_bits(), j)));
                 }
             }
         }

@@ -191,12 +191,27 @@ pub trait FactSource: Send + Sync {
     /// Appends every fact of `name/arity`, in the order they are to be tried (for goals
     /// whose first argument is unbound or compound).
     fn all_facts(&self, name: Sym, arity: usize, out: &mut Vec<Term>);
+    /// Appends the facts of `name/arity` whose second argument is `second` (a constant or
+    /// an integer): the sub-list of [`FactSource::all_facts`] with that second argument,
+    /// in its order. Returns `false`, appending nothing, if the source does not index
+    /// that predicate so (goals whose first argument is unbound then scan all facts).
+    fn facts_with_second(
+        &self,
+        _name: Sym,
+        _arity: usize,
+        _second: &Term,
+        _out: &mut Vec<Term>,
+    ) -> bool {
+        false
+    }
 }
 
 /// A predicate of a [`FactSource`], and the facts it has produced so far.
 struct OnDemand {
     source: Arc<dyn FactSource>,
     by_first: Mutex<HashMap<Key, Arc<[Term]>>>,
+    /// By the second argument, for sources that index it (`None`: one that does not).
+    by_second: Mutex<HashMap<Key, Option<Arc<[Term]>>>>,
     all: OnceLock<Arc<[Term]>>,
 }
 
@@ -205,8 +220,28 @@ impl OnDemand {
         OnDemand {
             source,
             by_first: Mutex::default(),
+            by_second: Mutex::default(),
             all: OnceLock::new(),
         }
+    }
+
+    /// The facts whose second argument has key `second`, if the source indexes them so.
+    fn facts_by_second(
+        &self,
+        (name, arity): (Sym, usize),
+        (key, term): (Key, &Term),
+    ) -> Option<Arc<[Term]>> {
+        let lock = || self.by_second.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(facts) = lock().get(&key) {
+            return facts.clone();
+        }
+        let mut out = Vec::new();
+        let facts = self
+            .source
+            .facts_with_second(name, arity, term, &mut out)
+            .then(|| Arc::<[Term]>::from(out));
+        lock().insert(key, facts.clone());
+        facts
     }
 
     /// The facts whose first argument has key `first` (all of them for `None`).
@@ -232,8 +267,8 @@ impl OnDemand {
         facts
     }
 
-    /// How many facts have been produced (counting the lists by first argument and the
-    /// whole list separately).
+    /// How many facts have been produced (counting the lists by first and by second
+    /// argument and the whole list separately).
     fn produced(&self) -> usize {
         let by_first: usize = self
             .by_first
@@ -242,7 +277,14 @@ impl OnDemand {
             .values()
             .map(|f| f.len())
             .sum();
-        by_first + self.all.get().map_or(0, |f| f.len())
+        let by_second: usize = self
+            .by_second
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .values()
+            .map(|f| f.as_ref().map_or(0, |f| f.len()))
+            .sum();
+        by_first + by_second + self.all.get().map_or(0, |f| f.len())
     }
 }
 
@@ -253,9 +295,15 @@ impl Clone for OnDemand {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .clone();
+        let by_second = self
+            .by_second
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
         OnDemand {
             source: self.source.clone(),
             by_first: Mutex::new(by_first),
+            by_second: Mutex::new(by_second),
             all: self.all.clone(),
         }
     }
@@ -456,7 +504,14 @@ impl StaticDb {
                 let Some(on_demand) = on_demand else {
                     return Ok(Flow::Continue);
                 };
-                let facts = on_demand.facts((f, n), first_key.zip(first.as_ref()));
+                let second = match first_key {
+                    None => atom.args().get(1).map(|a| b.deref(a).clone()),
+                    Some(_) => None,
+                };
+                let facts = index_key(second.as_ref(), b)
+                    .zip(second.as_ref())
+                    .and_then(|k| on_demand.facts_by_second((f, n), k))
+                    .unwrap_or_else(|| on_demand.facts((f, n), first_key.zip(first.as_ref())));
                 for fact in facts.iter() {
                     env.reset(0);
                     let mark = b.mark();

@@ -1,6 +1,7 @@
 //! The L0 facts of a sub-problem that are produced when the planner first asks for them
-//! (an [`ec_logic::statics::FactSource`]): `Dist`, `Bearing`, `Rotation` and
-//! `NextNodeToward`, by their first argument, a node.
+//! (an [`ec_logic::statics::FactSource`]): `NextNode`, `InSpace`, `Dist`, `Bearing`,
+//! `Rotation` and `NextNodeToward`, by their first argument, a node (and `NextNode` by
+//! its second too).
 //!
 //! These are most of a region's facts (`Rotation` alone is one per heading the robot can
 //! have at a node and neighbour to face), and a plan asks about the few nodes its search
@@ -44,6 +45,10 @@ pub(crate) struct Wanted {
     pub bearing: Option<Sym>,
     pub rotation: Option<Sym>,
     pub toward: Option<Sym>,
+    /// `NextNode(A, B)`: B is a neighbour of A in the region.
+    pub next: Option<Sym>,
+    /// `InSpace(A, S)`: node A is in space S.
+    pub in_parent: Option<Sym>,
 }
 
 impl Wanted {
@@ -53,6 +58,8 @@ impl Wanted {
             || self.bearing.is_some()
             || self.rotation.is_some()
             || self.toward.is_some()
+            || self.next.is_some()
+            || self.in_parent.is_some()
     }
 }
 
@@ -63,6 +70,8 @@ pub(crate) struct NodeFacts {
     /// Node constant → position in the region.
     local: FxHashMap<Sym, u32>,
     terms: Vec<Term>,
+    /// Each node's space (by position in the region), for `InSpace`.
+    parents: Vec<Term>,
     /// Each node's position (by position in the region).
     xy: Vec<(f64, f64)>,
     /// The edges of each node to neighbours in the region, in edge order.
@@ -97,6 +106,11 @@ impl NodeFacts {
         let mut local = FxHashMap::default();
         local.reserve(nodes.len());
         let mut terms = Vec::with_capacity(nodes.len());
+        let mut parents = Vec::with_capacity(if wanted.in_parent.is_some() {
+            nodes.len()
+        } else {
+            0
+        });
         let mut xy = Vec::with_capacity(nodes.len());
         let (mut edge_start, mut edges) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
         let (mut from_start, mut from) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
@@ -109,6 +123,9 @@ impl NodeFacts {
                 local.insert(s, i as u32);
             }
             terms.push(term);
+            if wanted.in_parent.is_some() {
+                parents.push(model.levels[1].terms[lv.parent[a as usize] as usize].clone());
+            }
             xy.push(model.xy[a as usize]);
             for &(b, length) in &model.edges[a as usize] {
                 let at = model.xy[b as usize];
@@ -125,6 +142,7 @@ impl NodeFacts {
             region,
             local,
             terms,
+            parents,
             xy,
             edge_start,
             edges,
@@ -173,7 +191,13 @@ impl NodeFacts {
     fn facts_at(&self, name: Sym, i: usize, t: Option<usize>, out: &mut Vec<Term>) {
         let w = self.wanted;
         let a = &self.terms[i];
-        if Some(name) == w.dist {
+        if Some(name) == w.next {
+            for e in self.edges_of(i) {
+                out.push(app(name, [a.clone(), self.term_of(e.to)]));
+            }
+        } else if Some(name) == w.in_parent {
+            out.push(app(name, [a.clone(), self.parents[i].clone()]));
+        } else if Some(name) == w.dist {
             for e in self.edges_of(i) {
                 let cm = (e.length * 100.0).round() as i64;
                 out.push(app(name, [a.clone(), self.term_of(e.to), Term::Int(cm)]));
@@ -245,10 +269,17 @@ impl NodeFacts {
     /// The predicates produced, with their arities.
     pub(crate) fn predicates(&self) -> Vec<(Sym, usize)> {
         let w = self.wanted;
-        [(w.dist, 3), (w.bearing, 3), (w.rotation, 5), (w.toward, 3)]
-            .into_iter()
-            .filter_map(|(s, n)| s.map(|s| (s, n)))
-            .collect()
+        [
+            (w.next, 2),
+            (w.in_parent, 2),
+            (w.dist, 3),
+            (w.bearing, 3),
+            (w.rotation, 5),
+            (w.toward, 3),
+        ]
+        .into_iter()
+        .filter_map(|(s, n)| s.map(|s| (s, n)))
+        .collect()
     }
 }
 
@@ -257,6 +288,26 @@ impl FactSource for NodeFacts {
         if let Some(&i) = first.as_sym().and_then(|s| self.local.get(&s)) {
             self.facts_at(name, i as usize, None, out);
         }
+    }
+
+    /// `NextNode` only: the region's edges are both ways, so the facts `NextNode(A, B)`
+    /// of a node B are B's neighbours A, ascending as in the list of all.
+    fn facts_with_second(
+        &self,
+        name: Sym,
+        _arity: usize,
+        second: &Term,
+        out: &mut Vec<Term>,
+    ) -> bool {
+        if Some(name) != self.wanted.next {
+            return false;
+        }
+        if let Some(&i) = second.as_sym().and_then(|s| self.local.get(&s)) {
+            for e in self.edges_of(i as usize) {
+                out.push(app(name, [self.term_of(e.to), second.clone()]));
+            }
+        }
+        true
     }
 
     fn all_facts(&self, name: Sym, _arity: usize, out: &mut Vec<Term>) {

@@ -191,7 +191,7 @@ pub fn update_domain_theory(
 
 /// The facts of `scope`, for the predicates `theory` declares, in the order they are to
 /// be tried; `None` if the scope's deadline passed first. (A sub-problem's theory gets
-/// the L0 ones about nodes — `Dist`, `Bearing`, `Rotation`, `NextNodeToward` — on demand
+/// the L0 ones about nodes — `NextNode`, `InSpace`, `Dist`, `Bearing`, `Rotation`, `NextNodeToward` — on demand
 /// instead.)
 pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<Term>> {
     let Facts {
@@ -238,7 +238,9 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
     // Next<K>(A, B).
     let next = format!("Next{noun}");
     let next_s = Sym::new(&next);
-    if wants(&next, 2) {
+    if wants(&next, 2) && k == 0 {
+        wanted.next = Some(next_s);
+    } else if wants(&next, 2) {
         for &a in &scope.elements {
             for &b in &lv.neighbours[a as usize] {
                 if in_scope.contains(&b) {
@@ -414,7 +416,9 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
         // In<P>(E, P).
         let in_parent = format!("In{pn}");
         let in_parent_s = Sym::new(&in_parent);
-        if wants(&in_parent, 2) {
+        if wants(&in_parent, 2) && k == 0 {
+            wanted.in_parent = Some(in_parent_s);
+        } else if wants(&in_parent, 2) {
             for &e in &scope.elements {
                 out.push(app(in_parent_s, [term(e), pterm(parent(e))]));
             }
@@ -674,11 +678,21 @@ mod tests {
 
     /// Every solution of `name(first, X, …)` (or with the first argument open), as text.
     fn answers(theory: &Theory, name: &str, arity: usize, first: Option<Term>) -> Vec<String> {
+        answers_at(theory, name, arity, first.map(|f| (0, f)))
+    }
+
+    /// The answers to `name(X1, …)` with argument `i` given by `at` (`(i, value)`).
+    fn answers_at(
+        theory: &Theory,
+        name: &str,
+        arity: usize,
+        at: Option<(usize, Term)>,
+    ) -> Vec<String> {
         use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
         let mut b = ec_logic::Bindings::new();
         let mut args: Vec<Term> = (0..arity).map(|_| b.fresh()).collect();
-        if let Some(f) = first {
-            args[0] = f;
+        if let Some((i, v)) = at {
+            args[i] = v;
         }
         let atom = Term::app(name, args);
         let mut out = Vec::new();
@@ -744,6 +758,8 @@ mod tests {
         }
         let mut asked = 0;
         for (name, arity) in [
+            ("NextNode", 2),
+            ("InSpace", 2),
             ("Dist", 3),
             ("Bearing", 3),
             ("Rotation", 5),
@@ -764,6 +780,17 @@ mod tests {
                 answers(&eager, name, arity, None)
             );
         }
+        // `NextNode(M, n)`, its first argument open: the facts by their second.
+        for n in elements.iter().chain([&outside]) {
+            let second = Some((1, model.levels[0].terms[*n as usize].clone()));
+            let want = answers_at(&eager, "NextNode", 2, second.clone());
+            asked += want.len();
+            assert_eq!(
+                answers_at(&lazy, "NextNode", 2, second),
+                want,
+                "NextNode(_, {n})"
+            );
+        }
         assert!(asked > 100, "{asked} answers compared");
         // And the facts are those of the first version, which stored them all (its code,
         // as the reference): per predicate, the same list in the same order.
@@ -775,7 +802,15 @@ mod tests {
                 .collect()
         };
         let want = reference_node_facts(&model, &scope);
-        for name in ["Dist", "Bearing", "Rotation", "NextNodeToward"] {
+        for name in [
+            "NextNode",
+            "InSpace",
+            "Dist",
+            "Bearing",
+            "Rotation",
+            "NextNodeToward",
+        ] {
+            assert!(!of(name, &want).is_empty(), "{name}");
             assert_eq!(of(name, &all), of(name, &want), "{name}");
         }
     }
@@ -820,6 +855,16 @@ mod tests {
             }
         }
         for &a in &scope.elements {
+            for &b in &lv.neighbours[a as usize] {
+                if in_scope.contains(&b) {
+                    out.push(Term::app("NextNode", [term(a), term(b)]));
+                }
+            }
+            let space = lv.parent[a as usize];
+            out.push(Term::app(
+                "InSpace",
+                [term(a), model.levels[1].terms[space as usize].clone()],
+            ));
             for &(b, w) in &model.edges[a as usize] {
                 if in_scope.contains(&b) {
                     let cm = (w * 100.0).round() as i64;

@@ -503,7 +503,7 @@ impl Run<'_> {
             LegTarget::Node(i) => arg(i).and_then(|n| m.levels[0].find(n)).map(|n| vec![n]),
             LegTarget::Space(i) => arg(i)
                 .and_then(|s| m.levels[1].find(s))
-                .map(|s| m.levels[1].members[s as usize].clone()),
+                .map(|s| m.levels[1].members[s as usize].to_vec()),
         }
     }
 
@@ -605,7 +605,7 @@ impl Run<'_> {
         let here = m.element_of(w_up, self.node);
         // The region: the current element's children, and the children of another
         // element the step names that touch them.
-        let mut elements: Vec<u32> = up.children[here as usize].clone();
+        let mut elements: Vec<u32> = up.children[here as usize].to_vec();
         let low = &m.levels[w_low];
         let mut entries = Vec::new();
         for a in step.args() {

@@ -36,6 +36,7 @@
 
 pub mod hierarchy;
 pub mod jah;
+pub mod lists;
 pub mod model;
 mod node_facts;
 pub mod vocabulary;

@@ -8,6 +8,7 @@
 //! into one element per piece, named `name`, `name#2`, `name#3`, … in the order of their
 //! lowest node; [`WorldModel::splits`] says which were.
 
+use crate::lists::Lists;
 use ec_logic::{Sym, Term};
 use rustc_hash::FxHashMap;
 use serde::Deserialize;
@@ -68,12 +69,12 @@ pub struct Elements {
     /// Each element's parent at the next level up (empty at the highest level).
     pub parent: Vec<u32>,
     /// Each element's L0 nodes, ascending.
-    pub members: Vec<Vec<u32>>,
+    pub members: Lists<u32>,
     /// Each element's neighbours: elements of the same level joined to it by an L0 edge,
     /// ascending.
-    pub neighbours: Vec<Vec<u32>>,
-    /// Each element's children at the level below, ascending (empty at L0).
-    pub children: Vec<Vec<u32>>,
+    pub neighbours: Lists<u32>,
+    /// Each element's children at the level below, ascending (none at L0).
+    pub children: Lists<u32>,
     /// Element index by name (its symbol).
     index: FxHashMap<Sym, u32>,
 }
@@ -111,7 +112,7 @@ pub struct WorldModel {
     pub xy: Vec<(f64, f64)>,
     /// Each node's neighbours with the edge length in metres, ascending by node, without
     /// duplicates or self-loops.
-    pub edges: Vec<Vec<(u32, f64)>>,
+    pub edges: Lists<(u32, f64)>,
     /// The robot's start node.
     pub start: u32,
     /// The robot's start heading, degrees.
@@ -132,22 +133,17 @@ impl WorldModel {
         let w = &world.world;
         let n = w.nodes.len();
         let xy: Vec<(f64, f64)> = w.nodes.iter().map(|v| (v.x, v.y)).collect();
-        let mut edges: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        let mut edges = Lists::with_capacity(n, world.adjacency.iter().map(Vec::len).sum());
+        let mut list: Vec<u32> = Vec::new();
         for (i, adj) in world.adjacency.iter().enumerate() {
-            let mut list: Vec<u32> = adj
-                .iter()
-                .map(|&j| j as u32)
-                .filter(|&j| j as usize != i)
-                .collect();
+            list.clear();
+            list.extend(adj.iter().map(|&j| j as u32).filter(|&j| j as usize != i));
             list.sort_unstable();
             list.dedup();
-            edges[i] = list
-                .into_iter()
-                .map(|j| {
-                    let (a, b) = (xy[i], xy[j as usize]);
-                    (j, ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt())
-                })
-                .collect();
+            edges.push(list.iter().map(|&j| {
+                let (a, b) = (xy[i], xy[j as usize]);
+                (j, ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt())
+            }));
         }
         let mut splits = Vec::new();
         Sym::reserve(n + w.spaces.len() + w.rooms.len() + w.floors.len() + 1);
@@ -161,11 +157,14 @@ impl WorldModel {
                 .collect(),
             of_node: (0..n as u32).collect(),
             parent: Vec::new(),
-            members: (0..n as u32).map(|i| vec![i]).collect(),
-            neighbours: edges
-                .iter()
-                .map(|l| l.iter().map(|e| e.0).collect())
-                .collect(),
+            members: Lists::grouped(&(0..n as u32).collect::<Vec<_>>(), n),
+            neighbours: {
+                let mut nb = Lists::with_capacity(n, edges.iter().map(<[_]>::len).sum());
+                for l in edges.iter() {
+                    nb.push(l.iter().map(|e| e.0));
+                }
+                nb
+            },
             ..Elements::default()
         };
 
@@ -237,9 +236,9 @@ impl WorldModel {
             .collect();
         let mut floors = level_over(floors_over_pieces, floor_of_node, &nodes.neighbours);
 
-        spaces.children = members_of(&nodes.parent, spaces.names.len());
-        rooms.children = members_of(&spaces.parent, rooms.names.len());
-        floors.children = members_of(&rooms.parent, floors.names.len());
+        spaces.children = Lists::grouped(&nodes.parent, spaces.names.len());
+        rooms.children = Lists::grouped(&spaces.parent, rooms.names.len());
+        floors.children = Lists::grouped(&rooms.parent, floors.names.len());
         let mut levels = [nodes, spaces, rooms, floors];
         for l in &mut levels {
             l.index = l
@@ -324,7 +323,7 @@ fn pieces(
     count: usize,
     group_of: &[usize],
     group_names: &[String],
-    adjacent: &[Vec<u32>],
+    adjacent: &Lists<u32>,
     splits: &mut Vec<String>,
 ) -> (Elements, Vec<usize>) {
     let mut piece = vec![u32::MAX; count];
@@ -360,7 +359,7 @@ fn pieces(
             }
         }
     }
-    let members = members_of(&piece, names.len());
+    let members = Lists::grouped(&piece, names.len());
     (
         Elements {
             terms: names.iter().map(|s| Term::sym(s)).collect(),
@@ -375,10 +374,10 @@ fn pieces(
 
 /// The elements of a level above spaces: the names and terms of its pieces (`over`), the
 /// element of each node, and from them the members and the neighbours.
-fn level_over(over: Elements, of_node: Vec<u32>, node_neighbours: &[Vec<u32>]) -> Elements {
+fn level_over(over: Elements, of_node: Vec<u32>, node_neighbours: &Lists<u32>) -> Elements {
     let count = over.names.len();
     Elements {
-        members: members_of(&of_node, count),
+        members: Lists::grouped(&of_node, count),
         neighbours: neighbours_of(&of_node, count, node_neighbours),
         names: over.names,
         terms: over.terms,
@@ -387,29 +386,19 @@ fn level_over(over: Elements, of_node: Vec<u32>, node_neighbours: &[Vec<u32>]) -
     }
 }
 
-fn members_of(of: &[u32], count: usize) -> Vec<Vec<u32>> {
-    let mut m = vec![Vec::new(); count];
-    for (i, &e) in of.iter().enumerate() {
-        m[e as usize].push(i as u32);
-    }
-    m
-}
-
 /// Neighbouring elements: those joined by an edge of the level below.
-fn neighbours_of(of: &[u32], count: usize, below: &[Vec<u32>]) -> Vec<Vec<u32>> {
-    let mut nb: Vec<Vec<u32>> = vec![Vec::new(); count];
+fn neighbours_of(of: &[u32], count: usize, below: &Lists<u32>) -> Lists<u32> {
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
     for (i, list) in below.iter().enumerate() {
         let a = of[i];
         for &j in list {
             let b = of[j as usize];
             if a != b {
-                nb[a as usize].push(b);
+                pairs.push((a, b));
             }
         }
     }
-    for l in &mut nb {
-        l.sort_unstable();
-        l.dedup();
-    }
-    nb
+    pairs.sort_unstable();
+    pairs.dedup();
+    Lists::from_pairs(count, &pairs)
 }

@@ -730,7 +730,7 @@ mod tests {
         let (s0, s1) = (0, lv.neighbours[0][0]);
         let mut elements: Vec<u32> = [s0, s1]
             .iter()
-            .flat_map(|&s| lv.members[s as usize].clone())
+            .flat_map(|&s| lv.members[s as usize].to_vec())
             .collect();
         elements.sort_unstable();
         let outside = (0..model.node_count() as u32)

@@ -206,12 +206,18 @@ pub trait FactSource: Send + Sync {
     }
 }
 
+/// Lists of facts kept by a key.
+type FactLists<K> = Mutex<HashMap<K, Arc<[Term]>>>;
+
 /// A predicate of a [`FactSource`], and the facts it has produced so far.
 struct OnDemand {
     source: Arc<dyn FactSource>,
-    by_first: Mutex<HashMap<Key, Arc<[Term]>>>,
+    by_first: FactLists<Key>,
     /// By the second argument, for sources that index it (`None`: one that does not).
     by_second: Mutex<HashMap<Key, Option<Arc<[Term]>>>>,
+    /// By the first two arguments: the sub-lists of `by_first` (`Rotation(n4, 90, …)`,
+    /// `Dist(n4, n5, …)` match a few of a node's facts).
+    by_first_two: FactLists<(Key, Key)>,
     all: OnceLock<Arc<[Term]>>,
 }
 
@@ -221,8 +227,31 @@ impl OnDemand {
             source,
             by_first: Mutex::default(),
             by_second: Mutex::default(),
+            by_first_two: Mutex::default(),
             all: OnceLock::new(),
         }
+    }
+
+    /// The facts whose first two arguments have keys `keys` (the first's term `first`):
+    /// those of [`OnDemand::facts`] for the first, in their order, with that second.
+    fn facts_by_first_two(
+        &self,
+        predicate: (Sym, usize),
+        keys: (Key, Key),
+        first: &Term,
+    ) -> Arc<[Term]> {
+        let lock = || self.by_first_two.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(facts) = lock().get(&keys) {
+            return facts.clone();
+        }
+        let facts: Arc<[Term]> = self
+            .facts(predicate, Some((keys.0, first)))
+            .iter()
+            .filter(|f| f.args().get(1).and_then(key_of) == Some(keys.1))
+            .cloned()
+            .collect();
+        lock().insert(keys, facts.clone());
+        facts
     }
 
     /// The facts whose second argument has key `second`, if the source indexes them so.
@@ -300,10 +329,16 @@ impl Clone for OnDemand {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .clone();
+        let by_first_two = self
+            .by_first_two
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
         OnDemand {
             source: self.source.clone(),
             by_first: Mutex::new(by_first),
             by_second: Mutex::new(by_second),
+            by_first_two: Mutex::new(by_first_two),
             all: self.all.clone(),
         }
     }
@@ -504,14 +539,18 @@ impl StaticDb {
                 let Some(on_demand) = on_demand else {
                     return Ok(Flow::Continue);
                 };
-                let second = match first_key {
-                    None => atom.args().get(1).map(|a| b.deref(a).clone()),
-                    Some(_) => None,
+                let second = atom.args().get(1).map(|a| b.deref(a).clone());
+                let second_key = index_key(second.as_ref(), b);
+                let facts = match (first_key, second_key, &first) {
+                    (Some(k1), Some(k2), Some(first)) => {
+                        on_demand.facts_by_first_two((f, n), (k1, k2), first)
+                    }
+                    (None, Some(k2), _) => second
+                        .as_ref()
+                        .and_then(|second| on_demand.facts_by_second((f, n), (k2, second)))
+                        .unwrap_or_else(|| on_demand.facts((f, n), None)),
+                    _ => on_demand.facts((f, n), first_key.zip(first.as_ref())),
                 };
-                let facts = index_key(second.as_ref(), b)
-                    .zip(second.as_ref())
-                    .and_then(|k| on_demand.facts_by_second((f, n), k))
-                    .unwrap_or_else(|| on_demand.facts((f, n), first_key.zip(first.as_ref())));
                 for fact in facts.iter() {
                     env.reset(0);
                     let mark = b.mark();

@@ -277,6 +277,36 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
     // Next<K>Toward(A, B, T).
     let toward = format!("Next{noun}Toward");
     let toward_s = Sym::new(&toward);
+    let entry = format!("Entry{noun}");
+    // The L0 edges between two elements of the region, `(A, B, x, y, length)` for x in A
+    // and y in B, by (A, B) and then x (both ways: an edge is there as x–y and as y–x).
+    // Routes from an element to a neighbour go through these.
+    let mut cross: Vec<(u32, u32, u32, u32, f64)> = Vec::new();
+    if (k >= 1 && wants(&toward, 3)) || (parent_noun.is_some() && wants(&entry, 3)) {
+        for &a in &scope.elements {
+            for &x in &lv.members[a as usize] {
+                for &(y, w) in &model.edges[x as usize] {
+                    let b = lv.of_node[y as usize];
+                    if b != a && in_scope.contains(&b) {
+                        cross.push((a, b, x, y, w));
+                    }
+                }
+            }
+        }
+        cross.sort_by_key(|c| (c.0, c.1));
+    }
+    // The edges of `cross` from element `a`, found from `from` on (elements are visited
+    // in ascending order).
+    let from_element = |a: u32, from: &mut usize| -> std::ops::Range<usize> {
+        while *from < cross.len() && cross[*from].0 < a {
+            *from += 1;
+        }
+        let start = *from;
+        while *from < cross.len() && cross[*from].0 == a {
+            *from += 1;
+        }
+        start..*from
+    };
     if wants(&toward, 3) {
         for &t in &scope.targets {
             if !in_scope.contains(&t) {
@@ -328,28 +358,24 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
                 continue;
             }
             let base = |x: u32| region.get(ds.as_ref().unwrap_or(&from_robot), x);
+            let mut cursor = 0;
             for &a in &scope.elements {
                 if late() {
                     return None;
                 }
+                let edges = &cross[from_element(a, &mut cursor)];
                 if a == t {
                     continue;
                 }
+                // For each neighbour B (ascending), the best route through an edge to it.
                 let mut choices: Vec<(f64, u32)> = Vec::new();
-                for &b in &lv.neighbours[a as usize] {
-                    if !in_scope.contains(&b) {
-                        continue;
-                    }
-                    let mut best = f64::INFINITY;
-                    for &x in &lv.members[a as usize] {
-                        for &(y, w) in &model.edges[x as usize] {
-                            if lv.of_node[y as usize] == b && region.contains(y) {
-                                best = best.min(base(x) + w + region.get(&dt, y));
-                            }
-                        }
-                    }
+                for run in edges.chunk_by(|p, q| p.1 == q.1) {
+                    let best = run
+                        .iter()
+                        .map(|&(_, _, x, y, w)| base(x) + w + region.get(&dt, y))
+                        .fold(f64::INFINITY, f64::min);
                     if best.is_finite() {
-                        choices.push((best, b));
+                        choices.push((best, run[0].1));
                     }
                 }
                 choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
@@ -364,30 +390,25 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
         let up = &model.levels[k + 1];
         let parent = |e: u32| lv.parent[e as usize];
         let pterm = |p: u32| up.terms[p as usize].clone();
-        // Entry<K>(P1, E, P2), by the length of the route through E.
-        let entry = format!("Entry{noun}");
+        // Entry<K>(P1, E, P2), by the length of the route through E: from the robot to a
+        // node x of another parent P1, then over an edge to y in E.
         if wants(&entry, 3) {
             let mut entries: Vec<(f64, u32, u32, u32)> = Vec::new();
+            let mut cursor = 0;
             for &e in &scope.elements {
                 let pe = parent(e);
                 let mut best: FxHashMap<u32, f64> = FxHashMap::default();
-                for &y in &lv.members[e as usize] {
-                    if !region.contains(y) {
+                for &(_, a, y, x, w) in &cross[from_element(e, &mut cursor)] {
+                    if parent(a) == pe {
                         continue;
                     }
                     let after = scope.leg.as_ref().map_or(0.0, |leg| leg[y as usize]);
-                    for &(x, w) in &model.edges[y as usize] {
-                        let a = lv.of_node[x as usize];
-                        if !in_scope.contains(&a) || parent(a) == pe {
-                            continue;
-                        }
-                        let cost = region.get(&from_robot, x) + w + after;
-                        if !cost.is_finite() {
-                            continue;
-                        }
-                        let slot = best.entry(parent(a)).or_insert(f64::INFINITY);
-                        *slot = slot.min(cost);
+                    let cost = region.get(&from_robot, x) + w + after;
+                    if !cost.is_finite() {
+                        continue;
                     }
+                    let slot = best.entry(parent(a)).or_insert(f64::INFINITY);
+                    *slot = slot.min(cost);
                 }
                 for (p1, cost) in best {
                     entries.push((cost, p1, e, pe));

@@ -204,6 +204,21 @@ pub trait FactSource: Send + Sync {
     ) -> bool {
         false
     }
+    /// Appends the facts of `name/arity` whose first two arguments are `first` and
+    /// `second` (constants or integers): the sub-list of
+    /// [`FactSource::facts_with_first`] with that second argument, in its order. Returns
+    /// `false`, appending nothing, if the source does not index that predicate so (the
+    /// list by the first argument is then filtered).
+    fn facts_with_first_two(
+        &self,
+        _name: Sym,
+        _arity: usize,
+        _first: &Term,
+        _second: &Term,
+        _out: &mut Vec<Term>,
+    ) -> bool {
+        false
+    }
 }
 
 /// Lists of facts kept by a key.
@@ -218,6 +233,8 @@ struct OnDemand {
     /// By the first two arguments: the sub-lists of `by_first` (`Rotation(n4, 90, …)`,
     /// `Dist(n4, n5, …)` match a few of a node's facts).
     by_first_two: FactLists<(Key, Key)>,
+    /// How many of those the source produced (the others are copies from `by_first`).
+    produced_by_first_two: std::sync::atomic::AtomicUsize,
     all: OnceLock<Arc<[Term]>>,
 }
 
@@ -228,28 +245,40 @@ impl OnDemand {
             by_first: Mutex::default(),
             by_second: Mutex::default(),
             by_first_two: Mutex::default(),
+            produced_by_first_two: Default::default(),
             all: OnceLock::new(),
         }
     }
 
-    /// The facts whose first two arguments have keys `keys` (the first's term `first`):
-    /// those of [`OnDemand::facts`] for the first, in their order, with that second.
+    /// The facts whose first two arguments have keys `keys` (their terms `terms`): those
+    /// of [`OnDemand::facts`] for the first, in their order, with that second — from the
+    /// source if it indexes them so.
     fn facts_by_first_two(
         &self,
         predicate: (Sym, usize),
         keys: (Key, Key),
-        first: &Term,
+        (first, second): (&Term, &Term),
     ) -> Arc<[Term]> {
         let lock = || self.by_first_two.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(facts) = lock().get(&keys) {
             return facts.clone();
         }
-        let facts: Arc<[Term]> = self
-            .facts(predicate, Some((keys.0, first)))
-            .iter()
-            .filter(|f| f.args().get(1).and_then(key_of) == Some(keys.1))
-            .cloned()
-            .collect();
+        let mut out = Vec::new();
+        let facts: Arc<[Term]> =
+            if self
+                .source
+                .facts_with_first_two(predicate.0, predicate.1, first, second, &mut out)
+            {
+                self.produced_by_first_two
+                    .fetch_add(out.len(), std::sync::atomic::Ordering::Relaxed);
+                out.into()
+            } else {
+                self.facts(predicate, Some((keys.0, first)))
+                    .iter()
+                    .filter(|f| f.args().get(1).and_then(key_of) == Some(keys.1))
+                    .cloned()
+                    .collect()
+            };
         lock().insert(keys, facts.clone());
         facts
     }
@@ -296,8 +325,8 @@ impl OnDemand {
         facts
     }
 
-    /// How many facts have been produced (counting the lists by first and by second
-    /// argument and the whole list separately).
+    /// How many facts the source has produced (counting the lists by first, by second
+    /// and by first two arguments and the whole list separately).
     fn produced(&self) -> usize {
         let by_first: usize = self
             .by_first
@@ -313,7 +342,12 @@ impl OnDemand {
             .values()
             .map(|f| f.as_ref().map_or(0, |f| f.len()))
             .sum();
-        by_first + by_second + self.all.get().map_or(0, |f| f.len())
+        by_first
+            + by_second
+            + self
+                .produced_by_first_two
+                .load(std::sync::atomic::Ordering::Relaxed)
+            + self.all.get().map_or(0, |f| f.len())
     }
 }
 
@@ -339,6 +373,10 @@ impl Clone for OnDemand {
             by_first: Mutex::new(by_first),
             by_second: Mutex::new(by_second),
             by_first_two: Mutex::new(by_first_two),
+            produced_by_first_two: self
+                .produced_by_first_two
+                .load(std::sync::atomic::Ordering::Relaxed)
+                .into(),
             all: self.all.clone(),
         }
     }
@@ -541,11 +579,11 @@ impl StaticDb {
                 };
                 let second = atom.args().get(1).map(|a| b.deref(a).clone());
                 let second_key = index_key(second.as_ref(), b);
-                let facts = match (first_key, second_key, &first) {
-                    (Some(k1), Some(k2), Some(first)) => {
-                        on_demand.facts_by_first_two((f, n), (k1, k2), first)
+                let facts = match (first_key, second_key, &first, &second) {
+                    (Some(k1), Some(k2), Some(first), Some(second)) => {
+                        on_demand.facts_by_first_two((f, n), (k1, k2), (first, second))
                     }
-                    (None, Some(k2), _) => second
+                    (None, Some(k2), _, _) => second
                         .as_ref()
                         .and_then(|second| on_demand.facts_by_second((f, n), (k2, second)))
                         .unwrap_or_else(|| on_demand.facts((f, n), None)),

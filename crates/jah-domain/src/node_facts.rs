@@ -191,53 +191,58 @@ impl NodeFacts {
     fn facts_at(&self, name: Sym, i: usize, t: Option<usize>, out: &mut Vec<Term>) {
         let w = self.wanted;
         let a = &self.terms[i];
-        if Some(name) == w.next {
-            for e in self.edges_of(i) {
-                out.push(app(name, [a.clone(), self.term_of(e.to)]));
-            }
-        } else if Some(name) == w.in_parent {
+        if Some(name) == w.in_parent {
             out.push(app(name, [a.clone(), self.parents[i].clone()]));
-        } else if Some(name) == w.dist {
+        } else if [w.next, w.dist, w.bearing].contains(&Some(name)) {
             for e in self.edges_of(i) {
-                let cm = (e.length * 100.0).round() as i64;
-                out.push(app(name, [a.clone(), self.term_of(e.to), Term::Int(cm)]));
-            }
-        } else if Some(name) == w.bearing {
-            for e in self.edges_of(i) {
-                let h = Term::Int(self.heading_along(i, e));
-                out.push(app(name, [a.clone(), self.term_of(e.to), h]));
+                self.edge_fact(name, i, e, out);
             }
         } else if Some(name) == w.rotation {
-            let toward: Vec<i64> = self
-                .edges_of(i)
-                .iter()
-                .map(|e| self.heading_along(i, e))
-                .collect();
             for h in self.headings_at(i) {
-                for (e, &to) in self.edges_of(i).iter().zip(&toward) {
-                    let (lr, r) = turn_between(h, to);
-                    let lr = if lr == "left" {
-                        &self.left
-                    } else {
-                        &self.right
-                    };
-                    out.push(app(
-                        name,
-                        [
-                            a.clone(),
-                            Term::Int(h),
-                            self.term_of(e.to),
-                            lr.clone(),
-                            Term::Int(r),
-                        ],
-                    ));
-                }
+                self.rotations_at(name, i, h, out);
             }
         } else if Some(name) == w.toward {
             let range = t.map_or(0..self.towards.len(), |t| t..t + 1);
             for tw in &self.towards[range] {
                 self.toward_at(name, i, tw, out);
             }
+        }
+    }
+
+    /// The fact of predicate `name` (`NextNode`, `Dist` or `Bearing`) for edge `e` of the
+    /// node in position `i`.
+    fn edge_fact(&self, name: Sym, i: usize, e: &Edge, out: &mut Vec<Term>) {
+        let (a, b) = (self.terms[i].clone(), self.term_of(e.to));
+        let w = self.wanted;
+        out.push(if Some(name) == w.next {
+            app(name, [a, b])
+        } else if Some(name) == w.dist {
+            app(name, [a, b, Term::Int((e.length * 100.0).round() as i64)])
+        } else {
+            app(name, [a, b, Term::Int(self.heading_along(i, e))])
+        });
+    }
+
+    /// The `Rotation` facts at the node in position `i` with heading `h`: one per edge.
+    fn rotations_at(&self, name: Sym, i: usize, h: i64, out: &mut Vec<Term>) {
+        let a = &self.terms[i];
+        for e in self.edges_of(i) {
+            let (lr, r) = turn_between(h, self.heading_along(i, e));
+            let lr = if lr == "left" {
+                &self.left
+            } else {
+                &self.right
+            };
+            out.push(app(
+                name,
+                [
+                    a.clone(),
+                    Term::Int(h),
+                    self.term_of(e.to),
+                    lr.clone(),
+                    Term::Int(r),
+                ],
+            ));
         }
     }
 
@@ -288,6 +293,40 @@ impl FactSource for NodeFacts {
         if let Some(&i) = first.as_sym().and_then(|s| self.local.get(&s)) {
             self.facts_at(name, i as usize, None, out);
         }
+    }
+
+    /// `NextNode`, `Dist`, `Bearing`: the fact for the edge to the second argument;
+    /// `Rotation`: the row of the heading given as the second.
+    fn facts_with_first_two(
+        &self,
+        name: Sym,
+        _arity: usize,
+        first: &Term,
+        second: &Term,
+        out: &mut Vec<Term>,
+    ) -> bool {
+        let w = self.wanted;
+        if ![w.next, w.dist, w.bearing, w.rotation].contains(&Some(name)) {
+            return false;
+        }
+        let Some(&i) = first.as_sym().and_then(|s| self.local.get(&s)) else {
+            return true;
+        };
+        let i = i as usize;
+        if Some(name) == w.rotation {
+            if let Term::Int(h) = *second
+                && self.headings_at(i).contains(&h)
+            {
+                self.rotations_at(name, i, h, out);
+            }
+        } else if let Some(e) = self
+            .edges_of(i)
+            .iter()
+            .find(|e| Some(&self.term_of(e.to)) == Some(second))
+        {
+            self.edge_fact(name, i, e, out);
+        }
+        true
     }
 
     /// `NextNode` only: the region's edges are both ways, so the facts `NextNode(A, B)`

@@ -699,21 +699,16 @@ mod tests {
 
     /// Every solution of `name(first, X, …)` (or with the first argument open), as text.
     fn answers(theory: &Theory, name: &str, arity: usize, first: Option<Term>) -> Vec<String> {
-        answers_at(theory, name, arity, first.map(|f| (0, f)))
+        answers_at(theory, name, arity, first.map(|f| (0, f)).as_slice())
     }
 
-    /// The answers to `name(X1, …)` with argument `i` given by `at` (`(i, value)`).
-    fn answers_at(
-        theory: &Theory,
-        name: &str,
-        arity: usize,
-        at: Option<(usize, Term)>,
-    ) -> Vec<String> {
+    /// The answers to `name(X1, …)` with the arguments `at` gives (`(i, value)`).
+    fn answers_at(theory: &Theory, name: &str, arity: usize, at: &[(usize, Term)]) -> Vec<String> {
         use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
         let mut b = ec_logic::Bindings::new();
         let mut args: Vec<Term> = (0..arity).map(|_| b.fresh()).collect();
-        if let Some((i, v)) = at {
-            args[i] = v;
+        for (i, v) in at {
+            args[*i] = v.clone();
         }
         let atom = Term::app(name, args);
         let mut out = Vec::new();
@@ -802,16 +797,37 @@ mod tests {
             );
         }
         // `NextNode(M, n)`, its first argument open: the facts by their second.
-        for n in elements.iter().chain([&outside]) {
-            let second = Some((1, model.levels[0].terms[*n as usize].clone()));
-            let want = answers_at(&eager, "NextNode", 2, second.clone());
+        let node = |n: u32| model.levels[0].terms[n as usize].clone();
+        for &n in elements.iter().chain([&outside]) {
+            let second = [(1, node(n))];
+            let want = answers_at(&eager, "NextNode", 2, &second);
             asked += want.len();
             assert_eq!(
-                answers_at(&lazy, "NextNode", 2, second),
+                answers_at(&lazy, "NextNode", 2, &second),
                 want,
                 "NextNode(_, {n})"
             );
         }
+        // With the first two arguments given: a node and each node (NextNode, Dist,
+        // Bearing), a node and each heading 0..360 (Rotation).
+        let mut pairs = 0;
+        for &a in elements.iter().take(6).chain([&outside]) {
+            let seconds: [(&str, usize, Vec<Term>); 4] = [
+                ("NextNode", 2, elements.iter().map(|&m| node(m)).collect()),
+                ("Dist", 3, elements.iter().map(|&m| node(m)).collect()),
+                ("Bearing", 3, elements.iter().map(|&m| node(m)).collect()),
+                ("Rotation", 5, (0..360).map(Term::Int).collect()),
+            ];
+            for (name, arity, values) in seconds {
+                for v in values {
+                    let at = [(0, node(a)), (1, v)];
+                    let want = answers_at(&eager, name, arity, &at);
+                    pairs += want.len();
+                    assert_eq!(answers_at(&lazy, name, arity, &at), want, "{name}{at:?}");
+                }
+            }
+        }
+        assert!(pairs > 50, "{pairs} answers with two arguments compared");
         assert!(asked > 100, "{asked} answers compared");
         // And the facts are those of the first version, which stored them all (its code,
         // as the reference): per predicate, the same list in the same order.

@@ -95,6 +95,107 @@ enum Change {
     Instance(EventId),
     Action(EventId, Term),
     Fluent(LinkId, Term),
+    /// The last this many words saved by [`Closure::add`].
+    Reach(usize),
+}
+
+/// The transitive closure of the orderings, as bits: row `t` holds the time points after
+/// `t` (`START` and `END` are left out: they are before and after everything). An
+/// ordering's changes to it are saved, to be undone.
+#[derive(Clone, Debug)]
+struct Closure {
+    /// Words per row.
+    words: usize,
+    bits: Vec<u64>,
+    /// `(index in bits, old value)` of each word changed, in order.
+    saved: Vec<(usize, u64)>,
+    /// The row of the later point, while it is added to the others.
+    scratch: Vec<u64>,
+}
+
+impl Default for Closure {
+    fn default() -> Self {
+        Closure {
+            words: 1,
+            bits: Vec::new(),
+            saved: Vec::new(),
+            scratch: Vec::new(),
+        }
+    }
+}
+
+impl Closure {
+    fn rows(&self) -> usize {
+        self.bits.len() / self.words
+    }
+
+    fn clear(&mut self) {
+        self.bits.clear();
+        self.saved.clear();
+    }
+
+    /// A row for a new time point (after none).
+    fn push_row(&mut self) {
+        let rows = self.rows() + 1;
+        if rows > self.words * 64 {
+            // Twice the words per row: every row, and the places of the saved words.
+            let (old, new) = (self.words, self.words * 2);
+            let mut bits = vec![0; (rows - 1) * new];
+            for (i, &w) in self.bits.iter().enumerate() {
+                bits[i / old * new + i % old] = w;
+            }
+            for s in &mut self.saved {
+                s.0 = s.0 / old * new + s.0 % old;
+            }
+            self.bits = bits;
+            self.words = new;
+        }
+        self.bits.extend(std::iter::repeat_n(0, self.words));
+    }
+
+    fn truncate(&mut self, rows: usize) {
+        self.bits.truncate(rows * self.words);
+    }
+
+    /// Whether `b` is after `a`.
+    fn get(&self, a: TimePoint, b: TimePoint) -> bool {
+        let (a, b) = (a.0 as usize, b.0 as usize);
+        self.bits[a * self.words + b / 64] >> (b % 64) & 1 == 1
+    }
+
+    /// Adds `a < b` (no cycle: `b` is not before `a`): every point at or before `a` gets
+    /// `b` and the points after it. Returns how many words it saved.
+    fn add(&mut self, a: TimePoint, b: TimePoint) -> usize {
+        let w = self.words;
+        let (a, bi) = (a.0 as usize, b.0 as usize);
+        self.scratch.clear();
+        self.scratch
+            .extend_from_slice(&self.bits[bi * w..(bi + 1) * w]);
+        self.scratch[bi / 64] |= 1 << (bi % 64);
+        let before = self.saved.len();
+        for x in 0..self.rows() {
+            if x != a && self.bits[x * w + a / 64] >> (a % 64) & 1 == 0 {
+                continue;
+            }
+            for (k, &add) in self.scratch.iter().enumerate() {
+                let i = x * w + k;
+                let old = self.bits[i];
+                if old | add != old {
+                    self.saved.push((i, old));
+                    self.bits[i] = old | add;
+                }
+            }
+        }
+        self.saved.len() - before
+    }
+
+    /// Undoes the last `count` saved words.
+    fn undo(&mut self, count: usize) {
+        for _ in 0..count {
+            let (i, old) = self.saved.pop().expect("a saved word");
+            self.bits[i] = old;
+        }
+    }
 }
 
 /// Events, links and orderings of one proof.
@@ -119,9 +220,7 @@ pub struct Residue {
     instances: Vec<Vec<(usize, Term)>>,
     log: Vec<Change>,
     abduced: usize,
-    stamp: Vec<u32>,
-    epoch: u32,
-    stack: Vec<TimePoint>,
+    closure: Closure,
 }
 
 impl Residue {
@@ -147,6 +246,9 @@ impl Residue {
         self.abduced = 0;
         self.head.resize(2, NONE);
         self.primitive_at.resize(2, None);
+        self.closure.clear();
+        self.closure.push_row();
+        self.closure.push_row();
     }
 
     /// The current position.
@@ -189,6 +291,7 @@ impl Residue {
                         link.ground = false;
                     }
                 }
+                Change::Reach(count) => self.closure.undo(count),
             }
         }
         self.events.truncate(m.events);
@@ -199,6 +302,7 @@ impl Residue {
         self.instances.truncate(m.events);
         self.head.truncate(m.times);
         self.primitive_at.truncate(m.times);
+        self.closure.truncate(m.times);
         self.abduced = m.abduced;
     }
 
@@ -212,6 +316,7 @@ impl Residue {
         let t = TimePoint(self.head.len() as u32);
         self.head.push(NONE);
         self.primitive_at.push(None);
+        self.closure.push_row();
         t
     }
 
@@ -351,39 +456,14 @@ impl Residue {
     }
 
     /// Whether `a` is before `b` in the transitive closure of the orderings.
-    pub fn precedes(&mut self, a: TimePoint, b: TimePoint) -> bool {
+    pub fn precedes(&self, a: TimePoint, b: TimePoint) -> bool {
         if a == b || b == ec_logic::TimePoint::START || a == END {
             return false;
         }
         if a == ec_logic::TimePoint::START || b == END {
             return true;
         }
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
-            self.stamp.iter_mut().for_each(|s| *s = 0);
-            self.epoch = 1;
-        }
-        if self.stamp.len() < self.head.len() {
-            self.stamp.resize(self.head.len(), 0);
-        }
-        self.stack.clear();
-        self.stack.push(a);
-        self.stamp[a.0 as usize] = self.epoch;
-        while let Some(t) = self.stack.pop() {
-            let mut e = self.head[t.0 as usize];
-            while e != NONE {
-                let (n, next) = self.edges[e as usize];
-                if n == b {
-                    return true;
-                }
-                if self.stamp[n.0 as usize] != self.epoch {
-                    self.stamp[n.0 as usize] = self.epoch;
-                    self.stack.push(n);
-                }
-                e = next;
-            }
-        }
-        false
+        self.closure.get(a, b)
     }
 
     /// Adds `a < b`; false if that would make a cycle.
@@ -401,6 +481,10 @@ impl Residue {
         self.head[a.0 as usize] = self.edges.len() as u32;
         self.edges.push((b, next));
         self.log.push(Change::Edge(a));
+        let saved = self.closure.add(a, b);
+        if saved > 0 {
+            self.log.push(Change::Reach(saved));
+        }
         true
     }
 
@@ -450,5 +534,77 @@ impl Residue {
         }
         order.push(END);
         order
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The points after `a` by a search of the explicit orderings (the closure's
+    /// reference).
+    fn after(r: &Residue, a: TimePoint) -> Vec<bool> {
+        let mut seen = vec![false; r.time_count()];
+        let mut stack = vec![a];
+        while let Some(t) = stack.pop() {
+            for y in r.successors(t) {
+                if !seen[y.0 as usize] {
+                    seen[y.0 as usize] = true;
+                    stack.push(y);
+                }
+            }
+        }
+        seen
+    }
+
+    #[test]
+    fn the_closure_answers_as_a_search_of_the_orderings_through_growth_and_undo() {
+        let mut r = Residue::new();
+        let mut seed = 7u64;
+        let mut next = |n: usize| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 33) as usize % n
+        };
+        let mut marks = Vec::new();
+        let mut checked = 0;
+        // Up to 200 time points: rows of one, two and four words.
+        for step in 0..3000 {
+            match next(10) {
+                0..=2 if r.time_count() < 200 => {
+                    r.new_time();
+                }
+                3 => marks.push(r.mark()),
+                4 if !marks.is_empty() && step % 3 == 0 => {
+                    let m = marks.pop().expect("a mark");
+                    r.undo(m);
+                }
+                _ => {
+                    let n = r.time_count();
+                    if n > 3 {
+                        let (a, b) = (2 + next(n - 2), 2 + next(n - 2));
+                        r.add_before(TimePoint(a as u32), TimePoint(b as u32));
+                    }
+                }
+            }
+            if step % 50 == 0 {
+                let n = r.time_count() as u32;
+                for a in 2..n {
+                    let want = after(&r, TimePoint(a));
+                    for b in 2..n {
+                        let got = r.precedes(TimePoint(a), TimePoint(b));
+                        assert_eq!(got, want[b as usize] && a != b, "{a} < {b}, step {step}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            r.closure.words >= 4,
+            "rows grew to {} words",
+            r.closure.words
+        );
+        assert!(checked > 100_000, "{checked} pairs checked");
     }
 }

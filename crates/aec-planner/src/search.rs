@@ -302,7 +302,7 @@ struct Search<'a> {
     /// fluent, by the theory alone.
     affects_memo: rustc_hash::FxHashMap<(u32, u32, bool), bool>,
     /// Every ground action and fluent met, numbered: threat checks compare numbers.
-    term_ids: rustc_hash::FxHashMap<Term, u32>,
+    term_ids: GroundTerms,
     /// Work done since the clock was last read (threat scans, candidate scans): a step
     /// can be long in a large residue, so the clock is read by work as well as by steps.
     work: u64,
@@ -347,6 +347,43 @@ fn fluent_determined_by_action(ax: &ec_logic::EffectAxiom) -> bool {
     ax.fluent
         .for_each_var(&mut |v| ok &= in_action.contains(&v));
     ok
+}
+
+/// Ground terms met, numbered: found from a term under the search's bindings without
+/// resolving it first (a term is resolved once, when it is first met).
+#[derive(Default)]
+struct GroundTerms {
+    index: hashbrown::HashTable<u32>,
+    terms: Vec<Term>,
+}
+
+impl GroundTerms {
+    /// The number and resolved form of `t` under `b`, numbered if new; `None` if `t` is
+    /// not ground.
+    fn find(&mut self, t: &Term, b: &Bindings) -> Option<(u32, Term)> {
+        use std::hash::{BuildHasher, Hasher};
+        let hash_of = |t: &Term, b: &Bindings| {
+            let mut h = rustc_hash::FxBuildHasher.build_hasher();
+            b.hash_resolved(t, &mut h).then(|| h.finish())
+        };
+        let hash = hash_of(t, b)?;
+        let terms = &self.terms;
+        if let Some(&id) = self
+            .index
+            .find(hash, |&id| b.is_resolved_form(&terms[id as usize], t))
+        {
+            return Some((id, self.terms[id as usize].clone()));
+        }
+        let id = u32::try_from(self.terms.len()).expect("fewer than 2^32 ground terms");
+        let resolved = b.resolve(t);
+        self.terms.push(resolved.clone());
+        let empty = Bindings::new();
+        let terms = &self.terms;
+        self.index.insert_unique(hash, id, |&i| {
+            hash_of(&terms[i as usize], &empty).expect("a resolved ground term")
+        });
+        Some((id, resolved))
+    }
 }
 
 impl<'a> Search<'a> {
@@ -1150,11 +1187,9 @@ impl<'a> Search<'a> {
         if ev.ground {
             return true;
         }
-        if !self.b.is_ground(&ev.action) {
+        let Some((id, a)) = self.term_ids.find(&ev.action, &self.b) else {
             return false;
-        }
-        let a = self.b.resolve(&ev.action);
-        let id = self.term_id(&a);
+        };
         let effects = match self.effects_memo.get(&id) {
             Some(fx) => fx.clone(),
             None => {
@@ -1169,12 +1204,7 @@ impl<'a> Search<'a> {
 
     /// The number of a ground, resolved term (the same for equal terms).
     fn term_id(&mut self, t: &Term) -> u32 {
-        if let Some(&id) = self.term_ids.get(t) {
-            return id;
-        }
-        let id = u32::try_from(self.term_ids.len()).expect("fewer than 2^32 ground terms");
-        self.term_ids.insert(t.clone(), id);
-        id
+        self.term_ids.find(t, &self.b).expect("a ground term").0
     }
 
     /// The fluents a ground action terminates and initiates, whatever the state: effect
@@ -1221,11 +1251,9 @@ impl<'a> Search<'a> {
         if link.ground {
             return true;
         }
-        if !self.b.is_ground(&link.fluent) {
+        let Some((id, f)) = self.term_ids.find(&link.fluent, &self.b) else {
             return false;
-        }
-        let f = self.b.resolve(&link.fluent);
-        let id = self.term_id(&f);
+        };
         self.r.set_ground_fluent(l, f, id);
         true
     }

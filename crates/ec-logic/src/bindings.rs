@@ -284,4 +284,50 @@ impl Bindings {
             _ => true,
         }
     }
+
+    /// Feeds `t` as resolved under these bindings to `state` — the same input for a term
+    /// and for its [`Bindings::resolve`]d form — without resolving it; `false` (and
+    /// something fed) if it has an unbound variable.
+    pub fn hash_resolved(&self, t: &Term, state: &mut impl std::hash::Hasher) -> bool {
+        match self.deref(t) {
+            Term::Var(_) => false,
+            Term::Sym(s) => {
+                state.write_u8(1);
+                std::hash::Hash::hash(s, state);
+                true
+            }
+            Term::Int(i) => {
+                state.write_u8(2);
+                state.write_i64(*i);
+                true
+            }
+            Term::Time(tp) => {
+                state.write_u8(3);
+                state.write_u32(tp.0);
+                true
+            }
+            Term::App(f, args) => {
+                state.write_u8(4);
+                std::hash::Hash::hash(f, state);
+                state.write_usize(args.len());
+                args.iter().all(|a| self.hash_resolved(a, state))
+            }
+        }
+    }
+
+    /// Whether the variable-free term `resolved` is `t` resolved under these bindings.
+    pub fn is_resolved_form(&self, resolved: &Term, t: &Term) -> bool {
+        match (resolved, self.deref(t)) {
+            (Term::App(f, xs), Term::App(g, ys)) => {
+                f == g
+                    && xs.len() == ys.len()
+                    && xs
+                        .iter()
+                        .zip(ys.iter())
+                        .all(|(x, y)| self.is_resolved_form(x, y))
+            }
+            (Term::Var(_), _) => false,
+            (x, y) => x == y,
+        }
+    }
 }

@@ -452,7 +452,7 @@ fn plan_path(
 ) -> Result<Vec<usize>, String> {
     use world_abstraction::execution::Arg;
     let (_, primitives) = read_primitives(plan)?;
-    let start = world.node(&world.world.robot.node).expect("checked world");
+    let start = world.robot_node as usize;
     let mut path = vec![start];
     for (i, p) in primitives
         .iter()
@@ -499,7 +499,7 @@ fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
     let w = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
     out!(
         "{}",
-        serde_json::to_string_pretty(&w.world).map_err(|e| e.to_string())?
+        serde_json::to_string_pretty(w.world()).map_err(|e| e.to_string())?
     );
     Ok(ExitCode::SUCCESS)
 }
@@ -508,7 +508,7 @@ fn world_convert(args: &ConvertArgs) -> Result<ExitCode, String> {
     use world_abstraction::world;
     world::format_of(&args.out).map_err(|e| e.to_string())?;
     let w = world::load_world(&args.world).map_err(|e| e.to_string())?;
-    world::save_world(&w.world, &args.out).map_err(|e| e.to_string())?;
+    world::save_world(w.world(), &args.out).map_err(|e| e.to_string())?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -39,21 +39,21 @@ fn params(seed: u64) -> BuildingParams {
 
 /// The reference: shortest distances from the robot's start, by petgraph's Dijkstra.
 fn shortest_from_start(w: &CheckedWorld) -> Vec<f64> {
-    let n = w.world.nodes.len();
-    let mut g = UnGraph::<(), f64>::with_capacity(n, w.world.edges.len());
+    let n = w.world().nodes.len();
+    let mut g = UnGraph::<(), f64>::with_capacity(n, w.world().edges.len());
     for _ in 0..n {
         g.add_node(());
     }
-    for (a, b) in &w.world.edges {
+    for (a, b) in &w.world().edges {
         let (i, j) = (w.node(a).unwrap(), w.node(b).unwrap());
-        let (p, q) = (&w.world.nodes[i], &w.world.nodes[j]);
+        let (p, q) = (&w.world().nodes[i], &w.world().nodes[j]);
         g.add_edge(
             NodeIndex::new(i),
             NodeIndex::new(j),
             ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt(),
         );
     }
-    let start = w.node(&w.world.robot.node).unwrap();
+    let start = w.node(&w.world().robot.node).unwrap();
     let d = dijkstra(&g, NodeIndex::new(start), None, |e| *e.weight());
     (0..n)
         .map(|i| d.get(&NodeIndex::new(i)).copied().unwrap_or(f64::INFINITY))
@@ -119,7 +119,7 @@ fn plans_are_valid_and_near_shortest() {
     for seed in 1..=120u64 {
         let world = check_world(building(&params(seed)), "generated").unwrap();
         let d = shortest_from_start(&world);
-        let cup = world.node(&world.world.objects[0].node).unwrap();
+        let cup = world.node(&world.world().objects[0].node).unwrap();
         let model = WorldModel::new(world.clone());
         sizes.push(model.node_count());
         let goal = parse_goal("Reported(cup)", &model).unwrap();
@@ -165,7 +165,7 @@ proptest::proptest! {
         };
         let world = check_world(building(&p), "generated").unwrap();
         let reachable = shortest_from_start(&world)
-            [world.node(&world.world.objects[0].node).unwrap()]
+            [world.node(&world.world().objects[0].node).unwrap()]
             .is_finite();
         let model = WorldModel::new(world.clone());
         let goal = parse_goal("Reported(cup)", &model).unwrap();
@@ -195,9 +195,9 @@ fn buildings_of_floors_plan_valid_and_near_shortest_with_four_levels() {
             ..params(seed)
         };
         let world = check_world(building(&p), "generated").unwrap();
-        assert_eq!(world.world.floors.len(), p.floors, "seed {seed}");
+        assert_eq!(world.world().floors.len(), p.floors, "seed {seed}");
         let d = shortest_from_start(&world);
-        let cup = world.node(&world.world.objects[0].node).unwrap();
+        let cup = world.node(&world.world().objects[0].node).unwrap();
         let model = WorldModel::new(world.clone());
         assert_eq!(
             model.levels[3].len(),

@@ -130,7 +130,7 @@ pub struct WorldModel {
 impl WorldModel {
     /// The model of a checked world.
     pub fn new(world: CheckedWorld) -> WorldModel {
-        let w = &world.world;
+        let w = world.elements();
         let n = w.nodes.len();
         let xy: Vec<(f64, f64)> = w.nodes.iter().map(|v| (v.x, v.y)).collect();
         let mut edges = Lists::with_capacity(n, world.adjacency.iter().map(Vec::len).sum());

@@ -95,7 +95,7 @@ fn angle_diff(a: f64, b: f64) -> f64 {
 
 /// Runs `plan` on `world`.
 pub fn execute(world: &CheckedWorld, plan: &[Primitive]) -> Result<Executed, ExecutionError> {
-    let w = &world.world;
+    let w = world.world();
     let start = world.node(&w.robot.node).expect("checked world");
     let mut st = Executed {
         node: start,

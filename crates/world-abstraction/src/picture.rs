@@ -213,7 +213,7 @@ pub fn world_file_svg_over(
     path: &[usize],
     map: Option<&OccupancyGrid>,
 ) -> String {
-    let w = &world.world;
+    let w = world.world();
     let (mut x0, mut y0, mut x1, mut y1) = (
         f64::INFINITY,
         f64::INFINITY,

@@ -123,10 +123,20 @@ impl Format {
 
 /// A world with its derived relations: indices by name, every reference resolved to an
 /// index, adjacency, entry nodes.
+///
+/// A binary world file gives its references by index, and they are not written out as
+/// names until [`CheckedWorld::world`] is first asked for: planning needs the indices
+/// only, and a 10,000-node world's edges alone are 40,000 names.
 #[derive(Clone, Debug)]
 pub struct CheckedWorld {
-    /// The world as read.
-    pub world: World,
+    /// The world as read: for a binary file, its references' names are empty.
+    read: World,
+    /// Whether `read` lacks the references' names.
+    unnamed: bool,
+    /// For an unnamed world: the edges by node index, and the world with every name,
+    /// once asked for.
+    edge_nodes: Vec<(u32, u32)>,
+    named: std::sync::OnceLock<World>,
     node_index: NameIndex,
     space_index: NameIndex,
     /// Neighbours of each node (by index), in edge order.
@@ -144,16 +154,71 @@ pub struct CheckedWorld {
 }
 
 impl CheckedWorld {
+    /// The world, every reference a name as in the file's text forms.
+    pub fn world(&self) -> &World {
+        if self.unnamed {
+            self.named
+                .get_or_init(|| self.with_names(self.read.clone()))
+        } else {
+            &self.read
+        }
+    }
+
+    /// [`CheckedWorld::world`], taken.
+    pub fn into_world(mut self) -> World {
+        match self.named.take() {
+            Some(w) => w,
+            None if self.unnamed => self.with_names(self.read.clone()),
+            None => self.read,
+        }
+    }
+
+    /// The world's elements: the rooms, spaces, nodes (with their positions), objects and
+    /// floors with their own names, and the robot's heading — without the references'
+    /// names, which may be empty (a binary file's): those are the index fields
+    /// (`node_space`, `space_room`, `floor_rooms`, `object_node`, `robot_node`,
+    /// `adjacency`).
+    pub fn elements(&self) -> &World {
+        &self.read
+    }
+
+    /// `w` (the world as read) with its references' names written from the indices.
+    fn with_names(&self, mut w: World) -> World {
+        for (s, &r) in w.spaces.iter_mut().zip(&self.space_room) {
+            s.room = self.read.rooms[r as usize].clone();
+        }
+        for (n, &s) in w.nodes.iter_mut().zip(&self.node_space) {
+            n.space = self.read.spaces[s as usize].name.clone();
+        }
+        let name = |n: u32| self.read.nodes[n as usize].name.clone();
+        w.edges = self
+            .edge_nodes
+            .iter()
+            .map(|&(a, b)| (name(a), name(b)))
+            .collect();
+        for (o, &n) in w.objects.iter_mut().zip(&self.object_node) {
+            o.node = name(n);
+        }
+        w.robot.node = name(self.robot_node);
+        for (f, rooms) in w.floors.iter_mut().zip(&self.floor_rooms) {
+            f.rooms = rooms
+                .iter()
+                .map(|&r| self.read.rooms[r as usize].clone())
+                .collect();
+        }
+        w
+    }
+
     /// Index of the node called `name`.
     pub fn node(&self, name: &str) -> Option<usize> {
         self.node_index
-            .get(name, |i| self.world.nodes[i].name.as_str())
+            .get(name, |i| self.read.nodes[i].name.as_str())
     }
 
     /// Index of the space called `name`.
     pub fn space(&self, name: &str) -> Option<usize> {
         self.space_index
-            .get(name, |i| self.world.spaces[i].name.as_str())
+            .get(name, |i| self.read.spaces[i].name.as_str())
     }
 
     /// Whether node `i` is an entry node: it has a neighbour in another space.
@@ -164,7 +229,7 @@ impl CheckedWorld {
 
     /// The entry nodes, in node order.
     pub fn entry_nodes(&self) -> Vec<usize> {
-        (0..self.world.nodes.len())
+        (0..self.read.nodes.len())
             .filter(|&i| self.is_entry(i))
             .collect()
     }
@@ -210,8 +275,9 @@ impl NameIndex {
 }
 
 /// A world's references as indices, when its file gives them so (a version-2 binary
-/// file; [`crate::world_binary`]): the names in the [`World`] are those the indices point
-/// to, and every index is in range.
+/// file; [`crate::world_binary`]): every index is in range, and the [`World`] beside them
+/// leaves the references' names empty (`space.room`, `node.space`, `edges`,
+/// `object.node`, `robot.node`, `floor.rooms`).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct References {
     /// Each space's room.
@@ -375,20 +441,12 @@ fn check_resolved(
             .get(n, |i| &world.nodes[i].name)
             .map(|i| i as u32)
     };
-    let (space_room, node_space, edges, object_node, robot_node, floor_rooms) = match references {
-        Some(r) => (
-            r.space_room,
-            r.node_space,
-            Some(r.edges),
-            r.object_node,
-            Some(r.robot_node),
-            Some(r.floor_rooms),
-        ),
-        None => Default::default(),
-    };
+    // A binary file's references are indices (in range), the text forms' names.
+    let unnamed = references.is_some();
+    let given = references.unwrap_or_default();
 
-    let space_room = if space_room.len() == world.spaces.len() {
-        space_room
+    let space_room = if unnamed {
+        given.space_room
     } else {
         let mut out = Vec::with_capacity(world.spaces.len());
         for s in &world.spaces {
@@ -407,34 +465,36 @@ fn check_resolved(
     };
 
     // Each floor's rooms exist, and every room is on exactly one floor.
-    let given_floors = floor_rooms.filter(|f| f.len() == world.floors.len());
     let mut floor_rooms = Vec::with_capacity(world.floors.len());
     let mut floor_of = vec![u32::MAX; world.rooms.len()];
     for (fi, f) in world.floors.iter().enumerate() {
-        let mut list = Vec::with_capacity(f.rooms.len());
-        for (k, r) in f.rooms.iter().enumerate() {
-            let ri = match &given_floors {
-                Some(given) => given[fi][k],
-                None => room(r).ok_or_else(|| {
+        let list = if unnamed {
+            given.floor_rooms[fi].clone()
+        } else {
+            let mut list = Vec::with_capacity(f.rooms.len());
+            for r in &f.rooms {
+                list.push(room(r).ok_or_else(|| {
                     error_at(
                         "floors",
                         r,
                         format!("floor `{}` has room `{r}`, which is not in `rooms`", f.name),
                     )
-                })?,
-            };
+                })?);
+            }
+            list
+        };
+        for &ri in &list {
             let other = std::mem::replace(&mut floor_of[ri as usize], fi as u32);
             if other != u32::MAX {
                 return Err(error_at(
                     "floors",
                     &f.name,
                     format!(
-                        "room `{r}` is on floor `{}` and on floor `{}`",
-                        world.floors[other as usize].name, f.name
+                        "room `{}` is on floor `{}` and on floor `{}`",
+                        world.rooms[ri as usize], world.floors[other as usize].name, f.name
                     ),
                 ));
             }
-            list.push(ri);
         }
         floor_rooms.push(list);
     }
@@ -449,28 +509,20 @@ fn check_resolved(
         ));
     }
 
-    let resolved_spaces = node_space.len() == world.nodes.len();
-    let mut spaces_out = Vec::with_capacity(if resolved_spaces {
-        0
-    } else {
-        world.nodes.len()
-    });
+    let mut node_space = Vec::with_capacity(if unnamed { 0 } else { world.nodes.len() });
     for n in &world.nodes {
-        if !resolved_spaces {
-            spaces_out.push(
-                space_index
-                    .get(&n.space, |i| &world.spaces[i].name)
-                    .ok_or_else(|| {
-                        error_at(
-                            "nodes",
-                            &n.space,
-                            format!(
-                                "node `{}` is in space `{}`, which is not in `spaces`",
-                                n.name, n.space
-                            ),
-                        )
-                    })? as u32,
-            );
+        if !unnamed {
+            let s = space_index.get(&n.space, |i| &world.spaces[i].name);
+            node_space.push(s.ok_or_else(|| {
+                error_at(
+                    "nodes",
+                    &n.space,
+                    format!(
+                        "node `{}` is in space `{}`, which is not in `spaces`",
+                        n.name, n.space
+                    ),
+                )
+            })? as u32);
         }
         if !(n.x.is_finite() && n.y.is_finite()) {
             return Err(error_at(
@@ -483,17 +535,24 @@ fn check_resolved(
             ));
         }
     }
-    let node_space = if resolved_spaces {
-        node_space
-    } else {
-        spaces_out
-    };
+    if unnamed {
+        node_space = given.node_space;
+    }
 
-    let mut adjacency = vec![Vec::new(); world.nodes.len()];
-    for (k, (a, b)) in world.edges.iter().enumerate() {
-        let (ia, ib) = if let Some(&(ia, ib)) = edges.as_ref().and_then(|e| e.get(k)) {
-            (ia as usize, ib as usize)
-        } else {
+    // The edges by index: those of a binary file, or those the names give.
+    let self_loop = |i: u32| {
+        let a = &world.nodes[i as usize].name;
+        error_at(
+            "edges",
+            a,
+            format!("edge ({a}, {a}) joins a node to itself"),
+        )
+    };
+    let edge_nodes = if unnamed {
+        given.edges
+    } else {
+        let mut out = Vec::with_capacity(world.edges.len());
+        for (a, b) in &world.edges {
             let missing = |n: &String| {
                 error_at(
                     "edges",
@@ -501,25 +560,31 @@ fn check_resolved(
                     format!("edge ({a}, {b}) names node `{n}`, which is not in `nodes`"),
                 )
             };
-            let ia = node(a).ok_or_else(|| missing(a))?;
-            let ib = node(b).ok_or_else(|| missing(b))?;
-            (ia as usize, ib as usize)
-        };
-        if ia == ib {
-            return Err(error_at(
-                "edges",
-                a,
-                format!("edge ({a}, {b}) joins a node to itself"),
-            ));
+            let (ia, ib) = (
+                node(a).ok_or_else(|| missing(a))?,
+                node(b).ok_or_else(|| missing(b))?,
+            );
+            if ia == ib {
+                return Err(self_loop(ia));
+            }
+            out.push((ia, ib));
         }
+        out
+    };
+    let mut adjacency = vec![Vec::new(); world.nodes.len()];
+    for &(ia, ib) in &edge_nodes {
+        if ia == ib {
+            return Err(self_loop(ia));
+        }
+        let (ia, ib) = (ia as usize, ib as usize);
         if !adjacency[ia].contains(&ib) {
             adjacency[ia].push(ib);
             adjacency[ib].push(ia);
         }
     }
 
-    let object_node = if object_node.len() == world.objects.len() {
-        object_node
+    let object_node = if unnamed {
+        given.object_node
     } else {
         let mut out = Vec::with_capacity(world.objects.len());
         for o in &world.objects {
@@ -536,9 +601,10 @@ fn check_resolved(
         }
         out
     };
-    let robot_node = match robot_node {
-        Some(r) => r,
-        None => node(&world.robot.node).ok_or_else(|| {
+    let robot_node = if unnamed {
+        given.robot_node
+    } else {
+        node(&world.robot.node).ok_or_else(|| {
             error_at(
                 "robot",
                 &world.robot.node,
@@ -547,7 +613,7 @@ fn check_resolved(
                     world.robot.node
                 ),
             )
-        })?,
+        })?
     };
     if !world.robot.heading.is_finite() {
         return Err(error_at(
@@ -557,7 +623,10 @@ fn check_resolved(
         ));
     }
     Ok(CheckedWorld {
-        world,
+        read: world,
+        unnamed,
+        edge_nodes: if unnamed { edge_nodes } else { Vec::new() },
+        named: Default::default(),
         node_index,
         space_index,
         adjacency,

@@ -177,13 +177,17 @@ type Decoded = Encoded<
     Vec<Floor>,
 >;
 
-/// The world in `bytes`, or what is wrong with them (not yet the world's own checks).
+/// The world in `bytes` with every name, checked as a world file is
+/// ([`crate::world::decode_world`], whose messages name no file).
 pub fn decode(bytes: &[u8]) -> Result<World, String> {
-    decode_indexed(bytes).map(|(w, _)| w)
+    crate::world::decode_world(bytes, std::path::Path::new(""))
+        .map(crate::world::CheckedWorld::into_world)
+        .map_err(|e| e.message)
 }
 
-/// [`decode`], and for a version-2 file the references as indices (the names in the
-/// world are those they point to).
+/// The world in `bytes`, or what is wrong with them (not yet the world's own checks),
+/// and for a version-2 file the references as indices (the world then leaves their
+/// names empty).
 pub(crate) fn decode_indexed(bytes: &[u8]) -> Result<(World, Option<References>), String> {
     let Some(rest) = bytes.strip_prefix(&MAGIC[..]) else {
         return Err(format!(
@@ -236,82 +240,78 @@ fn v1_world(d: Decoded) -> World {
     }
 }
 
-/// The world of a version-2 file, its references resolved (an index out of range is a
-/// corrupt file), and the references by index.
+/// The world of a version-2 file without its references' names, and the references by
+/// index (an index out of range is a corrupt file).
 fn v2_world(d: EncodedV2<String>) -> Result<(World, References), String> {
-    /// `list[i]`, or the error that names what is missing.
-    fn at<'a, T>(list: &'a [T], i: u32, what: &str) -> Result<&'a T, String> {
-        list.get(i as usize).ok_or_else(|| {
-            format!(
-                "corrupt binary world file: {what} {i} does not exist (there are {})",
-                list.len()
-            )
-        })
+    /// That `i` is a position in a list of `len`, or the error that names what is missing.
+    fn check(i: u32, len: usize, what: &str) -> Result<u32, String> {
+        if (i as usize) < len {
+            Ok(i)
+        } else {
+            Err(format!(
+                "corrupt binary world file: {what} {i} does not exist (there are {len})"
+            ))
+        }
     }
-    let rooms = d.rooms;
-    let mut spaces = Vec::with_capacity(d.spaces.len());
-    let mut space_room = Vec::with_capacity(d.spaces.len());
-    for (name, r) in d.spaces {
-        let room = at(&rooms, r, "room")?.clone();
-        spaces.push(Space { name, room });
-        space_room.push(r);
+    let (rooms, spaces, nodes) = (d.rooms.len(), d.spaces.len(), d.nodes.len());
+    let mut world = World {
+        rooms: d.rooms,
+        spaces: Vec::with_capacity(spaces),
+        nodes: Vec::with_capacity(nodes),
+        edges: Vec::new(),
+        objects: Vec::with_capacity(d.objects.len()),
+        robot: Robot {
+            node: String::new(),
+            heading: d.robot.1,
+        },
+        floors: Vec::with_capacity(d.floors.len()),
+    };
+    let mut r = References {
+        space_room: Vec::with_capacity(spaces),
+        node_space: Vec::with_capacity(nodes),
+        edges: d.edges,
+        object_node: Vec::with_capacity(d.objects.len()),
+        robot_node: 0,
+        floor_rooms: Vec::with_capacity(d.floors.len()),
+    };
+    for (name, room) in d.spaces {
+        r.space_room.push(check(room, rooms, "room")?);
+        world.spaces.push(Space {
+            name,
+            room: String::new(),
+        });
     }
-    let mut nodes: Vec<Node> = Vec::with_capacity(d.nodes.len());
-    let mut node_space = Vec::with_capacity(d.nodes.len());
     for n in d.nodes {
-        nodes.push(Node {
-            space: at(&spaces, n.space, "space")?.name.clone(),
+        r.node_space.push(check(n.space, spaces, "space")?);
+        world.nodes.push(Node {
             name: n.name,
+            space: String::new(),
             x: n.x,
             y: n.y,
             clearance: n.clearance,
         });
-        node_space.push(n.space);
     }
-    let node = |i: u32| at(&nodes, i, "node").map(|n| n.name.clone());
-    let mut edges = Vec::with_capacity(d.edges.len());
-    for &(a, b) in &d.edges {
-        edges.push((node(a)?, node(b)?));
+    for &(a, b) in &r.edges {
+        check(a, nodes, "node")?;
+        check(b, nodes, "node")?;
     }
-    let mut objects = Vec::with_capacity(d.objects.len());
-    let mut object_node = Vec::with_capacity(d.objects.len());
-    for (name, n) in d.objects {
-        objects.push(Object {
+    for (name, node) in d.objects {
+        r.object_node.push(check(node, nodes, "node")?);
+        world.objects.push(Object {
             name,
-            node: node(n)?,
+            node: String::new(),
         });
-        object_node.push(n);
     }
-    let robot = Robot {
-        node: node(d.robot.0)?,
-        heading: d.robot.1,
-    };
-    let mut floors = Vec::with_capacity(d.floors.len());
-    let mut floor_rooms = Vec::with_capacity(d.floors.len());
-    for (name, rs) in d.floors {
-        let names = rs
-            .iter()
-            .map(|&r| at(&rooms, r, "room").cloned())
-            .collect::<Result<_, String>>()?;
-        floors.push(Floor { name, rooms: names });
-        floor_rooms.push(rs);
+    r.robot_node = check(d.robot.0, nodes, "node")?;
+    for (name, list) in d.floors {
+        for &room in &list {
+            check(room, rooms, "room")?;
+        }
+        r.floor_rooms.push(list);
+        world.floors.push(Floor {
+            name,
+            rooms: Vec::new(),
+        });
     }
-    let world = World {
-        rooms,
-        spaces,
-        nodes,
-        edges,
-        objects,
-        robot,
-        floors,
-    };
-    let references = References {
-        space_room,
-        node_space,
-        edges: d.edges,
-        object_node,
-        robot_node: d.robot.0,
-        floor_rooms,
-    };
-    Ok((world, references))
+    Ok((world, r))
 }

@@ -57,10 +57,10 @@ proptest! {
         if let Ok(w) = parse_world(&ron_text, Format::Ron, Path::new("w.ron")) {
             // Whatever loads is consistent: every entry node has a neighbour in another space.
             for i in w.entry_nodes() {
-                prop_assert!(w.adjacency[i].iter().any(|&j| w.world.nodes[j].space != w.world.nodes[i].space));
+                prop_assert!(w.adjacency[i].iter().any(|&j| w.world().nodes[j].space != w.world().nodes[i].space));
             }
         }
-        let json = serde_json::to_string(&parse_world(WORLD, Format::Ron, Path::new("w.ron")).unwrap().world).unwrap();
+        let json = serde_json::to_string(&parse_world(WORLD, Format::Ron, Path::new("w.ron")).unwrap().into_world()).unwrap();
         let _ = parse_world(&mutate(&json, &edits), Format::Json, Path::new("w.json"));
     }
 

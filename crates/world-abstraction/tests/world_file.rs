@@ -34,11 +34,11 @@ fn ron(
 #[test]
 fn contract_example_loads_with_entry_nodes() {
     let w = ron(CONTRACT_EXAMPLE).unwrap();
-    assert_eq!(w.world.nodes.len(), 4);
+    assert_eq!(w.world().nodes.len(), 4);
     let entries: Vec<&str> = w
         .entry_nodes()
         .iter()
-        .map(|&i| w.world.nodes[i].name.as_str())
+        .map(|&i| w.world().nodes[i].name.as_str())
         .collect();
     // n2 (kitchen) neighbours n3 (living); n3 neighbours n4 (hall).
     assert_eq!(entries, ["n2", "n3", "n4"]);
@@ -47,13 +47,13 @@ fn contract_example_loads_with_entry_nodes() {
 
 #[test]
 fn ron_and_json_round_trip() {
-    let w = ron(CONTRACT_EXAMPLE).unwrap().world;
+    let w = ron(CONTRACT_EXAMPLE).unwrap().into_world();
     let dir = std::env::temp_dir().join(format!("wa-world-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for name in ["w.ron", "w.json", "w.hwb"] {
         let p: PathBuf = dir.join(name);
         save_world(&w, &p).unwrap();
-        let back = load_world(&p).unwrap().world;
+        let back = load_world(&p).unwrap().into_world();
         assert_eq!(back, w, "{name}");
     }
     assert!(
@@ -149,7 +149,7 @@ fn json_errors_have_positions() {
 
 /// The contract's example with what the text forms may leave out: a clearance, floors.
 fn full_world() -> world_abstraction::world::World {
-    let mut w = ron(CONTRACT_EXAMPLE).unwrap().world;
+    let mut w = ron(CONTRACT_EXAMPLE).unwrap().into_world();
     w.nodes[1].clearance = Some(0.75);
     w.floors = vec![world_abstraction::world::Floor {
         name: "ground".into(),
@@ -163,7 +163,9 @@ fn binary_form_round_trips_every_field() {
     let w = full_world();
     let bytes = world_binary::encode(&w).unwrap();
     assert!(bytes.starts_with(world_binary::MAGIC));
-    let back = decode_world(&bytes, Path::new("w.hwb")).unwrap().world;
+    let back = decode_world(&bytes, Path::new("w.hwb"))
+        .unwrap()
+        .into_world();
     assert_eq!(back, w);
     // Smaller than the JSON form.
     assert!(bytes.len() < serde_json::to_string(&w).unwrap().len());
@@ -222,7 +224,7 @@ fn version_1_binary_worlds_are_still_read() {
     assert!(v2.len() < v1.len());
     for bytes in [v1, v2] {
         let back = decode_world(&bytes, Path::new("w.hwb")).unwrap();
-        assert_eq!(back.world, w);
+        assert_eq!(back.world(), &w);
         assert_eq!(
             back.adjacency,
             check_world(w.clone(), "w").unwrap().adjacency

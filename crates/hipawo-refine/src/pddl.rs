@@ -23,7 +23,7 @@ pub struct PddlTask {
 
 /// PDDL names for a list of names: valid, unique, stable.
 pub(crate) fn pddl_names(
-    names: &[String],
+    names: &[impl AsRef<str>],
     prefix: &str,
     taken: &mut HashSet<String>,
 ) -> Vec<String> {
@@ -31,6 +31,7 @@ pub(crate) fn pddl_names(
         .iter()
         .map(|n| {
             let mut s: String = n
+                .as_ref()
                 .chars()
                 .map(|c| {
                     if c.is_ascii_alphanumeric() || c == '_' || c == '-' {

@@ -52,7 +52,7 @@ fn the_hipawo_plan_solves_the_exported_flat_problem() {
         let h = load_hierarchy(&root().join("domains/fetch-report")).unwrap();
         let r = plan(&h, &m, &g, PlannerKind::Hipawo, &Limits::default()).unwrap();
         assert_eq!(r.status, Status::Found);
-        let home = m.levels[0].names[m.start as usize].clone();
+        let home = m.levels[0].names[m.start as usize].to_owned();
         assert!(init.contains(&atom(&["at", &home])) && init.contains(&atom(&["home", &home])));
         let (mut at, mut found) = (home.clone(), false);
         for p in &r.primitives {
@@ -113,10 +113,10 @@ fn the_hddl_export_states_the_hierarchy_and_declares_what_it_uses() {
         assert_eq!(space_of.len(), l0.len(), "{world}");
         assert_eq!(room_of.len(), l1.len(), "{world}");
         for (n, name) in l0.names.iter().enumerate() {
-            let s = &l1.names[l1.of_node[n] as usize];
-            assert_eq!(space_of[name], vec![s.clone()], "{world}: {name}");
-            let r = &l2.names[l1.parent[l1.of_node[n] as usize] as usize];
-            assert_eq!(room_of[s], vec![r.clone()], "{world}: {s}");
+            let s = l1.names[l1.of_node[n] as usize];
+            assert_eq!(space_of[*name], vec![s.to_owned()], "{world}: {name}");
+            let r = l2.names[l1.parent[l1.of_node[n] as usize] as usize];
+            assert_eq!(room_of[s], vec![r.to_owned()], "{world}: {s}");
         }
         // The initial task network names a declared task.
         let htn = &task.problem[task.problem.find("(:htn").unwrap()..];

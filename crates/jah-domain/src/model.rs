@@ -60,8 +60,8 @@ impl WorldLevel {
 /// The elements of one level.
 #[derive(Clone, Debug, Default)]
 pub struct Elements {
-    /// Element names.
-    pub names: Vec<String>,
+    /// Element names (interned: those of `terms`).
+    pub names: Vec<&'static str>,
     /// Element names as constants.
     pub terms: Vec<Term>,
     /// The element each L0 node belongs to.
@@ -149,12 +149,10 @@ impl WorldModel {
         Sym::reserve(n + w.spaces.len() + w.rooms.len() + w.floors.len() + 1);
 
         // L0: every node is its own element.
+        let node_syms = Sym::new_all(w.nodes.iter().map(|v| v.name.as_str()));
         let nodes = Elements {
-            names: w.nodes.iter().map(|v| v.name.clone()).collect(),
-            terms: Sym::new_all(w.nodes.iter().map(|v| v.name.as_str()))
-                .into_iter()
-                .map(Term::Sym)
-                .collect(),
+            names: node_syms.iter().map(|s| s.as_str()).collect(),
+            terms: node_syms.into_iter().map(Term::Sym).collect(),
             of_node: (0..n as u32).collect(),
             parent: Vec::new(),
             members: Lists::grouped(&(0..n as u32).collect::<Vec<_>>(), n),
@@ -360,10 +358,11 @@ fn pieces(
         }
     }
     let members = Lists::grouped(&piece, names.len());
+    let syms: Vec<Sym> = names.iter().map(|s: &String| Sym::new(s)).collect();
     (
         Elements {
-            terms: names.iter().map(|s| Term::sym(s)).collect(),
-            names,
+            terms: syms.iter().map(|&s| Term::Sym(s)).collect(),
+            names: syms.iter().map(|s| s.as_str()).collect(),
             of_node: piece,
             members,
             ..Elements::default()

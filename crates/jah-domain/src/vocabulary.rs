@@ -606,10 +606,16 @@ impl Region {
 
     /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
     fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
-        // Keys are the distances' bits: for the non-negative numbers here they order as
-        // the numbers do. Which of two equally near nodes is settled first does not change
-        // any distance.
-        let mut d = vec![f64::INFINITY; self.nodes.len()];
+        // A key is one word: a distance's bits (for the non-negative numbers here they
+        // order as the numbers do) with the position in the low bits. The key orders by
+        // distance only up to those bits, so a node may be settled before one a hair
+        // nearer, and then settled again when its distance falls: the distances are
+        // exact all the same (they are read from `d`, and every decrease is pushed).
+        let n = self.nodes.len();
+        let low = n.next_power_of_two().trailing_zeros();
+        let position = (1u64 << low) - 1;
+        let key = |dist: f64, i: u32| (dist.to_bits() & !position) | u64::from(i);
+        let mut d = vec![f64::INFINITY; n];
         let mut heap = BinaryHeap::new();
         for &(s, c) in seeds {
             debug_assert!(c >= 0.0, "a seed's cost is a distance");
@@ -617,13 +623,15 @@ impl Region {
                 && c < d[i as usize]
             {
                 d[i as usize] = c;
-                heap.push(Reverse((c.to_bits(), i)));
+                heap.push(Reverse(key(c, i)));
             }
         }
         let whole = matches!(self.local, LocalIndex::Whole(_));
-        while let Some(Reverse((bits, i))) = heap.pop() {
-            let dist = f64::from_bits(bits);
-            if dist > d[i as usize] {
+        while let Some(Reverse(k)) = heap.pop() {
+            let i = (k & position) as u32;
+            let dist = d[i as usize];
+            if key(dist, i) < k {
+                // Pushed before its distance fell.
                 continue;
             }
             // Positions are nodes in the whole world, whose edges are the model's.
@@ -636,7 +644,7 @@ impl Region {
                 let nd = dist + w;
                 if nd < d[j as usize] {
                     d[j as usize] = nd;
-                    heap.push(Reverse((nd.to_bits(), j)));
+                    heap.push(Reverse(key(nd, j)));
                 }
             }
         }

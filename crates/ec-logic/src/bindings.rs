@@ -260,6 +260,29 @@ impl Bindings {
         }
     }
 
+    /// The stored term `pat` with `env`'s values, resolved — if that is ground (every
+    /// local variable set to a term that is ground under these bindings); allocates only
+    /// the compound terms it builds.
+    pub fn ground_instance(&self, pat: &Term, env: &Env) -> Option<Term> {
+        fn ground(b: &Bindings, pat: &Term, env: &Env) -> bool {
+            match pat {
+                Term::Var(v) => env.get(*v).is_some_and(|t| b.is_ground(t)),
+                Term::App(_, args) => args.iter().all(|a| ground(b, a, env)),
+                _ => true,
+            }
+        }
+        fn build(b: &Bindings, pat: &Term, env: &Env) -> Term {
+            match pat {
+                Term::Var(v) => b.resolve(env.get(*v).expect("a set variable")),
+                Term::App(f, args) if !pat.is_ground() => {
+                    Term::App(*f, args.iter().map(|a| build(b, a, env)).collect())
+                }
+                other => other.clone(),
+            }
+        }
+        ground(self, pat, env).then(|| build(self, pat, env))
+    }
+
     /// The term with every bound variable replaced by its value.
     pub fn resolve(&self, t: &Term) -> Term {
         match self.deref(t) {

@@ -92,8 +92,10 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<E
             let mut err = None;
             let kind = ax.kind;
             eval_body(theory, state, &ax.body, &mut b, &mut env, &mut |b, env| {
-                let f = b.instantiate(&ax.fluent, &mut env.clone());
-                let f = b.resolve(&f);
+                let f = b.ground_instance(&ax.fluent, env).unwrap_or_else(|| {
+                    let f = b.instantiate(&ax.fluent, &mut env.clone());
+                    b.resolve(&f)
+                });
                 if f.is_ground() {
                     results.push(f);
                 } else if kind == EffectKind::Terminates {

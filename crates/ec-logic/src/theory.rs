@@ -11,6 +11,7 @@ use crate::syntax::{
 use crate::term::{Term, TimePoint, Var};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::fmt;
+use std::sync::Arc;
 
 /// Whether an action is executable by the agent or defined by decomposition.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -250,21 +251,24 @@ pub struct Problem {
 /// A domain theory.
 #[derive(Clone, Debug, Default)]
 pub struct Theory {
-    names: HashMap<(Sym, usize), NameKind>,
-    names_any_arity: HashMap<Sym, Vec<usize>>,
+    // The axioms and their indexes are shared (`Arc`) between a theory and its clones,
+    // and copied only when one of them is changed: a planner makes a clone per
+    // sub-problem to add its static facts.
+    names: Arc<HashMap<(Sym, usize), NameKind>>,
+    names_any_arity: Arc<HashMap<Sym, Vec<usize>>>,
     /// Effect axioms, in the order written.
-    pub effects: Vec<EffectAxiom>,
-    initiates_by_fluent: HashMap<(Sym, usize), Vec<usize>>,
-    initiates_open: Vec<usize>,
-    effects_by_action: HashMap<(Sym, usize), Vec<usize>>,
+    pub effects: Arc<Vec<EffectAxiom>>,
+    initiates_by_fluent: Arc<HashMap<(Sym, usize), Vec<usize>>>,
+    initiates_open: Arc<Vec<usize>>,
+    effects_by_action: Arc<HashMap<(Sym, usize), Vec<usize>>>,
     /// Compound-action definitions, in the order written.
-    pub decompositions: Vec<Decomposition>,
-    decompositions_by_action: HashMap<(Sym, usize), Vec<usize>>,
+    pub decompositions: Arc<Vec<Decomposition>>,
+    decompositions_by_action: Arc<HashMap<(Sym, usize), Vec<usize>>>,
     /// `Initially(F)` clauses.
     pub initially: Vec<Term>,
     /// Static facts and rules.
     pub statics: StaticDb,
-    declaration_order: Vec<(Sym, usize)>,
+    declaration_order: Arc<Vec<(Sym, usize)>>,
 }
 
 enum Compiled {
@@ -299,9 +303,12 @@ impl Theory {
             }
             return Err(format!("`{name}/{arity}` is already declared as a {old}"));
         }
-        self.names.insert((sym, arity), kind);
-        self.names_any_arity.entry(sym).or_default().push(arity);
-        self.declaration_order.push((sym, arity));
+        Arc::make_mut(&mut self.names).insert((sym, arity), kind);
+        Arc::make_mut(&mut self.names_any_arity)
+            .entry(sym)
+            .or_default()
+            .push(arity);
+        Arc::make_mut(&mut self.declaration_order).push((sym, arity));
         Ok(())
     }
 
@@ -428,22 +435,29 @@ impl Theory {
             Compiled::Effect(ax) => {
                 let id = self.effects.len();
                 let key = ax.action.functor().expect("checked action");
-                self.effects_by_action.entry(key).or_default().push(id);
+                Arc::make_mut(&mut self.effects_by_action)
+                    .entry(key)
+                    .or_default()
+                    .push(id);
                 if ax.kind == EffectKind::Initiates {
                     match ax.fluent.functor() {
-                        Some(k) => self.initiates_by_fluent.entry(k).or_default().push(id),
-                        None => self.initiates_open.push(id),
+                        Some(k) => Arc::make_mut(&mut self.initiates_by_fluent)
+                            .entry(k)
+                            .or_default()
+                            .push(id),
+                        None => Arc::make_mut(&mut self.initiates_open).push(id),
                     }
                 }
-                self.effects.push(ax);
+                Arc::make_mut(&mut self.effects).push(ax);
             }
             Compiled::Decomposition(d) => {
                 let key = d.action.functor().expect("checked action");
-                self.decompositions_by_action
+                let id = self.decompositions.len();
+                Arc::make_mut(&mut self.decompositions_by_action)
                     .entry(key)
                     .or_default()
-                    .push(self.decompositions.len());
-                self.decompositions.push(d);
+                    .push(id);
+                Arc::make_mut(&mut self.decompositions).push(d);
             }
             Compiled::Initially(f) => self.initially.push(f),
             Compiled::Static(c) => self.statics.add(c),
@@ -598,7 +612,7 @@ impl Theory {
             .and_then(|k| self.initiates_by_fluent.get(&k))
             .cloned()
             .unwrap_or_default();
-        ids.extend(&self.initiates_open);
+        ids.extend(self.initiates_open.iter());
         ids.sort_unstable();
         ids
     }
@@ -649,7 +663,7 @@ impl Theory {
         let mut grounded: HashSet<(Sym, usize)> = HashSet::default();
         loop {
             let before = grounded.len();
-            for d in &self.decompositions {
+            for d in self.decompositions.iter() {
                 let key = d.action.functor().expect("checked");
                 if grounded.contains(&key) {
                     continue;

@@ -111,6 +111,7 @@ impl<'t> Planner<'t> {
             cells: Vec::with_capacity(256),
             pending: Vec::with_capacity(16),
             holds_alts: Vec::with_capacity(64),
+            solutions: Vec::with_capacity(64),
             maybe: Vec::new(),
             unsettled: false,
             bound: 0,
@@ -200,8 +201,13 @@ enum Alts<'a> {
         start: u32,
         len: u32,
     },
-    /// A static atom's solutions.
-    Solutions(Rc<Solutions>),
+    /// A static atom's `count` solutions: its `vars` open variables from `start` in
+    /// [`Search::solutions`], then their values, `vars` per solution.
+    Solutions {
+        start: u32,
+        vars: u32,
+        count: u32,
+    },
     Axioms(&'a [usize]),
     Two,
 }
@@ -212,18 +218,10 @@ impl Alts<'_> {
             Alts::One => 1,
             Alts::Two => 2,
             Alts::Holds { len, .. } => *len as usize,
-            Alts::Solutions(s) => s.count,
+            Alts::Solutions { count, .. } => *count as usize,
             Alts::Axioms(a) => a.len(),
         }
     }
-}
-
-/// The solutions of a static atom: its variables, and their values, `vars.len()` per
-/// solution, in one vector.
-struct Solutions {
-    vars: Vec<Term>,
-    values: Vec<Term>,
-    count: usize,
 }
 
 /// Where the search was, to undo to: bindings, residue, and how many goal cells,
@@ -234,6 +232,7 @@ struct SearchMark {
     residue: ResidueMark,
     cells: usize,
     holds_alts: usize,
+    solutions: usize,
     maybe: usize,
 }
 
@@ -274,6 +273,9 @@ struct Search<'a> {
     pending: Vec<Goal>,
     /// The alternatives of the `HoldsAt` goals being tried, cut back like `cells`.
     holds_alts: Vec<HoldsAlt>,
+    /// The solutions of the static atoms being tried (their open variables, then their
+    /// values), cut back like `cells`.
+    solutions: Vec<Term>,
     /// The (link, event) pairs whose threat check is not settled, cut back like `cells`:
     /// those that answered `Maybe`, and those that answered `No` only because an effect
     /// axiom's static conditions failed while variables were open (a negation or a `!=`
@@ -421,6 +423,7 @@ impl<'a> Search<'a> {
             residue: self.r.mark(),
             cells: self.cells.len(),
             holds_alts: self.holds_alts.len(),
+            solutions: self.solutions.len(),
             maybe: self.maybe.len(),
         }
     }
@@ -430,6 +433,7 @@ impl<'a> Search<'a> {
         self.r.undo(m.residue);
         self.cells.truncate(m.cells);
         self.holds_alts.truncate(m.holds_alts);
+        self.solutions.truncate(m.solutions);
         self.maybe.truncate(m.maybe);
     }
 
@@ -469,6 +473,7 @@ impl<'a> Search<'a> {
         self.cells.clear();
         self.pending.clear();
         self.holds_alts.clear();
+        self.solutions.clear();
         self.maybe.clear();
         // The problem's variables (`At(X)`) become run-time variables of this round, one
         // per name, shared between the goal and the tasks.
@@ -718,15 +723,18 @@ impl<'a> Search<'a> {
                 }
             }
             Goal::Static(StaticGoal::Atom(atom, true)) => {
-                let atom = self.b.resolve(atom);
-                let mut vars = Vec::new();
-                atom.for_each_var(&mut |v| {
+                // The atom as it is (the proof follows its bindings), its open variables.
+                let atom = atom.clone();
+                let start = self.solutions.len();
+                let mut out = std::mem::take(&mut self.solutions);
+                self.b.for_each_unbound(&atom, &mut |v| {
                     let t = Term::Var(v);
-                    if !vars.contains(&t) {
-                        vars.push(t);
+                    if !out[start..].contains(&t) {
+                        out.push(t);
                     }
                 });
-                let (mut values, mut count) = (Vec::new(), 0);
+                let vars = out.len() - start;
+                let mut count = 0u32;
                 let mut steps = 0;
                 let goal = [StaticGoal::Atom(atom, true)];
                 let r = self.theory.statics.solve(
@@ -735,21 +743,25 @@ impl<'a> Search<'a> {
                     StaticLimits::default(),
                     &mut steps,
                     &mut |b| {
-                        values.extend(vars.iter().map(|v| b.resolve(v)));
+                        for k in start..start + vars {
+                            let value = b.resolve(&out[k]);
+                            out.push(value);
+                        }
                         count += 1;
                         Flow::Continue
                     },
                 );
+                self.solutions = out;
                 self.stats.resolution_steps += steps;
                 self.work += steps;
                 if r.is_err() {
                     count = 0;
                 }
-                Alts::Solutions(Rc::new(Solutions {
-                    vars,
-                    values,
+                Alts::Solutions {
+                    start: start as u32,
+                    vars: vars as u32,
                     count,
-                }))
+                }
             }
             Goal::Refine(e) => Alts::Axioms(
                 self.theory
@@ -839,9 +851,11 @@ impl<'a> Search<'a> {
                 self.pending.push(Goal::CheckLink(l));
                 Some(rest)
             }
-            (Goal::Static(StaticGoal::Atom(_, true)), Alts::Solutions(s)) => {
-                let n = s.vars.len();
-                for (v, val) in s.vars.iter().zip(&s.values[i * n..(i + 1) * n]) {
+            (Goal::Static(StaticGoal::Atom(_, true)), &Alts::Solutions { start, vars, .. }) => {
+                let (start, n) = (start as usize, vars as usize);
+                let values = start + n + i * n;
+                for k in 0..n {
+                    let (v, val) = (&self.solutions[start + k], &self.solutions[values + k]);
                     if !self.b.unify(v, val) {
                         return None;
                     }

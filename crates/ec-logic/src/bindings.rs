@@ -283,6 +283,16 @@ impl Bindings {
         ground(self, pat, env).then(|| build(self, pat, env))
     }
 
+    /// Calls `f` on every variable of `t` left unbound under these bindings (once per
+    /// occurrence), without resolving `t`.
+    pub fn for_each_unbound(&self, t: &Term, f: &mut impl FnMut(Var)) {
+        match self.deref(t) {
+            Term::Var(v) => f(*v),
+            Term::App(_, args) => args.iter().for_each(|a| self.for_each_unbound(a, f)),
+            _ => {}
+        }
+    }
+
     /// The term with every bound variable replaced by its value.
     pub fn resolve(&self, t: &Term) -> Term {
         match self.deref(t) {

@@ -237,6 +237,47 @@ impl Bindings {
         }
     }
 
+    /// [`Bindings::unify_pattern`] for a ground `pat` (a stored fact): no environment,
+    /// and constant arguments matched in place rather than by a call each.
+    pub fn unify_ground(&mut self, pat: &Term, t: &Term) -> bool {
+        match pat {
+            Term::App(f, pargs) => {
+                let mut t_value = None;
+                match self.outside(t, &mut t_value) {
+                    Term::App(g, targs) => {
+                        f == g
+                            && pargs.len() == targs.len()
+                            && pargs.iter().zip(targs.iter()).all(|(p, a)| match p {
+                                Term::App(..) => self.unify_ground(p, a),
+                                atomic => self.unify_atomic(atomic, a),
+                            })
+                    }
+                    Term::Var(x) => {
+                        // A ground term: no occurs check needed.
+                        let x = *x;
+                        self.bind(x, pat.clone());
+                        true
+                    }
+                    _ => false,
+                }
+            }
+            atomic => self.unify_atomic(atomic, t),
+        }
+    }
+
+    /// Unifies a constant, integer or time point with the run-time term `t`.
+    #[inline]
+    fn unify_atomic(&mut self, atomic: &Term, t: &Term) -> bool {
+        match self.deref(t) {
+            Term::Var(x) => {
+                let x = *x;
+                self.bind(x, atomic.clone());
+                true
+            }
+            other => other == atomic,
+        }
+    }
+
     /// Copies the stored term `pat` into run-time form, making a fresh variable for each
     /// local variable not yet set in `env`.
     pub fn instantiate(&mut self, pat: &Term, env: &mut Env) -> Term {

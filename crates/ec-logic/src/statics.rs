@@ -556,7 +556,6 @@ impl StaticDb {
                     return Ok(Flow::Continue);
                 }
                 let first = atom.args().first().map(|a| b.deref(a).clone());
-                let mut env = Env::default();
                 let first_key = index_key(first.as_ref(), b);
                 if let Some(pred) = pred {
                     let flow = self.try_stored(
@@ -590,9 +589,8 @@ impl StaticDb {
                     _ => on_demand.facts((f, n), first_key.zip(first.as_ref())),
                 };
                 for fact in facts.iter() {
-                    env.reset(0);
                     let mark = b.mark();
-                    if b.unify_pattern(fact, &mut env, &atom) {
+                    if b.unify_ground(fact, &atom) {
                         let flow = self.solve_cont(&rest, b, depth, limits, steps, on_solution);
                         b.undo(mark);
                         if flow? == Flow::Stop {
@@ -625,9 +623,14 @@ impl StaticDb {
         let mut env = Env::default();
         let mut try_clause = |id: u32, b: &mut Bindings, steps: &mut u64| {
             let clause = &pred.clauses[id as usize];
-            env.reset(clause.nvars);
             let mark = b.mark();
-            if !b.unify_pattern(&clause.head, &mut env, atom) {
+            let unified = if clause.nvars == 0 {
+                b.unify_ground(&clause.head, atom)
+            } else {
+                env.reset(clause.nvars);
+                b.unify_pattern(&clause.head, &mut env, atom)
+            };
+            if !unified {
                 b.undo(mark);
                 return Ok(Flow::Continue);
             }

@@ -42,6 +42,29 @@ pub fn match_ground(pat: &Term, env: &mut Env, t: &Term) -> bool {
     }
 }
 
+/// [`Bindings::hash_resolved`] of a term that is not compound: `false` for a variable.
+fn hash_atomic(t: &Term, state: &mut impl std::hash::Hasher) -> bool {
+    match t {
+        Term::Var(_) => false,
+        Term::Sym(s) => {
+            state.write_u8(1);
+            std::hash::Hash::hash(s, state);
+            true
+        }
+        Term::Int(i) => {
+            state.write_u8(2);
+            state.write_i64(*i);
+            true
+        }
+        Term::Time(tp) => {
+            state.write_u8(3);
+            state.write_u32(tp.0);
+            true
+        }
+        Term::App(..) => unreachable!("a compound term is hashed by hash_resolved"),
+    }
+}
+
 /// The variable store: every run-time variable and what it is bound to.
 #[derive(Clone, Debug, Default)]
 pub struct Bindings {
@@ -364,28 +387,17 @@ impl Bindings {
     /// something fed) if it has an unbound variable.
     pub fn hash_resolved(&self, t: &Term, state: &mut impl std::hash::Hasher) -> bool {
         match self.deref(t) {
-            Term::Var(_) => false,
-            Term::Sym(s) => {
-                state.write_u8(1);
-                std::hash::Hash::hash(s, state);
-                true
-            }
-            Term::Int(i) => {
-                state.write_u8(2);
-                state.write_i64(*i);
-                true
-            }
-            Term::Time(tp) => {
-                state.write_u8(3);
-                state.write_u32(tp.0);
-                true
-            }
             Term::App(f, args) => {
                 state.write_u8(4);
                 std::hash::Hash::hash(f, state);
                 state.write_usize(args.len());
-                args.iter().all(|a| self.hash_resolved(a, state))
+                // Constant arguments in place, compound ones by a call.
+                args.iter().all(|a| match self.deref(a) {
+                    Term::App(..) => self.hash_resolved(a, state),
+                    other => hash_atomic(other, state),
+                })
             }
+            other => hash_atomic(other, state),
         }
     }
 
@@ -395,10 +407,11 @@ impl Bindings {
             (Term::App(f, xs), Term::App(g, ys)) => {
                 f == g
                     && xs.len() == ys.len()
-                    && xs
-                        .iter()
-                        .zip(ys.iter())
-                        .all(|(x, y)| self.is_resolved_form(x, y))
+                    && xs.iter().zip(ys.iter()).all(|(x, y)| match x {
+                        Term::App(..) => self.is_resolved_form(x, y),
+                        Term::Var(_) => false,
+                        atomic => self.deref(y) == atomic,
+                    })
             }
             (Term::Var(_), _) => false,
             (x, y) => x == y,

@@ -909,16 +909,12 @@ impl<'a> Search<'a> {
             }
             (Goal::CheckEvent(e), _) => {
                 self.work += self.r.links.len() as u64;
-                for l in 0..self.r.links.len() as LinkId {
-                    self.check_pair(*e, l);
-                }
+                self.check_event(*e);
                 Some(rest)
             }
             (Goal::CheckLink(l), _) => {
                 self.work += self.r.events.len() as u64;
-                for e in 0..self.r.events.len() as EventId {
-                    self.check_pair(e, *l);
-                }
+                self.check_link(*l);
                 Some(rest)
             }
             (Goal::Resolve(..), Alts::One) => Some(rest),
@@ -1270,6 +1266,62 @@ impl<'a> Search<'a> {
         };
         self.r.set_ground_fluent(l, f, id);
         true
+    }
+
+    /// [`Self::check_pair`] of event `e` with every link, in order (a new event); a pair
+    /// of a ground event with known effects and a ground link is decided here.
+    fn check_event(&mut self, e: EventId) {
+        let ev = &self.r.events[e as usize];
+        if ev.kind == ActionKind::Compound && self.r.is_refined(e) {
+            return;
+        }
+        let closed = self.ground_event(e)
+            && self.r.events[e as usize]
+                .effects
+                .as_ref()
+                .is_some_and(|fx| !fx.open);
+        for l in 0..self.r.links.len() as LinkId {
+            if closed && self.ground_link(l) {
+                self.check_ground_pair(e, l);
+            } else {
+                self.check_pair(e, l);
+            }
+        }
+    }
+
+    /// [`Self::check_pair`] of every event with link `l`, in order (a new link), as
+    /// [`Self::check_event`] does.
+    fn check_link(&mut self, l: LinkId) {
+        for e in 0..self.r.events.len() as EventId {
+            let ev = &self.r.events[e as usize];
+            let closed = ev.ground && ev.effects.as_ref().is_some_and(|fx| !fx.open);
+            if closed && self.ground_link(l) {
+                self.check_ground_pair(e, l);
+            } else {
+                self.check_pair(e, l);
+            }
+        }
+    }
+
+    /// [`Self::check_pair`] for a ground event whose effects are known and a ground link:
+    /// a threat when the event terminates (initiates) the link's fluent and is not
+    /// ordered outside its interval.
+    fn check_ground_pair(&mut self, e: EventId, l: LinkId) {
+        let ev = &self.r.events[e as usize];
+        let link = &self.r.links[l as usize];
+        let (at, from, to) = (ev.end, link.from, link.to);
+        if at == from || at == to || ev.kind == ActionKind::Compound && self.r.is_refined(e) {
+            return;
+        }
+        let effects = ev.effects.as_ref().expect("known effects");
+        let list = if link.positive {
+            &effects.terminates_ids
+        } else {
+            &effects.initiates_ids
+        };
+        if list.contains(&link.term_id) && !(self.r.precedes(at, from) || self.r.precedes(to, at)) {
+            self.pending.push(Goal::Resolve(e, l));
+        }
     }
 
     /// Checks event `e` against link `l`: a threat is to be resolved next (a pending

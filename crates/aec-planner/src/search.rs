@@ -1275,12 +1275,22 @@ impl<'a> Search<'a> {
         if ev.kind == ActionKind::Compound && self.r.is_refined(e) {
             return;
         }
-        let closed = self.ground_event(e)
-            && self.r.events[e as usize]
-                .effects
-                .as_ref()
-                .is_some_and(|fx| !fx.open);
+        let at = ev.end;
+        // Whether the event is ground with known effects, found at the first link it could
+        // affect (as the pair checks would: grounding it proves its effects' conditions).
+        let mut closed = None;
         for l in 0..self.r.links.len() as LinkId {
+            let link = &self.r.links[l as usize];
+            if at == link.from || at == link.to {
+                continue;
+            }
+            let closed = *closed.get_or_insert_with(|| {
+                self.ground_event(e)
+                    && self.r.events[e as usize]
+                        .effects
+                        .as_ref()
+                        .is_some_and(|fx| !fx.open)
+            });
             if closed && self.ground_link(l) {
                 self.check_ground_pair(e, l);
             } else {
@@ -1292,8 +1302,15 @@ impl<'a> Search<'a> {
     /// [`Self::check_pair`] of every event with link `l`, in order (a new link), as
     /// [`Self::check_event`] does.
     fn check_link(&mut self, l: LinkId) {
+        let (from, to) = (self.r.links[l as usize].from, self.r.links[l as usize].to);
         for e in 0..self.r.events.len() as EventId {
             let ev = &self.r.events[e as usize];
+            if ev.end == from
+                || ev.end == to
+                || ev.kind == ActionKind::Compound && self.r.is_refined(e)
+            {
+                continue;
+            }
             let closed = ev.ground && ev.effects.as_ref().is_some_and(|fx| !fx.open);
             if closed && self.ground_link(l) {
                 self.check_ground_pair(e, l);
@@ -1303,16 +1320,14 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// [`Self::check_pair`] for a ground event whose effects are known and a ground link:
-    /// a threat when the event terminates (initiates) the link's fluent and is not
-    /// ordered outside its interval.
+    /// [`Self::check_pair`] for a ground event whose effects are known and a ground link
+    /// (neither ending where the other begins or ends, the event not a refined compound):
+    /// a threat when the event terminates (initiates) the link's fluent and is not ordered
+    /// outside its interval.
     fn check_ground_pair(&mut self, e: EventId, l: LinkId) {
         let ev = &self.r.events[e as usize];
         let link = &self.r.links[l as usize];
         let (at, from, to) = (ev.end, link.from, link.to);
-        if at == from || at == to || ev.kind == ActionKind::Compound && self.r.is_refined(e) {
-            return;
-        }
         let effects = ev.effects.as_ref().expect("known effects");
         let list = if link.positive {
             &effects.terminates_ids

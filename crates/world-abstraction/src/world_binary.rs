@@ -70,6 +70,61 @@ struct EncodedV2<S> {
     floors: Vec<(S, Vec<u32>)>,
 }
 
+/// [`EncodedV2`] as read: the nodes decoded one by one into the world's form.
+#[derive(Deserialize)]
+struct DecodedV2 {
+    rooms: Vec<String>,
+    spaces: Vec<(String, u32)>,
+    nodes: DecodedNodes,
+    edges: Vec<(u32, u32)>,
+    objects: Vec<(String, u32)>,
+    robot: (u32, f64),
+    floors: Vec<(String, Vec<u32>)>,
+}
+
+/// Version 2's nodes as the world's nodes (their space names left empty), and each one's
+/// space by index: no list of [`NodeV2`] is made on the way.
+struct DecodedNodes {
+    nodes: Vec<Node>,
+    spaces: Vec<u32>,
+}
+
+impl<'de> Deserialize<'de> for DecodedNodes {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Nodes;
+        impl<'de> serde::de::Visitor<'de> for Nodes {
+            type Value = DecodedNodes;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a list of nodes")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<DecodedNodes, A::Error> {
+                // The count the file gives, within reason (a corrupt count must not
+                // reserve gigabytes: the list then grows as it is read).
+                let n = seq.size_hint().unwrap_or(0).min(1 << 17);
+                let mut out = DecodedNodes {
+                    nodes: Vec::with_capacity(n),
+                    spaces: Vec::with_capacity(n),
+                };
+                while let Some(v) = seq.next_element::<NodeV2<String>>()? {
+                    out.spaces.push(v.space);
+                    out.nodes.push(Node {
+                        name: v.name,
+                        space: String::new(),
+                        x: v.x,
+                        y: v.y,
+                        clearance: v.clearance,
+                    });
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_seq(Nodes)
+    }
+}
+
 /// The binary form of `world` (version 2). Every reference must name an element of
 /// its list (a world that passed the checks does).
 pub fn encode(world: &World) -> Result<Vec<u8>, String> {
@@ -242,7 +297,7 @@ fn v1_world(d: Decoded) -> World {
 
 /// The world of a version-2 file without its references' names, and the references by
 /// index (an index out of range is a corrupt file).
-fn v2_world(d: EncodedV2<String>) -> Result<(World, References), String> {
+fn v2_world(d: DecodedV2) -> Result<(World, References), String> {
     /// That `i` is a position in a list of `len`, or the error that names what is missing.
     fn check(i: u32, len: usize, what: &str) -> Result<u32, String> {
         if (i as usize) < len {
@@ -253,11 +308,11 @@ fn v2_world(d: EncodedV2<String>) -> Result<(World, References), String> {
             ))
         }
     }
-    let (rooms, spaces, nodes) = (d.rooms.len(), d.spaces.len(), d.nodes.len());
+    let (rooms, spaces, nodes) = (d.rooms.len(), d.spaces.len(), d.nodes.nodes.len());
     let mut world = World {
         rooms: d.rooms,
         spaces: Vec::with_capacity(spaces),
-        nodes: Vec::with_capacity(nodes),
+        nodes: d.nodes.nodes,
         edges: Vec::new(),
         objects: Vec::with_capacity(d.objects.len()),
         robot: Robot {
@@ -268,7 +323,7 @@ fn v2_world(d: EncodedV2<String>) -> Result<(World, References), String> {
     };
     let mut r = References {
         space_room: Vec::with_capacity(spaces),
-        node_space: Vec::with_capacity(nodes),
+        node_space: Vec::new(),
         edges: d.edges,
         object_node: Vec::with_capacity(d.objects.len()),
         robot_node: 0,
@@ -281,16 +336,10 @@ fn v2_world(d: EncodedV2<String>) -> Result<(World, References), String> {
             room: String::new(),
         });
     }
-    for n in d.nodes {
-        r.node_space.push(check(n.space, spaces, "space")?);
-        world.nodes.push(Node {
-            name: n.name,
-            space: String::new(),
-            x: n.x,
-            y: n.y,
-            clearance: n.clearance,
-        });
+    for &s in &d.nodes.spaces {
+        check(s, spaces, "space")?;
     }
+    r.node_space = d.nodes.spaces;
     for &(a, b) in &r.edges {
         check(a, nodes, "node")?;
         check(b, nodes, "node")?;

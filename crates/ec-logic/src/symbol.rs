@@ -4,8 +4,8 @@
 //! comparing two integers. The table is global to the process and only grows; a
 //! planner's vocabulary is small and fixed, so nothing is ever freed.
 
-use rustc_hash::FxHashMap as HashMap;
 use std::fmt;
+use std::hash::BuildHasher;
 use std::sync::{OnceLock, RwLock};
 
 /// An interned name.
@@ -13,15 +13,45 @@ use std::sync::{OnceLock, RwLock};
 pub struct Sym(u32);
 
 struct Interner {
-    ids: HashMap<&'static str, u32>,
+    /// The names' numbers, by name (the table holds numbers only: the names are in
+    /// `names`).
+    ids: hashbrown::HashTable<u32>,
     names: Vec<&'static str>,
+}
+
+fn name_hash(name: &str) -> u64 {
+    rustc_hash::FxBuildHasher.hash_one(name)
+}
+
+impl Interner {
+    /// The number of `name`, if interned.
+    fn get(&self, name: &str) -> Option<u32> {
+        self.ids
+            .find(name_hash(name), |&id| self.names[id as usize] == name)
+            .copied()
+    }
+
+    /// The number of `name`, interning it (its text `leaked`, kept forever) if new.
+    fn intern(&mut self, leaked: &'static str) -> u32 {
+        let hash = name_hash(leaked);
+        let names = &self.names;
+        if let Some(&id) = self.ids.find(hash, |&id| names[id as usize] == leaked) {
+            return id;
+        }
+        let id = u32::try_from(self.names.len()).expect("more than 2^32 distinct names");
+        self.names.push(leaked);
+        let names = &self.names;
+        self.ids
+            .insert_unique(hash, id, |&i| name_hash(names[i as usize]));
+        id
+    }
 }
 
 fn interner() -> &'static RwLock<Interner> {
     static TABLE: OnceLock<RwLock<Interner>> = OnceLock::new();
     TABLE.get_or_init(|| {
         RwLock::new(Interner {
-            ids: HashMap::default(),
+            ids: hashbrown::HashTable::new(),
             names: Vec::new(),
         })
     })
@@ -30,23 +60,19 @@ fn interner() -> &'static RwLock<Interner> {
 impl Sym {
     /// The symbol for `name`, interning it on first use.
     pub fn new(name: &str) -> Sym {
-        if let Some(&id) = interner()
+        if let Some(id) = interner()
             .read()
             .unwrap_or_else(|e| e.into_inner())
-            .ids
             .get(name)
         {
             return Sym(id);
         }
         let mut table = interner().write().unwrap_or_else(|e| e.into_inner());
-        if let Some(&id) = table.ids.get(name) {
+        if let Some(id) = table.get(name) {
             return Sym(id);
         }
-        let id = u32::try_from(table.names.len()).expect("more than 2^32 distinct names");
         let leaked: &'static str = Box::leak(name.to_owned().into_boxed_str());
-        table.names.push(leaked);
-        table.ids.insert(leaked, id);
-        Sym(id)
+        Sym(table.intern(leaked))
     }
 
     /// The symbols for `names`, in order, interning those not yet interned: the same as
@@ -55,7 +81,7 @@ impl Sym {
     pub fn new_all<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<Sym> {
         let names: Vec<&str> = names.into_iter().collect();
         let mut table = interner().write().unwrap_or_else(|e| e.into_inner());
-        let known: Vec<Option<u32>> = names.iter().map(|n| table.ids.get(n).copied()).collect();
+        let known: Vec<Option<u32>> = names.iter().map(|n| table.get(n)).collect();
         let mut text = String::new();
         for (n, k) in names.iter().zip(&known) {
             if k.is_none() {
@@ -72,13 +98,8 @@ impl Sym {
             }
             let name = &text[at..at + n.len()];
             at += n.len();
-            let next = u32::try_from(table.names.len()).expect("more than 2^32 distinct names");
             // A name given twice in `names` is interned at its first.
-            let id = *table.ids.entry(name).or_insert(next);
-            if id == next {
-                table.names.push(name);
-            }
-            out.push(Sym(id));
+            out.push(Sym(table.intern(name)));
         }
         out
     }
@@ -88,17 +109,17 @@ impl Sym {
         interner()
             .read()
             .unwrap_or_else(|e| e.into_inner())
-            .ids
             .get(name)
-            .map(|&id| Sym(id))
+            .map(Sym)
     }
 
     /// Makes room in the table for `additional` names about to be interned (a world
     /// model's hundred thousand node names), so that it does not grow step by step.
     pub fn reserve(additional: usize) {
         let mut table = interner().write().unwrap_or_else(|e| e.into_inner());
-        table.ids.reserve(additional);
-        table.names.reserve(additional);
+        let Interner { ids, names } = &mut *table;
+        ids.reserve(additional, |&i| name_hash(names[i as usize]));
+        names.reserve(additional);
     }
 
     /// The name this symbol stands for.

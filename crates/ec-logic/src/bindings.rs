@@ -249,14 +249,7 @@ impl Bindings {
                     _ => false,
                 }
             }
-            atomic => match self.deref(t) {
-                Term::Var(x) => {
-                    let x = *x;
-                    self.bind(x, atomic.clone());
-                    true
-                }
-                other => other == atomic,
-            },
+            atomic => self.unify_atomic(atomic, t),
         }
     }
 

@@ -225,7 +225,7 @@ impl Alts<'_> {
 }
 
 /// Where the search was, to undo to: bindings, residue, and how many goal cells,
-/// `HoldsAt` alternatives and undecided threat pairs there were.
+/// `HoldsAt` alternatives, static solutions and undecided threat pairs there were.
 #[derive(Copy, Clone)]
 struct SearchMark {
     bindings: Mark,
@@ -1321,21 +1321,30 @@ impl<'a> Search<'a> {
     }
 
     /// [`Self::check_pair`] for a ground event whose effects are known and a ground link
-    /// (neither ending where the other begins or ends, the event not a refined compound):
-    /// a threat when the event terminates (initiates) the link's fluent and is not ordered
-    /// outside its interval.
+    /// (neither ending where the other begins or ends, the event not a refined compound).
     fn check_ground_pair(&mut self, e: EventId, l: LinkId) {
+        if self.closed_threat(e, l) == Threat::Yes {
+            self.pending.push(Goal::Resolve(e, l));
+        }
+    }
+
+    /// [`Self::threat`] of a ground event whose effects are known and a ground link: a
+    /// threat when the event terminates (initiates) the link's fluent and is not ordered
+    /// outside its interval.
+    fn closed_threat(&self, e: EventId, l: LinkId) -> Threat {
         let ev = &self.r.events[e as usize];
         let link = &self.r.links[l as usize];
-        let (at, from, to) = (ev.end, link.from, link.to);
         let effects = ev.effects.as_ref().expect("known effects");
         let list = if link.positive {
             &effects.terminates_ids
         } else {
             &effects.initiates_ids
         };
+        let (at, from, to) = (ev.end, link.from, link.to);
         if list.contains(&link.term_id) && !(self.r.precedes(at, from) || self.r.precedes(to, at)) {
-            self.pending.push(Goal::Resolve(e, l));
+            Threat::Yes
+        } else {
+            Threat::No
         }
     }
 
@@ -1376,20 +1385,8 @@ impl<'a> Search<'a> {
     fn ground_threat(&mut self, e: EventId, l: LinkId) -> Threat {
         let ev = &self.r.events[e as usize];
         let link = &self.r.links[l as usize];
-        if let Some(effects) = ev.effects.as_ref().filter(|fx| !fx.open) {
-            let list = if link.positive {
-                &effects.terminates_ids
-            } else {
-                &effects.initiates_ids
-            };
-            if !list.contains(&link.term_id) {
-                return Threat::No;
-            }
-            let (at, from, to) = (ev.end, link.from, link.to);
-            if self.r.precedes(at, from) || self.r.precedes(to, at) {
-                return Threat::No;
-            }
-            return Threat::Yes;
+        if ev.effects.as_ref().is_some_and(|fx| !fx.open) {
+            return self.closed_threat(e, l);
         }
         let key = (ev.term_id, link.term_id, link.positive);
         let (at, from, to) = (ev.end, link.from, link.to);

@@ -250,7 +250,7 @@ impl OnDemand {
         }
     }
 
-    /// The facts whose first two arguments have keys `keys` (their terms `terms`): those
+    /// The facts whose first two arguments have keys `keys` (the terms `first`, `second`): those
     /// of [`OnDemand::facts`] for the first, in their order, with that second — from the
     /// source if it indexes them so.
     fn facts_by_first_two(

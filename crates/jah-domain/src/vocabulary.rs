@@ -191,8 +191,8 @@ pub fn update_domain_theory(
 
 /// The facts of `scope`, for the predicates `theory` declares, in the order they are to
 /// be tried; `None` if the scope's deadline passed first. (A sub-problem's theory gets
-/// the L0 ones about nodes — `NextNode`, `InSpace`, `Dist`, `Bearing`, `Rotation`, `NextNodeToward` — on demand
-/// instead.)
+/// the L0 ones about nodes — `NextNode`, `InSpace`, `Dist`, `Bearing`, `Rotation`,
+/// `NextNodeToward` — on demand instead.)
 pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<Term>> {
     let Facts {
         mut stored,

@@ -197,7 +197,12 @@ impl WorldModel {
             .iter()
             .map(|&p| spaces.parent[p as usize])
             .collect();
-        let mut rooms = level_over(rooms_over_pieces, room_of_node.clone(), &nodes.neighbours);
+        let mut rooms = level_over(
+            rooms_over_pieces,
+            room_of_node.clone(),
+            &spaces.parent,
+            &spaces.neighbours,
+        );
 
         // L3: floors, over room pieces, split likewise; one floor, `building`, when the
         // file names none.
@@ -232,7 +237,12 @@ impl WorldModel {
             .iter()
             .map(|&r| rooms.parent[r as usize])
             .collect();
-        let mut floors = level_over(floors_over_pieces, floor_of_node, &nodes.neighbours);
+        let mut floors = level_over(
+            floors_over_pieces,
+            floor_of_node,
+            &rooms.parent,
+            &rooms.neighbours,
+        );
 
         spaces.children = Lists::grouped(&nodes.parent, spaces.names.len());
         rooms.children = Lists::grouped(&spaces.parent, rooms.names.len());
@@ -372,12 +382,14 @@ fn pieces(
 }
 
 /// The elements of a level above spaces: the names and terms of its pieces (`over`), the
-/// element of each node, and from them the members and the neighbours.
-fn level_over(over: Elements, of_node: Vec<u32>, node_neighbours: &Lists<u32>) -> Elements {
+/// element of each node, and from them the members; the neighbours from those of the
+/// level below (`below`, each of whose elements is in `of_below`): two elements are
+/// joined by an L0 edge exactly when two of their children are.
+fn level_over(over: Elements, of_node: Vec<u32>, of_below: &[u32], below: &Lists<u32>) -> Elements {
     let count = over.names.len();
     Elements {
         members: Lists::grouped(&of_node, count),
-        neighbours: neighbours_of(&of_node, count, node_neighbours),
+        neighbours: neighbours_of(of_below, count, below),
         names: over.names,
         terms: over.terms,
         of_node,
@@ -400,4 +412,35 @@ fn neighbours_of(of: &[u32], count: usize, below: &Lists<u32>) -> Lists<u32> {
     pairs.sort_unstable();
     pairs.dedup();
     Lists::from_pairs(count, &pairs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use world_abstraction::synthetic::{BuildingParams, building};
+    use world_abstraction::world::check_world;
+
+    #[test]
+    fn neighbours_above_spaces_are_those_the_node_edges_give() {
+        for (floors, isolated) in [(1, 0), (3, 2)] {
+            let params = BuildingParams {
+                rooms: (4, 3),
+                room_nodes: (3, 3),
+                spaces_per_room: 2,
+                diagonals: 0.3,
+                extra_doors: 0.5,
+                isolated_rooms: isolated,
+                floors,
+                ..BuildingParams::default()
+            };
+            let model = WorldModel::new(check_world(building(&params), "generated").unwrap());
+            let nodes = &model.levels[0].neighbours;
+            for level in 1..4 {
+                let lv = &model.levels[level];
+                let want = neighbours_of(&lv.of_node, lv.len(), nodes);
+                assert!(want.iter().any(|l| !l.is_empty()) || lv.len() == 1);
+                assert_eq!(lv.neighbours, want, "level {level}, {floors} floors");
+            }
+        }
+    }
 }

@@ -80,6 +80,15 @@ impl<T> Lists<T> {
 }
 
 impl Lists<u32> {
+    /// `count` lists, list `i` holding `i` alone.
+    pub fn singletons(count: usize) -> Lists<u32> {
+        let count = u32::try_from(count).expect("fewer than 2^32 items");
+        Lists {
+            starts: (0..=count).collect(),
+            items: (0..count).collect(),
+        }
+    }
+
     /// The lists of a grouping: list `g` holds the `i` with `group_of[i] == g`, ascending.
     pub fn grouped(group_of: &[u32], count: usize) -> Lists<u32> {
         let pairs: Vec<(u32, u32)> = group_of
@@ -113,6 +122,7 @@ mod tests {
         assert_eq!(l.len(), 3);
         assert_eq!((&l[0], &l[1], &l[2]), (&[3, 1][..], &[][..], &[7][..]));
         assert_eq!(l.iter().map(<[u32]>::len).collect::<Vec<_>>(), [2, 0, 1]);
+        assert_eq!(Lists::singletons(3), Lists::grouped(&[0, 1, 2], 3));
         let g = Lists::grouped(&[2, 0, 2, 1, 0], 4);
         let want: [&[u32]; 4] = [&[1, 4], &[3], &[0, 2], &[]];
         assert_eq!(g.iter().collect::<Vec<_>>(), want);

@@ -155,7 +155,7 @@ impl WorldModel {
             terms: node_syms.into_iter().map(Term::Sym).collect(),
             of_node: (0..n as u32).collect(),
             parent: Vec::new(),
-            members: Lists::grouped(&(0..n as u32).collect::<Vec<_>>(), n),
+            members: Lists::singletons(n),
             neighbours: {
                 let mut nb = Lists::with_capacity(n, edges.iter().map(<[_]>::len).sum());
                 for l in edges.iter() {

@@ -54,8 +54,9 @@ struct NodeV2<S> {
     clearance: Option<f64>,
 }
 
-/// The world in version 2: every reference an index into an earlier list.
-#[derive(Serialize, Deserialize)]
+/// The world in version 2: every reference an index into an earlier list (as written;
+/// it is read as [`DecodedV2`]).
+#[derive(Serialize)]
 struct EncodedV2<S> {
     rooms: Vec<S>,
     /// Name, room.

@@ -326,6 +326,26 @@ fn statics_hold(
     if statics.peek().is_none() {
         return true;
     }
+    // Ground atoms of fact tables are looked up, not proved (one step each, as the proof
+    // counts them: up to the first that fails).
+    let looked_up: Option<smallvec::SmallVec<[bool; 4]>> = statics
+        .clone()
+        .map(|lit| match lit {
+            Literal::Static {
+                atom,
+                positive: true,
+            } => theory.statics.ground_fact(atom, env, b),
+            _ => None,
+        })
+        .collect();
+    if let Some(answers) = looked_up {
+        let reached = answers
+            .iter()
+            .position(|&a| !a)
+            .map_or(answers.len(), |i| i + 1);
+        stats.resolution_steps += reached as u64;
+        return answers.iter().all(|&a| a);
+    }
     let statics: Vec<StaticGoal> = statics.map(|lit| lit.to_static_goal(b, env)).collect();
     let mut steps = 0;
     let ok = theory

@@ -203,35 +203,57 @@ fn eval_body(
                 }
             }
         }
-        Literal::Static { .. } | Literal::Compare { .. } => {
-            let goal: StaticGoal = lit.to_static_goal(b, env);
-            let mut steps = 0;
-            let mut inner_err = None;
-            let mut stop = false;
-            theory
-                .statics
-                .solve(&[goal], b, StaticLimits::default(), &mut steps, &mut |b| {
-                    let mut env2 = env.clone();
-                    match eval_body(theory, state, rest, b, &mut env2, on_solution) {
-                        Ok(Flow::Stop) => {
-                            stop = true;
-                            Flow::Stop
-                        }
-                        Ok(Flow::Continue) => Flow::Continue,
-                        Err(e) => {
-                            inner_err = Some(e);
-                            Flow::Stop
-                        }
-                    }
-                })
-                .map_err(|e| e.to_string())?;
-            if let Some(e) = inner_err {
-                return Err(e);
+        Literal::Static { atom, positive } => {
+            if let Some(fact) = theory.statics.ground_fact(atom, env, b) {
+                // A ground atom of a fact table: one look-up, no binding.
+                return if fact == *positive {
+                    eval_body(theory, state, rest, b, env, on_solution)
+                } else {
+                    Ok(Flow::Continue)
+                };
             }
-            Ok(if stop { Flow::Stop } else { Flow::Continue })
+            eval_static(theory, state, lit, rest, b, env, on_solution)
         }
+        Literal::Compare { .. } => eval_static(theory, state, lit, rest, b, env, on_solution),
         other => Err(format!("literal {other:?} cannot be evaluated in a state")),
     }
+}
+
+/// [`eval_body`] of a static literal `lit` by proving it, then the `rest`.
+fn eval_static(
+    theory: &Theory,
+    state: &State,
+    lit: &Literal,
+    rest: &[Literal],
+    b: &mut Bindings,
+    env: &mut Env,
+    on_solution: &mut dyn FnMut(&mut Bindings, &mut Env) -> Flow,
+) -> Result<Flow, String> {
+    let goal: StaticGoal = lit.to_static_goal(b, env);
+    let mut steps = 0;
+    let mut inner_err = None;
+    let mut stop = false;
+    theory
+        .statics
+        .solve(&[goal], b, StaticLimits::default(), &mut steps, &mut |b| {
+            let mut env2 = env.clone();
+            match eval_body(theory, state, rest, b, &mut env2, on_solution) {
+                Ok(Flow::Stop) => {
+                    stop = true;
+                    Flow::Stop
+                }
+                Ok(Flow::Continue) => Flow::Continue,
+                Err(e) => {
+                    inner_err = Some(e);
+                    Flow::Stop
+                }
+            }
+        })
+        .map_err(|e| e.to_string())?;
+    if let Some(e) = inner_err {
+        return Err(e);
+    }
+    Ok(if stop { Flow::Stop } else { Flow::Continue })
 }
 
 /// Replays `actions` from `initially`; checks that each is a primitive action, ground and

@@ -34,6 +34,8 @@ struct Predicate {
     /// The same for the second argument, built at the first goal whose first argument
     /// is unbound and second is not (`NextNode(M, n4)`); dropped when a clause is added.
     by_second: std::sync::OnceLock<ArgIndex>,
+    /// Whether some clause is a rule or has variables (else: ground facts only).
+    rules: bool,
 }
 
 /// Clause indices by one argument's value (for clauses with a constant or integer there),
@@ -409,6 +411,7 @@ impl StaticDb {
         };
         let pred = self.preds.entry((f, n)).or_default();
         pred.by_second.take();
+        pred.rules |= clause.nvars > 0 || !clause.body.is_empty();
         let id = pred.clauses.len() as u32;
         pred.by_first.insert(clause.head.args().first(), id);
         pred.clauses.push(clause);
@@ -477,6 +480,63 @@ impl StaticDb {
         let r = self.solve_cont(&cont, b, 0, limits, steps, on_solution);
         b.undo(mark);
         r
+    }
+
+    /// Whether the stored atom `pat`, its local variables set in `env`, is a fact — when
+    /// that can be answered by looking it up: the atom is ground under `b` and its
+    /// predicate has ground facts only (no rule, no [`FactSource`]). `None` otherwise:
+    /// ask [`StaticDb::solve`]. One look-up is one resolution step of `solve`'s; the
+    /// caller counts it.
+    pub fn ground_fact(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<bool> {
+        fn ground(pat: &Term, env: &Env, b: &Bindings) -> bool {
+            match pat {
+                Term::Var(v) => env.get(*v).is_some_and(|t| b.is_ground(t)),
+                Term::App(_, args) => args.iter().all(|a| ground(a, env, b)),
+                _ => true,
+            }
+        }
+        /// Whether the ground `fact` is `pat` under `env` and `b` (`pat` is ground).
+        fn is_instance(fact: &Term, pat: &Term, env: &Env, b: &Bindings) -> bool {
+            match pat {
+                Term::Var(v) => env.get(*v).is_some_and(|t| b.is_resolved_form(fact, t)),
+                Term::App(f, pargs) => match fact {
+                    Term::App(g, fargs) => {
+                        f == g
+                            && pargs.len() == fargs.len()
+                            && fargs
+                                .iter()
+                                .zip(pargs.iter())
+                                .all(|(x, p)| is_instance(x, p, env, b))
+                    }
+                    _ => false,
+                },
+                atomic => fact == atomic,
+            }
+        }
+        let key = pat.functor()?;
+        if self.on_demand.contains_key(&key) {
+            return None;
+        }
+        let Some(pred) = self.preds.get(&key) else {
+            return ground(pat, env, b).then_some(false);
+        };
+        if pred.rules || !ground(pat, env, b) {
+            return None;
+        }
+        let first = pat.args().first().map(|a| match a {
+            Term::Var(v) => b.deref(env.get(*v).expect("a ground argument")),
+            other => other,
+        });
+        let holds = |id: &u32| is_instance(&pred.clauses[*id as usize].head, pat, env, b);
+        Some(match index_key(first, b) {
+            Some(k) => {
+                pred.by_first.hits(&k).iter().any(holds) || pred.by_first.open.iter().any(holds)
+            }
+            None => pred
+                .clauses
+                .iter()
+                .any(|c| is_instance(&c.head, pat, env, b)),
+        })
     }
 
     /// Whether the conjunction has a solution. Bindings are undone.
@@ -856,5 +916,80 @@ mod tests {
         assert_eq!(source.0.load(std::sync::atomic::Ordering::Relaxed), 3);
         assert_eq!(lazy.produced_on_demand(), 3 + 3 + 12);
         assert_eq!(lazy.clone().produced_on_demand(), 18);
+    }
+
+    #[test]
+    fn ground_fact_answers_as_a_proof_does_and_only_for_fact_tables() {
+        let mut db = StaticDb::default();
+        for (a, b) in [("n1", "n2"), ("n2", "n3"), ("n2", "n1")] {
+            db.add_fact(fact("Next", a, b));
+        }
+        // A compound first argument is not indexed: the fact is found by a scan.
+        db.add_fact(Term::app(
+            "In",
+            [Term::app("box", [Term::sym("a")]), Term::sym("r1")],
+        ));
+        db.add(StaticClause {
+            head: Term::app("Near", [Term::Var(Var(0)), Term::Var(Var(1))]),
+            body: vec![Literal::Static {
+                atom: Term::app("Next", [Term::Var(Var(0)), Term::Var(Var(1))]),
+                positive: true,
+            }],
+            nvars: 2,
+        });
+        // The stored atom `P(X, Y)`, X and Y set to run-time terms: one a bound variable.
+        let mut b = Bindings::new();
+        let v = b.fresh();
+        let pat = |p: &str| Term::app(p, [Term::Var(Var(0)), Term::Var(Var(1))]);
+        let env_of = |b: &mut Bindings, x: Term, y: &str| {
+            let mut env = Env::new(2);
+            assert!(b.unify(&v, &x));
+            env.set(Var(0), v.clone());
+            env.set(Var(1), Term::sym(y));
+            env
+        };
+        let proved = |db: &StaticDb, b: &mut Bindings, atom: Term| {
+            db.provable(
+                &[StaticGoal::Atom(atom, true)],
+                b,
+                StaticLimits::default(),
+                &mut 0,
+            )
+            .unwrap()
+        };
+        for (x, y) in [("n1", "n2"), ("n2", "n1"), ("n1", "n3"), ("n9", "n2")] {
+            let m = b.mark();
+            let env = env_of(&mut b, Term::sym(x), y);
+            let want = proved(&db, &mut b, fact("Next", x, y));
+            assert_eq!(
+                db.ground_fact(&pat("Next"), &env, &b),
+                Some(want),
+                "{x} {y}"
+            );
+            // A rule's predicate is proved, not looked up.
+            assert_eq!(db.ground_fact(&pat("Near"), &env, &b), None);
+            // An undeclared predicate has no fact.
+            assert_eq!(db.ground_fact(&pat("Far"), &env, &b), Some(false));
+            b.undo(m);
+        }
+        let boxed = Term::app("box", [Term::sym("a")]);
+        let env = env_of(&mut b, boxed, "r1");
+        assert_eq!(db.ground_fact(&pat("In"), &env, &b), Some(true));
+        // Not ground: an unset or unbound variable.
+        let mut open = Env::new(2);
+        open.set(Var(0), b.fresh());
+        open.set(Var(1), Term::sym("n2"));
+        assert_eq!(db.ground_fact(&pat("Next"), &open, &b), None);
+        assert_eq!(db.ground_fact(&pat("Next"), &Env::new(2), &b), None);
+        // A predicate with a source is asked of it.
+        db.add_source(
+            Sym::new("Next"),
+            2,
+            Arc::new(Grid(std::sync::atomic::AtomicUsize::new(0))),
+        );
+        let mut env = Env::new(2);
+        env.set(Var(0), Term::sym("n1"));
+        env.set(Var(1), Term::sym("n2"));
+        assert_eq!(db.ground_fact(&pat("Next"), &env, &b), None);
     }
 }

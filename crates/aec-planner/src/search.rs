@@ -589,7 +589,10 @@ impl<'a> Search<'a> {
         let n = alts.len();
         for i in start..n {
             self.tick()?;
-            let mark = self.mark();
+            // The last alternative needs no mark: no choice point is left for it, and if
+            // it fails the search backtracks to an earlier mark, which undoes it too.
+            let last = i + 1 == n;
+            let mark = if last { None } else { Some(self.mark()) };
             // The cells are not changed while an alternative is applied (its new goals
             // wait in `pending`), so the goal is borrowed from them, not copied.
             let cells = std::mem::take(&mut self.cells);
@@ -597,7 +600,7 @@ impl<'a> Search<'a> {
             self.cells = cells;
             if let Some(rest) = applied {
                 let new_goals = self.push_pending(rest);
-                if i + 1 < n {
+                if let Some(mark) = mark {
                     self.choices.push(Choice {
                         mark,
                         cell,
@@ -608,7 +611,9 @@ impl<'a> Search<'a> {
                 return Ok(Some(new_goals));
             }
             self.pending.clear();
-            self.undo(mark);
+            if let Some(mark) = mark {
+                self.undo(mark);
+            }
         }
         Ok(None)
     }

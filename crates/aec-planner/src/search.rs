@@ -687,6 +687,13 @@ impl<'a> Search<'a> {
                     if goal_time == Term::Time(ev.end) || goal_time == Term::Time(ev.start) {
                         continue;
                     }
+                    // An event ordered after the goal's time cannot be ordered before it
+                    // (the alternative would fail at its ordering, having bound nothing).
+                    if let Term::Time(t) = goal_time
+                        && self.r.precedes(t, ev.end)
+                    {
+                        continue;
+                    }
                     // A ground event's effects are known: skip it unless one may match.
                     if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open) {
                         let list = if *positive {

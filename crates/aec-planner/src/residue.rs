@@ -92,7 +92,7 @@ enum Change {
     Primitive(TimePoint),
     LoopKey(EventId),
     Support(EventId),
-    Instance(EventId),
+    Instance,
     Action(EventId, Term),
     Fluent(LinkId, Term),
     /// The last this many words saved by [`Closure::add`].
@@ -216,8 +216,8 @@ pub struct Residue {
     support: Vec<bool>,
     /// For events whose preconditions are proved: the fluent each of their `Initiates`
     /// axioms establishes, as instantiated when the preconditions were proved (its
-    /// variables bound by that proof).
-    instances: Vec<Vec<(usize, Term)>>,
+    /// variables bound by that proof); `(event, axiom, fluent)` in the order recorded.
+    instances: Vec<(EventId, usize, Term)>,
     log: Vec<Change>,
     abduced: usize,
     closure: Closure,
@@ -226,7 +226,29 @@ pub struct Residue {
 impl Residue {
     /// An empty residue with the start and end time points.
     pub fn new() -> Residue {
-        let mut r = Residue::default();
+        // Room for a small proof (some tens of events) without regrowing.
+        const EVENTS: usize = 32;
+        const TIMES: usize = 64;
+        const LOG: usize = 256;
+        let mut r = Residue {
+            events: Vec::with_capacity(EVENTS),
+            links: Vec::with_capacity(EVENTS),
+            head: Vec::with_capacity(TIMES),
+            edges: Vec::with_capacity(TIMES),
+            primitive_at: Vec::with_capacity(TIMES),
+            refined: Vec::with_capacity(EVENTS),
+            loop_keys: Vec::with_capacity(EVENTS),
+            support: Vec::with_capacity(EVENTS),
+            instances: Vec::with_capacity(EVENTS),
+            log: Vec::with_capacity(LOG),
+            abduced: 0,
+            closure: Closure {
+                words: 1,
+                bits: Vec::with_capacity(TIMES),
+                saved: Vec::with_capacity(LOG),
+                scratch: Vec::with_capacity(1),
+            },
+        };
         r.reset();
         r
     }
@@ -275,8 +297,8 @@ impl Residue {
                 Change::Primitive(t) => self.primitive_at[t.0 as usize] = None,
                 Change::LoopKey(e) => self.loop_keys[e as usize] = None,
                 Change::Support(e) => self.support[e as usize] = false,
-                Change::Instance(e) => {
-                    self.instances[e as usize].pop();
+                Change::Instance => {
+                    self.instances.pop();
                 }
                 Change::Action(e, old) => {
                     if let Some(ev) = self.events.get_mut(e as usize) {
@@ -299,7 +321,6 @@ impl Residue {
         self.loop_keys.truncate(m.events);
         self.support.truncate(m.events);
         self.links.truncate(m.links);
-        self.instances.truncate(m.events);
         self.head.truncate(m.times);
         self.primitive_at.truncate(m.times);
         self.closure.truncate(m.times);
@@ -344,7 +365,6 @@ impl Residue {
         self.refined.push(false);
         self.loop_keys.push(None);
         self.support.push(false);
-        self.instances.push(Vec::new());
         Some(id)
     }
 
@@ -384,16 +404,16 @@ impl Residue {
     /// Records the fluent that event `e`'s effect axiom `ax` establishes, once its
     /// preconditions are proved or queued.
     pub fn add_instance(&mut self, e: EventId, ax: usize, fluent: Term) {
-        self.instances[e as usize].push((ax, fluent));
-        self.log.push(Change::Instance(e));
+        self.instances.push((e, ax, fluent));
+        self.log.push(Change::Instance);
     }
 
     /// The fluent event `e`'s effect axiom `ax` establishes, if recorded.
     pub fn instance(&self, e: EventId, ax: usize) -> Option<&Term> {
-        self.instances[e as usize]
+        self.instances
             .iter()
-            .find(|(a, _)| *a == ax)
-            .map(|(_, f)| f)
+            .find(|(x, a, _)| (*x, *a) == (e, ax))
+            .map(|(_, _, f)| f)
     }
 
     /// Records that event `e`'s preconditions are proved or queued.
@@ -435,13 +455,11 @@ impl Residue {
 
     /// The first compound event not yet decomposed, earliest in the ordering.
     pub fn first_unrefined(&mut self) -> Option<EventId> {
-        let candidates: Vec<EventId> = (0..self.events.len() as EventId)
-            .filter(|&e| {
-                self.events[e as usize].kind == ActionKind::Compound && !self.refined[e as usize]
-            })
-            .collect();
-        let mut best = *candidates.first()?;
-        for &c in &candidates[1..] {
+        let mut candidates = (0..self.events.len() as EventId).filter(|&e| {
+            self.events[e as usize].kind == ActionKind::Compound && !self.refined[e as usize]
+        });
+        let mut best = candidates.next()?;
+        for c in candidates {
             if self.precedes(
                 self.events[c as usize].end,
                 self.events[best as usize].start,
@@ -490,24 +508,25 @@ impl Residue {
 
     /// Every explicit ordering `a < b`.
     pub fn orderings(&self) -> Vec<(TimePoint, TimePoint)> {
-        let mut v = Vec::new();
+        let mut v = Vec::with_capacity(self.edges.len());
         for a in 0..self.head.len() {
-            let mut out = self.successors(TimePoint(a as u32));
-            out.reverse();
-            v.extend(out.into_iter().map(|b| (TimePoint(a as u32), b)));
+            let a = TimePoint(a as u32);
+            let first = v.len();
+            v.extend(self.successors(a).map(|b| (a, b)));
+            // Oldest ordering first.
+            v[first..].reverse();
         }
         v
     }
 
     /// The time points directly after `t`, most recent ordering first.
-    fn successors(&self, t: TimePoint) -> Vec<TimePoint> {
-        let mut out = Vec::new();
+    fn successors(&self, t: TimePoint) -> impl Iterator<Item = TimePoint> + '_ {
         let mut e = self.head[t.0 as usize];
-        while e != NONE {
-            out.push(self.edges[e as usize].0);
-            e = self.edges[e as usize].1;
-        }
-        out
+        std::iter::from_fn(move || {
+            let (later, next) = *self.edges.get(e as usize)?;
+            e = next;
+            Some(later)
+        })
     }
 
     /// The time points in an order consistent with the orderings, `START` first and `END`
@@ -525,7 +544,8 @@ impl Residue {
         let mut order = vec![ec_logic::TimePoint::START];
         while let Some(std::cmp::Reverse(t)) = ready.pop() {
             order.push(TimePoint(t));
-            for b in self.successors(TimePoint(t)).iter().rev() {
+            // The ready points are taken smallest first, whatever order they came in.
+            for b in self.successors(TimePoint(t)) {
                 indegree[b.0 as usize] -= 1;
                 if indegree[b.0 as usize] == 0 && b.0 >= 2 {
                     ready.push(std::cmp::Reverse(b.0));

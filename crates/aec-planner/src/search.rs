@@ -104,7 +104,7 @@ impl<'t> Planner<'t> {
             problem_tasks: problem.tasks.clone(),
             goal: Vec::new(),
             tasks: Vec::new(),
-            b: Bindings::new(),
+            b: Bindings::with_capacity(256),
             r: Residue::new(),
             // Room for a small search's goals and choices without regrowing.
             choices: Vec::with_capacity(64),

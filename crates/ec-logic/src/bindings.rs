@@ -113,6 +113,14 @@ impl Bindings {
         Bindings::default()
     }
 
+    /// An empty store with room for `n` variables and bindings.
+    pub fn with_capacity(n: usize) -> Bindings {
+        Bindings {
+            slots: Vec::with_capacity(n),
+            trail: Vec::with_capacity(n),
+        }
+    }
+
     /// Forgets every variable, keeping the memory for reuse.
     pub fn clear(&mut self) {
         self.slots.clear();

@@ -359,8 +359,11 @@ fn statics_hold(
 /// Units of scan work between two readings of the clock.
 const WORK_PER_CLOCK_READING: u64 = 1 << 16;
 
+/// A term's functor and arity (`None` for a variable, an integer or a time point).
+type Functor = Option<(ec_logic::Sym, usize)>;
+
 /// A fluent's functor, and whether it is to be initiated (else terminated).
-type EstablisherKey = (Option<(ec_logic::Sym, usize)>, bool);
+type EstablisherKey = (Functor, bool);
 
 fn fluent_determined_by_action(ax: &ec_logic::EffectAxiom) -> bool {
     let mut in_action = Vec::new();
@@ -677,22 +680,30 @@ impl<'a> Search<'a> {
                 } else {
                     self.establishers(&fluent, *positive)
                 };
-                let goal_time = self.b.deref(time).clone();
+                let goal_time = match self.b.deref(time) {
+                    Term::Time(t) => Some(*t),
+                    _ => None,
+                };
+                let functor = fluent.functor();
+                // Compared as it is: only a term without variables equals a resolved one.
+                let ground = fluent.is_ground();
+                // The action each establishing axiom is about.
+                let by_action: smallvec::SmallVec<[(usize, Functor); 4]> = axioms
+                    .iter()
+                    .map(|&ax| (ax, self.theory.effects[ax].action.functor()))
+                    .collect();
                 self.work += self.r.events.len() as u64;
                 // Reuse first, the most recent event first: it is the likeliest not to
                 // be clipped before the goal's time. Reuse adds no event, so the order
                 // among these alternatives does not change a plan's length.
                 for e in (0..self.r.events.len() as EventId).rev() {
                     let ev = &self.r.events[e as usize];
-                    if goal_time == Term::Time(ev.end) || goal_time == Term::Time(ev.start) {
-                        continue;
-                    }
-                    // An event ordered after the goal's time cannot be ordered before it
-                    // (the alternative would fail at its ordering, having bound nothing).
-                    if let Term::Time(t) = goal_time
-                        && self.r.precedes(t, ev.end)
-                    {
-                        continue;
+                    if let Some(t) = goal_time {
+                        // An event ordered after the goal's time cannot be ordered before
+                        // it (the alternative would fail at its ordering, binding nothing).
+                        if t == ev.end || t == ev.start || self.r.precedes(t, ev.end) {
+                            continue;
+                        }
                     }
                     // A ground event's effects are known: skip it unless one may match.
                     if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open) {
@@ -701,27 +712,26 @@ impl<'a> Search<'a> {
                         } else {
                             &fx.terminates
                         };
-                        let ground = fluent.is_ground() && self.b.is_ground(&fluent);
                         if !list.iter().any(|f| {
                             if ground {
                                 *f == fluent
                             } else {
-                                f.functor() == fluent.functor()
+                                f.functor() == functor
                             }
                         }) {
                             continue;
                         }
                     }
                     let action = self.b.deref(&ev.action).functor();
-                    for &ax in axioms.iter() {
-                        if self.theory.effects[ax].action.functor() == action {
+                    for &(ax, about) in &by_action {
+                        if about == action {
                             alts.push(HoldsAlt::Reuse(e, ax));
                         }
                     }
                 }
                 if *positive {
                     for (i, f) in self.initially.iter().enumerate() {
-                        if f.functor() == fluent.functor() || matches!(fluent, Term::Var(_)) {
+                        if f.functor() == functor || matches!(fluent, Term::Var(_)) {
                             alts.push(HoldsAlt::Initially(i));
                         }
                     }

@@ -5,6 +5,7 @@
 //! [`ResidueMark`] when the search backtracks.
 
 use ec_logic::{ActionKind, Term, TimePoint};
+use smallvec::SmallVec;
 use std::rc::Rc;
 
 /// Index of an event in the residue.
@@ -40,19 +41,20 @@ pub struct Event {
     pub effects: Option<Rc<GroundEffects>>,
 }
 
-/// The fluents a ground event terminates and initiates, for threat checks.
+/// The fluents a ground event terminates and initiates, for threat checks (an action has
+/// few: they are kept inline).
 #[derive(Clone, Debug, Default)]
 pub struct GroundEffects {
     /// Ground fluents it terminates.
-    pub terminates: Vec<Term>,
+    pub terminates: SmallVec<[Term; 2]>,
     /// Ground fluents it initiates.
-    pub initiates: Vec<Term>,
+    pub initiates: SmallVec<[Term; 2]>,
     /// Some effect axiom's fluent is not fixed by the action: check pairs one by one.
     pub open: bool,
     /// The numbers of `terminates`, as ground terms of the search (see [`Event::term_id`]).
-    pub terminates_ids: Vec<u32>,
+    pub terminates_ids: SmallVec<[u32; 2]>,
     /// The numbers of `initiates`.
-    pub initiates_ids: Vec<u32>,
+    pub initiates_ids: SmallVec<[u32; 2]>,
 }
 
 /// A protected interval: `not Clipped(from, F, to)` when `positive`, else

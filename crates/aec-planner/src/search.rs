@@ -126,10 +126,11 @@ impl<'t> Planner<'t> {
                 .iter()
                 .map(fluent_determined_by_action)
                 .collect(),
-            establishers: Default::default(),
-            effects_memo: Default::default(),
-            affects_memo: Default::default(),
-            term_ids: Default::default(),
+            // Room for a small search's memos without rehashing.
+            establishers: rustc_hash::FxHashMap::with_capacity_and_hasher(8, Default::default()),
+            effects_memo: rustc_hash::FxHashMap::with_capacity_and_hasher(32, Default::default()),
+            affects_memo: rustc_hash::FxHashMap::with_capacity_and_hasher(32, Default::default()),
+            term_ids: GroundTerms::with_capacity(64),
             work: 0,
         };
         let outcome = search.iterate();
@@ -383,6 +384,13 @@ struct GroundTerms {
 }
 
 impl GroundTerms {
+    fn with_capacity(n: usize) -> GroundTerms {
+        GroundTerms {
+            index: hashbrown::HashTable::with_capacity(n),
+            terms: Vec::with_capacity(n),
+        }
+    }
+
     /// The number and resolved form of `t` under `b`, numbered if new; `None` if `t` is
     /// not ground.
     fn find(&mut self, t: &Term, b: &Bindings) -> Option<(u32, Term)> {

@@ -760,10 +760,17 @@ impl<'a> Search<'a> {
                     Abduce::Primitives => Some(ActionKind::Primitive),
                     Abduce::Compounds => Some(ActionKind::Compound),
                 };
+                // At the depth bound no event can be abduced: the round is cut there (it
+                // is to be tried again deeper), and the alternatives are not listed.
+                let at_bound = self.r.abduced() >= self.bound;
                 for &ax in axioms.iter() {
                     let action = &self.theory.effects[ax].action;
                     if wanted.is_none_or(|k| self.theory.action_kind(action) == Some(k)) {
-                        alts.push(HoldsAlt::New(ax));
+                        if at_bound {
+                            self.hit_depth = true;
+                        } else {
+                            alts.push(HoldsAlt::New(ax));
+                        }
                     }
                 }
                 self.holds_alts = alts;
@@ -1099,10 +1106,9 @@ impl<'a> Search<'a> {
                 Some(rest)
             }
             HoldsAlt::New(ax_id) => {
-                if self.r.abduced() >= self.bound {
-                    self.hit_depth = true;
-                    return None;
-                }
+                // Listed below the bound only (see `alternatives`), and tried in the state
+                // they were listed in.
+                debug_assert!(self.r.abduced() < self.bound);
                 let ax = &self.theory.effects[ax_id];
                 let mut env = Env::new(ax.nvars);
                 let action = self.b.instantiate(&ax.action, &mut env);

@@ -693,8 +693,7 @@ impl<'a> Search<'a> {
                     _ => None,
                 };
                 let functor = fluent.functor();
-                // Compared as it is: only a term without variables equals a resolved one.
-                let ground = fluent.is_ground();
+                let ground = self.b.is_ground(&fluent);
                 // The action each establishing axiom is about.
                 let by_action: smallvec::SmallVec<[(usize, Functor); 4]> = axioms
                     .iter()
@@ -722,7 +721,7 @@ impl<'a> Search<'a> {
                         };
                         if !list.iter().any(|f| {
                             if ground {
-                                *f == fluent
+                                self.b.is_resolved_form(f, &fluent)
                             } else {
                                 f.functor() == functor
                             }

@@ -486,6 +486,14 @@ impl Residue {
         self.closure.get(a, b)
     }
 
+    /// Whether `a < b` can be added ([`Residue::add_before`] would succeed).
+    pub fn can_order(&self, a: TimePoint, b: TimePoint) -> bool {
+        if a == b || b == ec_logic::TimePoint::START || a == END {
+            return false;
+        }
+        a == ec_logic::TimePoint::START || b == END || !self.precedes(b, a)
+    }
+
     /// Adds `a < b`; false if that would make a cycle.
     pub fn add_before(&mut self, a: TimePoint, b: TimePoint) -> bool {
         if a == b || b == ec_logic::TimePoint::START || a == END {
@@ -606,7 +614,9 @@ mod tests {
                     let n = r.time_count();
                     if n > 3 {
                         let (a, b) = (2 + next(n - 2), 2 + next(n - 2));
-                        r.add_before(TimePoint(a as u32), TimePoint(b as u32));
+                        let (a, b) = (TimePoint(a as u32), TimePoint(b as u32));
+                        let can = r.can_order(a, b);
+                        assert_eq!(r.add_before(a, b), can, "{a:?} < {b:?}: can_order");
                     }
                 }
             }
@@ -628,5 +638,10 @@ mod tests {
             r.closure.words
         );
         assert!(checked > 100_000, "{checked} pairs checked");
+        let (start, t) = (ec_logic::TimePoint::START, TimePoint(2));
+        for (a, b, can) in [(start, t, true), (t, END, true), (t, start, false)] {
+            assert_eq!(r.can_order(a, b), can, "{a:?} < {b:?}");
+        }
+        assert!(!r.can_order(END, t) && !r.can_order(t, t));
     }
 }

@@ -210,14 +210,19 @@ enum Alts<'a> {
         count: u32,
     },
     Axioms(&'a [usize]),
-    Two,
+    /// The orderings that resolve a threat and can still be added: the event before the
+    /// link (demotion), after it (promotion), in that order.
+    Orders {
+        demote: bool,
+        promote: bool,
+    },
 }
 
 impl Alts<'_> {
     fn len(&self) -> usize {
         match self {
             Alts::One => 1,
-            Alts::Two => 2,
+            Alts::Orders { demote, promote } => *demote as usize + *promote as usize,
             Alts::Holds { len, .. } => *len as usize,
             Alts::Solutions { count, .. } => *count as usize,
             Alts::Axioms(a) => a.len(),
@@ -827,7 +832,13 @@ impl<'a> Search<'a> {
                 if self.threat(*e, *l) == Threat::No {
                     Alts::One
                 } else {
-                    Alts::Two
+                    // An ordering that would make a cycle is not listed.
+                    let at = self.r.events[*e as usize].end;
+                    let link = &self.r.links[*l as usize];
+                    Alts::Orders {
+                        demote: self.r.can_order(at, link.from),
+                        promote: self.r.can_order(link.to, at),
+                    }
                 }
             }
             _ => Alts::One,
@@ -974,11 +985,11 @@ impl<'a> Search<'a> {
                 Some(rest)
             }
             (Goal::Resolve(..), Alts::One) => Some(rest),
-            (Goal::Resolve(e, l), Alts::Two) => {
+            (Goal::Resolve(e, l), &Alts::Orders { demote, .. }) => {
                 let at = self.r.events[*e as usize].end;
                 let link = &self.r.links[*l as usize];
                 let (from, to) = (link.from, link.to);
-                let ok = if i == 0 {
+                let ok = if demote && i == 0 {
                     self.r.add_before(at, from)
                 } else {
                     self.r.add_before(to, at)

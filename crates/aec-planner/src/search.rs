@@ -743,7 +743,14 @@ impl<'a> Search<'a> {
                 }
                 if *positive {
                     for (i, f) in self.initially.iter().enumerate() {
-                        if f.functor() == functor || matches!(fluent, Term::Var(_)) {
+                        // A ground fluent is only itself (initial fluents are ground as a
+                        // rule; one that is not is tried by unification).
+                        let may_be = if ground && f.is_ground() {
+                            self.b.is_resolved_form(f, &fluent)
+                        } else {
+                            f.functor() == functor || matches!(fluent, Term::Var(_))
+                        };
+                        if may_be {
                             alts.push(HoldsAlt::Initially(i));
                         }
                     }

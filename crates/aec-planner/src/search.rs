@@ -13,6 +13,12 @@
 //! - Threat checks: when an event or link is added, every event that could terminate a
 //!   protected fluent inside its interval is ordered before or after it (two choices).
 //!
+//! An alternative that could only fail at once, binding nothing, is not listed: reusing
+//! an event ordered after the goal's time, abducing at the depth bound (the round is
+//! still marked cut), an ordering that would make a cycle, a ground fluent against other
+//! ground fluents. The search tree is the same; its dead leaves are not visited (nor
+//! counted as resolution steps).
+//!
 //! When no goal is left, the earliest compound event still abstract is decomposed
 //! (refinement); when none is left, the remaining threats are resolved, and the totally
 //! ordered primitives are replayed by [`ec_logic::narrative::replay`] before the plan is

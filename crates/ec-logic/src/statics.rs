@@ -475,11 +475,66 @@ impl StaticDb {
         steps: &mut u64,
         on_solution: &mut dyn FnMut(&mut Bindings) -> Flow,
     ) -> Result<Flow, StaticError> {
+        if let [StaticGoal::Atom(atom, true)] = goals
+            && let Some(flow) = self.solve_facts(atom, b, limits, steps, on_solution)
+        {
+            return flow;
+        }
         let cont = Cont { goals, next: None };
         let mark = b.mark();
         let r = self.solve_cont(&cont, b, 0, limits, steps, on_solution);
         b.undo(mark);
         r
+    }
+
+    /// [`StaticDb::solve`] of one atom whose predicate has ground facts only (no rule, no
+    /// [`FactSource`]): its matching facts in clause order, each unified in turn; `None`
+    /// for any other predicate. The same solutions and steps as the general proof.
+    fn solve_facts(
+        &self,
+        atom: &Term,
+        b: &mut Bindings,
+        limits: StaticLimits,
+        steps: &mut u64,
+        on_solution: &mut dyn FnMut(&mut Bindings) -> Flow,
+    ) -> Option<Result<Flow, StaticError>> {
+        let atom = b.deref(atom);
+        let key = atom.functor()?;
+        let pred = self.preds.get(&key)?;
+        if pred.rules || self.on_demand.contains_key(&key) {
+            return None;
+        }
+        *steps += 1;
+        if *steps > limits.max_steps {
+            return Some(Err(StaticError::TooManySteps));
+        }
+        let atom = atom.clone();
+        let mut try_fact = |id: u32, b: &mut Bindings| -> Result<Flow, StaticError> {
+            let mark = b.mark();
+            let flow = if b.unify_ground(&pred.clauses[id as usize].head, &atom) {
+                on_solution(b)
+            } else {
+                Flow::Continue
+            };
+            b.undo(mark);
+            Ok(flow)
+        };
+        let first = index_key(atom.args().first(), b);
+        Some(match first {
+            Some(k) => merged(pred.by_first.hits(&k), &pred.by_first.open, |id| {
+                try_fact(id, b)
+            }),
+            None => {
+                let mut flow = Ok(Flow::Continue);
+                for id in 0..pred.clauses.len() as u32 {
+                    if try_fact(id, b) == Ok(Flow::Stop) {
+                        flow = Ok(Flow::Stop);
+                        break;
+                    }
+                }
+                flow
+            }
+        })
     }
 
     /// Whether the stored atom `pat`, its local variables set in `env`, is a fact — when
@@ -991,5 +1046,65 @@ mod tests {
         env.set(Var(0), Term::sym("n1"));
         env.set(Var(1), Term::sym("n2"));
         assert_eq!(db.ground_fact(&pat("Next"), &env, &b), None);
+    }
+
+    #[test]
+    fn a_fact_table_is_enumerated_as_the_general_proof_enumerates_it() {
+        let mut db = StaticDb::default();
+        for (a, b) in [("n1", "n2"), ("n2", "n3"), ("n2", "n1"), ("n3", "n2")] {
+            db.add_fact(fact("Next", a, b));
+        }
+        db.add_fact(Term::app(
+            "Next",
+            [Term::app("box", [Term::sym("a")]), Term::sym("n1")],
+        ));
+        // Each pattern alone (the fact-table path) and followed by `1 = 1` (the general
+        // proof, which counts one more step per solution for the comparison).
+        let run = |first: Option<Term>, second: Option<&str>, general: bool| {
+            let mut b = Bindings::new();
+            let (x, y) = (b.fresh(), b.fresh());
+            let atom = Term::app("Next", [first.unwrap_or(x), second.map_or(y, Term::sym)]);
+            let mut goals = vec![StaticGoal::Atom(atom.clone(), true)];
+            if general {
+                goals.push(StaticGoal::Compare(
+                    CmpOp::Eq,
+                    Term::Int(1),
+                    Term::Int(1),
+                    true,
+                ));
+            }
+            let (mut out, mut steps) = (Vec::new(), 0);
+            db.solve(
+                &goals,
+                &mut b,
+                StaticLimits::default(),
+                &mut steps,
+                &mut |b| {
+                    out.push(b.resolve(&atom).to_string());
+                    Flow::Continue
+                },
+            )
+            .unwrap();
+            assert_eq!(b.len(), 2, "bindings undone");
+            (out, steps)
+        };
+        let boxed = Term::app("box", [Term::sym("a")]);
+        for first in [
+            None,
+            Some(Term::sym("n2")),
+            Some(Term::sym("n9")),
+            Some(boxed),
+        ] {
+            for second in [None, Some("n1")] {
+                let (fast, fast_steps) = run(first.clone(), second, false);
+                let (slow, slow_steps) = run(first.clone(), second, true);
+                assert_eq!(fast, slow, "Next({first:?}, {second:?})");
+                assert_eq!(fast_steps + slow.len() as u64, slow_steps);
+            }
+        }
+        assert_eq!(
+            run(Some(Term::sym("n2")), None, false).0,
+            ["Next(n2, n3)", "Next(n2, n1)"]
+        );
     }
 }

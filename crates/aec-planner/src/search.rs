@@ -704,7 +704,8 @@ impl<'a> Search<'a> {
                     _ => None,
                 };
                 let functor = fluent.functor();
-                let ground = self.b.is_ground(&fluent);
+                // A fluent ground under the bindings, by its number among the ground terms.
+                let ground = self.term_ids.find(&fluent, &self.b).map(|(id, _)| id);
                 // The action each establishing axiom is about.
                 let by_action: smallvec::SmallVec<[(usize, Functor); 4]> = axioms
                     .iter()
@@ -725,18 +726,16 @@ impl<'a> Search<'a> {
                     }
                     // A ground event's effects are known: skip it unless one may match.
                     if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open) {
-                        let list = if *positive {
-                            &fx.initiates
+                        let (list, ids) = if *positive {
+                            (&fx.initiates, &fx.initiates_ids)
                         } else {
-                            &fx.terminates
+                            (&fx.terminates, &fx.terminates_ids)
                         };
-                        if !list.iter().any(|f| {
-                            if ground {
-                                self.b.is_resolved_form(f, &fluent)
-                            } else {
-                                f.functor() == functor
-                            }
-                        }) {
+                        let may_match = match ground {
+                            Some(id) => ids.contains(&id),
+                            None => list.iter().any(|f| f.functor() == functor),
+                        };
+                        if !may_match {
                             continue;
                         }
                     }
@@ -751,7 +750,7 @@ impl<'a> Search<'a> {
                     for (i, f) in self.initially.iter().enumerate() {
                         // A ground fluent is only itself (initial fluents are ground as a
                         // rule; one that is not is tried by unification).
-                        let may_be = if ground && f.is_ground() {
+                        let may_be = if ground.is_some() && f.is_ground() {
                             self.b.is_resolved_form(f, &fluent)
                         } else {
                             f.functor() == functor || matches!(fluent, Term::Var(_))

@@ -329,13 +329,6 @@ impl Bindings {
     /// local variable set to a term that is ground under these bindings); allocates only
     /// the compound terms it builds.
     pub fn ground_instance(&self, pat: &Term, env: &Env) -> Option<Term> {
-        fn ground(b: &Bindings, pat: &Term, env: &Env) -> bool {
-            match pat {
-                Term::Var(v) => env.get(*v).is_some_and(|t| b.is_ground(t)),
-                Term::App(_, args) => args.iter().all(|a| ground(b, a, env)),
-                _ => true,
-            }
-        }
         fn build(b: &Bindings, pat: &Term, env: &Env) -> Term {
             match pat {
                 Term::Var(v) => b.resolve(env.get(*v).expect("a set variable")),
@@ -345,7 +338,18 @@ impl Bindings {
                 other => other.clone(),
             }
         }
-        ground(self, pat, env).then(|| build(self, pat, env))
+        self.is_ground_instance(pat, env)
+            .then(|| build(self, pat, env))
+    }
+
+    /// Whether the stored term `pat` with `env`'s values is ground under these bindings
+    /// (every local variable set, to a term ground here).
+    pub fn is_ground_instance(&self, pat: &Term, env: &Env) -> bool {
+        match pat {
+            Term::Var(v) => env.get(*v).is_some_and(|t| self.is_ground(t)),
+            Term::App(_, args) => args.iter().all(|a| self.is_ground_instance(a, env)),
+            _ => true,
+        }
     }
 
     /// Calls `f` on every variable of `t` left unbound under these bindings (once per

@@ -543,13 +543,6 @@ impl StaticDb {
     /// ask [`StaticDb::solve`]. One look-up is one resolution step of `solve`'s; the
     /// caller counts it.
     pub fn ground_fact(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<bool> {
-        fn ground(pat: &Term, env: &Env, b: &Bindings) -> bool {
-            match pat {
-                Term::Var(v) => env.get(*v).is_some_and(|t| b.is_ground(t)),
-                Term::App(_, args) => args.iter().all(|a| ground(a, env, b)),
-                _ => true,
-            }
-        }
         /// Whether the ground `fact` is `pat` under `env` and `b` (`pat` is ground).
         fn is_instance(fact: &Term, pat: &Term, env: &Env, b: &Bindings) -> bool {
             match pat {
@@ -573,9 +566,9 @@ impl StaticDb {
             return None;
         }
         let Some(pred) = self.preds.get(&key) else {
-            return ground(pat, env, b).then_some(false);
+            return b.is_ground_instance(pat, env).then_some(false);
         };
-        if pred.rules || !ground(pat, env, b) {
+        if pred.rules || !b.is_ground_instance(pat, env) {
             return None;
         }
         let first = pat.args().first().map(|a| match a {

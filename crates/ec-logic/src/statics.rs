@@ -509,7 +509,7 @@ impl StaticDb {
             return Some(Err(StaticError::TooManySteps));
         }
         let atom = atom.clone();
-        let mut try_fact = |id: u32, b: &mut Bindings| -> Result<Flow, StaticError> {
+        let mut try_fact = |id: u32, b: &mut Bindings| {
             let mark = b.mark();
             let flow = if b.unify_ground(&pred.clauses[id as usize].head, &atom) {
                 on_solution(b)
@@ -517,22 +517,17 @@ impl StaticDb {
                 Flow::Continue
             };
             b.undo(mark);
-            Ok(flow)
+            flow
         };
         let first = index_key(atom.args().first(), b);
         Some(match first {
             Some(k) => merged(pred.by_first.hits(&k), &pred.by_first.open, |id| {
-                try_fact(id, b)
+                Ok(try_fact(id, b))
             }),
             None => {
-                let mut flow = Ok(Flow::Continue);
-                for id in 0..pred.clauses.len() as u32 {
-                    if try_fact(id, b) == Ok(Flow::Stop) {
-                        flow = Ok(Flow::Stop);
-                        break;
-                    }
-                }
-                flow
+                let all = 0..pred.clauses.len() as u32;
+                let stopped = all.into_iter().any(|id| try_fact(id, b) == Flow::Stop);
+                Ok(if stopped { Flow::Stop } else { Flow::Continue })
             }
         })
     }

@@ -693,15 +693,14 @@ impl<'a> Search<'a> {
                 let fluent = self.b.deref(fluent).clone();
                 let first = self.holds_alts.len();
                 let mut alts = std::mem::take(&mut self.holds_alts);
-                let at_start = matches!(self.b.deref(time), Term::Time(TimePoint::START));
-                let axioms = if at_start {
-                    Rc::from(Vec::new())
-                } else {
-                    self.establishers(&fluent, *positive)
-                };
                 let goal_time = match self.b.deref(time) {
                     Term::Time(t) => Some(*t),
                     _ => None,
+                };
+                let axioms = if goal_time == Some(TimePoint::START) {
+                    Rc::from(Vec::new())
+                } else {
+                    self.establishers(&fluent, *positive)
                 };
                 let functor = fluent.functor();
                 // A fluent ground under the bindings, by its number among the ground terms.

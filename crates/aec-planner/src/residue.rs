@@ -170,6 +170,19 @@ impl Closure {
     fn add(&mut self, a: TimePoint, b: TimePoint) -> usize {
         let w = self.words;
         let (a, bi) = (a.0 as usize, b.0 as usize);
+        if w == 1 {
+            // Up to 64 time points (a small proof): a row is one word.
+            let add = self.bits[bi] | 1 << bi;
+            let before = self.saved.len();
+            for (x, row) in self.bits.iter_mut().enumerate() {
+                let old = *row;
+                if (x == a || old >> a & 1 == 1) && old | add != old {
+                    self.saved.push((x, old));
+                    *row = old | add;
+                }
+            }
+            return self.saved.len() - before;
+        }
         self.scratch.clear();
         self.scratch
             .extend_from_slice(&self.bits[bi * w..(bi + 1) * w]);

@@ -41,6 +41,12 @@ pub struct Event {
     pub effects: Option<Rc<GroundEffects>>,
 }
 
+/// A set of ground-term numbers as the bits of one word (number modulo 64): a number
+/// whose bit is clear is not in the set, so most threat checks end at one test.
+pub fn id_mask(ids: &[u32]) -> u64 {
+    ids.iter().fold(0, |m, &id| m | 1 << (id % 64))
+}
+
 /// The fluents a ground event terminates and initiates, for threat checks (an action has
 /// few: they are kept inline).
 #[derive(Clone, Debug, Default)]
@@ -55,6 +61,10 @@ pub struct GroundEffects {
     pub terminates_ids: SmallVec<[u32; 2]>,
     /// The numbers of `initiates`.
     pub initiates_ids: SmallVec<[u32; 2]>,
+    /// [`id_mask`] of `terminates_ids`.
+    pub terminates_mask: u64,
+    /// [`id_mask`] of `initiates_ids`.
+    pub initiates_mask: u64,
 }
 
 /// A protected interval: `not Clipped(from, F, to)` when `positive`, else

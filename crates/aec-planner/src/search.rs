@@ -25,7 +25,9 @@
 //! returned.
 
 use crate::plan::{Budget, Outcome, Plan, PlanEvent, Stats};
-use crate::residue::{END, Event, EventId, GroundEffects, Link, LinkId, Residue, ResidueMark};
+use crate::residue::{
+    END, Event, EventId, GroundEffects, Link, LinkId, Residue, ResidueMark, id_mask,
+};
 use ec_logic::bindings::Mark;
 use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
 use ec_logic::theory::{EffectKind, Literal};
@@ -1329,6 +1331,8 @@ impl<'a> Search<'a> {
             self.b.undo(mark);
         }
         self.env = env;
+        out.terminates_mask = id_mask(&out.terminates_ids);
+        out.initiates_mask = id_mask(&out.initiates_ids);
         out
     }
 
@@ -1379,7 +1383,11 @@ impl<'a> Search<'a> {
     /// [`Self::check_pair`] of every event with link `l`, in order (a new link), as
     /// [`Self::check_event`] does.
     fn check_link(&mut self, l: LinkId) {
-        let (from, to) = (self.r.links[l as usize].from, self.r.links[l as usize].to);
+        // The link's grounding does not change during the scan (a pair check undoes the
+        // bindings it makes), so it is found once.
+        let ground = self.ground_link(l);
+        let link = &self.r.links[l as usize];
+        let (from, to, positive, id) = (link.from, link.to, link.positive, link.term_id);
         for e in 0..self.r.events.len() as EventId {
             let ev = &self.r.events[e as usize];
             if ev.end == from
@@ -1388,11 +1396,19 @@ impl<'a> Search<'a> {
             {
                 continue;
             }
-            let closed = ev.ground && ev.effects.as_ref().is_some_and(|fx| !fx.open);
-            if closed && self.ground_link(l) {
-                self.check_ground_pair(e, l);
-            } else {
-                self.check_pair(e, l);
+            match ev.effects.as_ref().filter(|fx| ev.ground && !fx.open) {
+                Some(fx) if ground => {
+                    let mask = if positive {
+                        fx.terminates_mask
+                    } else {
+                        fx.initiates_mask
+                    };
+                    // Most closed pairs are settled by the masks alone.
+                    if mask >> (id % 64) & 1 == 1 {
+                        self.check_ground_pair(e, l);
+                    }
+                }
+                _ => self.check_pair(e, l),
             }
         }
     }
@@ -1412,11 +1428,14 @@ impl<'a> Search<'a> {
         let ev = &self.r.events[e as usize];
         let link = &self.r.links[l as usize];
         let effects = ev.effects.as_ref().expect("known effects");
-        let list = if link.positive {
-            &effects.terminates_ids
+        let (mask, list) = if link.positive {
+            (effects.terminates_mask, &effects.terminates_ids)
         } else {
-            &effects.initiates_ids
+            (effects.initiates_mask, &effects.initiates_ids)
         };
+        if mask >> (link.term_id % 64) & 1 == 0 {
+            return Threat::No;
+        }
         let (at, from, to) = (ev.end, link.from, link.to);
         if list.contains(&link.term_id) && !(self.r.precedes(at, from) || self.r.precedes(to, at)) {
             Threat::Yes

@@ -85,6 +85,13 @@ pub struct Env {
 impl Env {
     /// An environment for a clause with `n` local variables, all unset.
     pub fn new(n: usize) -> Env {
+        if n <= ENV_INLINE {
+            // Written as one block of unset slots, not one slot at a time.
+            const UNSET: [Option<Term>; ENV_INLINE] = [const { None }; ENV_INLINE];
+            return Env {
+                slots: smallvec::SmallVec::from_buf_and_len(UNSET, n),
+            };
+        }
         Env {
             slots: smallvec::smallvec![None; n],
         }
@@ -92,8 +99,7 @@ impl Env {
 
     /// Clears the environment for reuse with a clause of `n` local variables.
     pub fn reset(&mut self, n: usize) {
-        self.slots.clear();
-        self.slots.resize(n, None);
+        *self = Env::new(n);
     }
 
     /// The run-time value of local variable `v`, if set.

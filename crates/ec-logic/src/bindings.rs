@@ -6,8 +6,7 @@
 //! [`Bindings::unify_pattern`] matches a stored term against a run-time term without
 //! copying the stored term, and [`Bindings::instantiate`] copies it only once it matched.
 
-use crate::term::{Term, Var};
-use std::sync::Arc;
+use crate::term::{Args, Term, Var};
 
 /// A position in a [`Bindings`] store's history, to undo to.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -324,7 +323,7 @@ impl Bindings {
                 if pat.is_ground() {
                     return pat.clone();
                 }
-                let args: Arc<[Term]> = args.iter().map(|a| self.instantiate(a, env)).collect();
+                let args: Args = args.iter().map(|a| self.instantiate(a, env)).collect();
                 Term::App(*f, args)
             }
             atomic => atomic.clone(),

@@ -49,7 +49,7 @@ pub mod theory;
 pub use bindings::{Bindings, Env, Mark};
 pub use domain_file::{DomainFile, LoadError};
 pub use symbol::Sym;
-pub use term::{Term, TimePoint, Var};
+pub use term::{Args, Term, TimePoint, Var};
 pub use theory::{
     ActionKind, Decomposition, EffectAxiom, EffectKind, GoalLiteral, Literal, NameKind, Problem,
     Theory,

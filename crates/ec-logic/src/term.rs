@@ -3,7 +3,8 @@
 
 use crate::symbol::Sym;
 use std::fmt;
-use std::sync::Arc;
+use std::hash::{Hash, Hasher};
+use std::ops::Deref;
 
 /// A variable: an index into a [`Bindings`](crate::Bindings) store at run time, or into a
 /// clause's own variables while the clause is stored in a theory.
@@ -32,7 +33,99 @@ pub enum Term {
     /// A time point.
     Time(TimePoint),
     /// A compound term `f(t1, …, tn)`; also fluents and actions such as `AtNode(n1)`.
-    App(Sym, Arc<[Term]>),
+    App(Sym, Args),
+}
+
+/// The arguments of a compound term: shared and immutable, behind one pointer (their
+/// number is stored with them), so that a [`Term`] is two words, not three. Cloning
+/// counts a reference; equal pointers are equal arguments without a look at them.
+#[derive(Clone)]
+pub struct Args(triomphe::ThinArc<(), Term>);
+
+impl Args {
+    /// Arguments from an iterator that knows its length.
+    pub fn from_exact(items: impl ExactSizeIterator<Item = Term>) -> Args {
+        Args(triomphe::ThinArc::from_header_and_iter((), items))
+    }
+}
+
+impl Deref for Args {
+    type Target = [Term];
+
+    #[inline]
+    fn deref(&self) -> &[Term] {
+        &self.0.slice
+    }
+}
+
+impl PartialEq for Args {
+    #[inline]
+    fn eq(&self, other: &Args) -> bool {
+        std::ptr::eq(self.as_ptr(), other.as_ptr()) || self[..] == other[..]
+    }
+}
+
+impl Eq for Args {}
+
+impl Hash for Args {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self[..].hash(state);
+    }
+}
+
+impl FromIterator<Term> for Args {
+    fn from_iter<I: IntoIterator<Item = Term>>(items: I) -> Args {
+        let items = items.into_iter();
+        match items.size_hint() {
+            // Mapped slices and vectors say their length: written in place.
+            (low, Some(high)) if low == high => Args::from_exact(Exact { items, left: low }),
+            _ => {
+                let items: smallvec::SmallVec<[Term; 8]> = items.collect();
+                Args::from_exact(items.into_iter())
+            }
+        }
+    }
+}
+
+/// An iterator whose size hint is exact, as an [`ExactSizeIterator`].
+struct Exact<I> {
+    items: I,
+    left: usize,
+}
+
+impl<I: Iterator<Item = Term>> Iterator for Exact<I> {
+    type Item = Term;
+
+    #[inline]
+    fn next(&mut self) -> Option<Term> {
+        let t = self.items.next()?;
+        self.left -= 1;
+        Some(t)
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (self.left, Some(self.left))
+    }
+}
+
+impl<I: Iterator<Item = Term>> ExactSizeIterator for Exact<I> {}
+
+impl From<Vec<Term>> for Args {
+    fn from(items: Vec<Term>) -> Args {
+        Args::from_exact(items.into_iter())
+    }
+}
+
+impl From<&[Term]> for Args {
+    fn from(items: &[Term]) -> Args {
+        Args::from_exact(items.iter().cloned())
+    }
+}
+
+impl fmt::Debug for Args {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
 }
 
 impl Term {

@@ -368,5 +368,5 @@ impl FactSource for NodeFacts {
 
 /// `f(args…)` for an interned functor.
 fn app<const N: usize>(f: Sym, args: [Term; N]) -> Term {
-    Term::App(f, Arc::from(args))
+    Term::App(f, ec_logic::Args::from_exact(args.into_iter()))
 }

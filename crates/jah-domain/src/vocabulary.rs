@@ -34,7 +34,7 @@ use std::sync::Arc;
 
 /// `f(args…)` for an interned functor.
 fn app<const N: usize>(f: Sym, args: [Term; N]) -> Term {
-    Term::App(f, Arc::from(args))
+    Term::App(f, ec_logic::Args::from_exact(args.into_iter()))
 }
 
 /// The seeds of a shortest-path tree, as a key: nodes and their starting costs' bits,

@@ -407,6 +407,12 @@ impl GroundTerms {
     /// The number and resolved form of `t` under `b`, numbered if new; `None` if `t` is
     /// not ground.
     fn find(&mut self, t: &Term, b: &Bindings) -> Option<(u32, Term)> {
+        let id = self.id(t, b)?;
+        Some((id, self.terms[id as usize].clone()))
+    }
+
+    /// The number of `t` under `b`, numbered if new; `None` if `t` is not ground.
+    fn id(&mut self, t: &Term, b: &Bindings) -> Option<u32> {
         use std::hash::{BuildHasher, Hasher};
         let hash_of = |t: &Term, b: &Bindings| {
             let mut h = rustc_hash::FxBuildHasher.build_hasher();
@@ -418,17 +424,16 @@ impl GroundTerms {
             .index
             .find(hash, |&id| b.is_resolved_form(&terms[id as usize], t))
         {
-            return Some((id, self.terms[id as usize].clone()));
+            return Some(id);
         }
         let id = u32::try_from(self.terms.len()).expect("fewer than 2^32 ground terms");
-        let resolved = b.resolve(t);
-        self.terms.push(resolved.clone());
+        self.terms.push(b.resolve(t));
         let empty = Bindings::new();
         let terms = &self.terms;
         self.index.insert_unique(hash, id, |&i| {
             hash_of(&terms[i as usize], &empty).expect("a resolved ground term")
         });
-        Some((id, resolved))
+        Some(id)
     }
 }
 
@@ -673,11 +678,11 @@ impl<'a> Search<'a> {
 
     /// Time point of a time term, making one for an unbound variable.
     fn time(&mut self, t: &Term) -> Option<TimePoint> {
-        match self.b.deref(t).clone() {
+        match *self.b.deref(t) {
             Term::Time(tp) => Some(tp),
-            v @ Term::Var(_) => {
+            Term::Var(v) => {
                 let tp = self.r.new_time();
-                let ok = self.b.unify(&v, &Term::Time(tp));
+                let ok = self.b.unify(&Term::Var(v), &Term::Time(tp));
                 debug_assert!(ok);
                 Some(tp)
             }
@@ -692,7 +697,16 @@ impl<'a> Search<'a> {
                 time,
                 positive,
             } => {
-                let fluent = self.b.deref(fluent).clone();
+                // The goal is not in `self` (see `round`): only a bound variable's value,
+                // which lives in the bindings, is copied out.
+                let bound;
+                let fluent = match fluent {
+                    Term::Var(_) => {
+                        bound = self.b.deref(fluent).clone();
+                        &bound
+                    }
+                    f => f,
+                };
                 let first = self.holds_alts.len();
                 let mut alts = std::mem::take(&mut self.holds_alts);
                 let goal_time = match self.b.deref(time) {
@@ -702,11 +716,11 @@ impl<'a> Search<'a> {
                 let axioms = if goal_time == Some(TimePoint::START) {
                     Rc::from(Vec::new())
                 } else {
-                    self.establishers(&fluent, *positive)
+                    self.establishers(fluent, *positive)
                 };
                 let functor = fluent.functor();
                 // A fluent ground under the bindings, by its number among the ground terms.
-                let ground = self.term_ids.find(&fluent, &self.b).map(|(id, _)| id);
+                let ground = self.term_ids.id(fluent, &self.b);
                 // The action each establishing axiom is about.
                 let by_action: smallvec::SmallVec<[(usize, Functor); 4]> = axioms
                     .iter()
@@ -752,7 +766,7 @@ impl<'a> Search<'a> {
                         // A ground fluent is only itself (initial fluents are ground as a
                         // rule; one that is not is tried by unification).
                         let may_be = if ground.is_some() && f.is_ground() {
-                            self.b.is_resolved_form(f, &fluent)
+                            self.b.is_resolved_form(f, fluent)
                         } else {
                             f.functor() == functor || matches!(fluent, Term::Var(_))
                         };
@@ -764,7 +778,7 @@ impl<'a> Search<'a> {
                     // Closed world: `not F` holds initially when no initial fluent unifies.
                     let m = self.b.mark();
                     let any = self.initially.iter().any(|f| {
-                        let u = self.b.unify(&fluent, f);
+                        let u = self.b.unify(fluent, f);
                         self.b.undo(m);
                         u
                     });
@@ -796,12 +810,11 @@ impl<'a> Search<'a> {
                     len: (self.holds_alts.len() - first) as u32,
                 }
             }
-            Goal::Static(StaticGoal::Atom(atom, true)) => {
+            Goal::Static(static_goal @ StaticGoal::Atom(atom, true)) => {
                 // The atom as it is (the proof follows its bindings), its open variables.
-                let atom = atom.clone();
                 let start = self.solutions.len();
                 let mut out = std::mem::take(&mut self.solutions);
-                self.b.for_each_unbound(&atom, &mut |v| {
+                self.b.for_each_unbound(atom, &mut |v| {
                     let t = Term::Var(v);
                     if !out[start..].contains(&t) {
                         out.push(t);
@@ -810,9 +823,8 @@ impl<'a> Search<'a> {
                 let vars = out.len() - start;
                 let mut count = 0u32;
                 let mut steps = 0;
-                let goal = [StaticGoal::Atom(atom, true)];
                 let r = self.theory.statics.solve(
-                    &goal,
+                    std::slice::from_ref(static_goal),
                     &mut self.b,
                     StaticLimits::default(),
                     &mut steps,
@@ -1065,11 +1077,8 @@ impl<'a> Search<'a> {
     ) -> Option<Goals> {
         match alt {
             HoldsAlt::Initially(i) => {
-                if positive {
-                    let f = self.initially[i].clone();
-                    if !self.b.unify(fluent, &f) {
-                        return None;
-                    }
+                if positive && !self.b.unify(fluent, &self.initially[i]) {
+                    return None;
                 }
                 if t == TimePoint::START {
                     return Some(rest);
@@ -1293,7 +1302,7 @@ impl<'a> Search<'a> {
 
     /// The number of a ground, resolved term (the same for equal terms).
     fn term_id(&mut self, t: &Term) -> u32 {
-        self.term_ids.find(t, &self.b).expect("a ground term").0
+        self.term_ids.id(t, &self.b).expect("a ground term")
     }
 
     /// The fluents a ground action terminates and initiates, whatever the state: effect

@@ -83,6 +83,7 @@ pub struct Env {
 
 impl Env {
     /// An environment for a clause with `n` local variables, all unset.
+    #[inline]
     pub fn new(n: usize) -> Env {
         if n <= ENV_INLINE {
             // Written as one block of unset slots, not one slot at a time.
@@ -102,11 +103,13 @@ impl Env {
     }
 
     /// The run-time value of local variable `v`, if set.
+    #[inline]
     pub fn get(&self, v: Var) -> Option<&Term> {
         self.slots.get(v.0 as usize).and_then(Option::as_ref)
     }
 
     /// Sets local variable `v`.
+    #[inline]
     pub fn set(&mut self, v: Var, t: Term) {
         self.slots[v.0 as usize] = Some(t);
     }
@@ -133,6 +136,7 @@ impl Bindings {
     }
 
     /// A new unbound variable.
+    #[inline]
     pub fn fresh(&mut self) -> Term {
         let id = u32::try_from(self.slots.len()).expect("more than 2^32 variables");
         self.slots.push(None);
@@ -150,6 +154,7 @@ impl Bindings {
     }
 
     /// The current position, to [`undo`](Self::undo) to later.
+    #[inline]
     pub fn mark(&self) -> Mark {
         Mark {
             vars: self.slots.len(),
@@ -158,6 +163,7 @@ impl Bindings {
     }
 
     /// Undoes every binding and variable made since `mark`.
+    #[inline]
     pub fn undo(&mut self, mark: Mark) {
         for &v in &self.trail[mark.trail..] {
             if let Some(slot) = self.slots.get_mut(v as usize) {
@@ -169,6 +175,7 @@ impl Bindings {
     }
 
     /// Follows variable bindings until an unbound variable or a non-variable.
+    #[inline]
     pub fn deref<'a>(&'a self, mut t: &'a Term) -> &'a Term {
         while let Term::Var(v) = t {
             match &self.slots[v.0 as usize] {
@@ -179,6 +186,7 @@ impl Bindings {
         t
     }
 
+    #[inline]
     fn bind(&mut self, v: Var, t: Term) {
         self.slots[v.0 as usize] = Some(t);
         self.trail.push(v.0);

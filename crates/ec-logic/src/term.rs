@@ -140,6 +140,7 @@ impl Term {
     }
 
     /// The functor and arity of a compound term or constant, used to index clauses.
+    #[inline]
     pub fn functor(&self) -> Option<(Sym, usize)> {
         match self {
             Term::App(f, args) => Some((*f, args.len())),

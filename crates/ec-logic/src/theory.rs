@@ -324,11 +324,13 @@ impl Theory {
     }
 
     /// What `name/arity` is declared as.
+    #[inline]
     pub fn kind_of(&self, name: Sym, arity: usize) -> Option<NameKind> {
         self.names.get(&(name, arity)).copied()
     }
 
     /// The kind of action term `a` (`None` if it is not a declared action).
+    #[inline]
     pub fn action_kind(&self, a: &Term) -> Option<ActionKind> {
         let (f, n) = a.functor()?;
         match self.kind_of(f, n)? {
@@ -598,6 +600,7 @@ impl Theory {
     }
 
     /// Effect axioms whose action has `action`'s functor.
+    #[inline]
     pub fn effects_of(&self, action: &Term) -> &[usize] {
         action
             .functor()
@@ -631,6 +634,7 @@ impl Theory {
     }
 
     /// The definitions of compound action `action`.
+    #[inline]
     pub fn decompositions_of(&self, action: &Term) -> &[usize] {
         action
             .functor()

@@ -163,25 +163,45 @@ struct Cell {
     next: Goals,
 }
 
+/// A goal's time argument: a time point, or a variable that is (or will be bound to)
+/// one. A word, not a term: goal cells are copied and dropped on every step.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+enum TimeArg {
+    Point(TimePoint),
+    Var(ec_logic::Var),
+    /// Not a time (a clause that gives a constant as a time): the goal fails.
+    Other,
+}
+
+impl TimeArg {
+    fn of(t: &Term) -> TimeArg {
+        match *t {
+            Term::Time(tp) => TimeArg::Point(tp),
+            Term::Var(v) => TimeArg::Var(v),
+            _ => TimeArg::Other,
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 enum Goal {
     HoldsAt {
         fluent: Term,
-        time: Term,
+        time: TimeArg,
         positive: bool,
     },
     Happens {
         action: Term,
-        start: Term,
-        end: Term,
+        start: TimeArg,
+        end: TimeArg,
         /// The compound event being decomposed; `None` for a task of the problem.
         parent: Option<EventId>,
     },
-    Before(Term, Term),
+    Before(TimeArg, TimeArg),
     Protect {
-        from: Term,
+        from: TimeArg,
         fluent: Term,
-        to: Term,
+        to: TimeArg,
         positive: bool,
     },
     Static(StaticGoal),
@@ -555,20 +575,20 @@ impl<'a> Search<'a> {
             let (start, end) = (self.r.new_time(), self.r.new_time());
             if let Some(p) = previous {
                 self.pending
-                    .push(Goal::Before(Term::Time(p), Term::Time(start)));
+                    .push(Goal::Before(TimeArg::Point(p), TimeArg::Point(start)));
             }
             previous = Some(end);
             self.pending.push(Goal::Happens {
                 action: task,
-                start: Term::Time(start),
-                end: Term::Time(end),
+                start: TimeArg::Point(start),
+                end: TimeArg::Point(end),
                 parent: None,
             });
         }
         for g in &self.goal {
             self.pending.push(Goal::HoldsAt {
                 fluent: g.fluent.clone(),
-                time: Term::Time(END),
+                time: TimeArg::Point(END),
                 positive: g.positive,
             });
         }
@@ -676,9 +696,12 @@ impl<'a> Search<'a> {
             .map(|(l, e)| Goal::Resolve(e, l))
     }
 
-    /// Time point of a time term, making one for an unbound variable.
-    fn time(&mut self, t: &Term) -> Option<TimePoint> {
-        match *self.b.deref(t) {
+    /// Time point of a goal's time, making one for an unbound variable.
+    fn time(&mut self, t: TimeArg) -> Option<TimePoint> {
+        let TimeArg::Var(v) = t else {
+            return self.time_now(t);
+        };
+        match *self.b.deref(&Term::Var(v)) {
             Term::Time(tp) => Some(tp),
             Term::Var(v) => {
                 let tp = self.r.new_time();
@@ -687,6 +710,18 @@ impl<'a> Search<'a> {
                 Some(tp)
             }
             _ => None,
+        }
+    }
+
+    /// Time point of a goal's time if it has one yet.
+    fn time_now(&self, t: TimeArg) -> Option<TimePoint> {
+        match t {
+            TimeArg::Point(tp) => Some(tp),
+            TimeArg::Var(v) => match *self.b.deref(&Term::Var(v)) {
+                Term::Time(tp) => Some(tp),
+                _ => None,
+            },
+            TimeArg::Other => None,
         }
     }
 
@@ -709,10 +744,7 @@ impl<'a> Search<'a> {
                 };
                 let first = self.holds_alts.len();
                 let mut alts = std::mem::take(&mut self.holds_alts);
-                let goal_time = match self.b.deref(time) {
-                    Term::Time(t) => Some(*t),
-                    _ => None,
-                };
+                let goal_time = self.time_now(*time);
                 let axioms = if goal_time == Some(TimePoint::START) {
                     Rc::from(Vec::new())
                 } else {
@@ -883,7 +915,7 @@ impl<'a> Search<'a> {
                 },
                 Alts::Holds { start, .. },
             ) => {
-                let t = self.time(time)?;
+                let t = self.time(*time)?;
                 let alt = self.holds_alts[*start as usize + i];
                 self.holds_alt(fluent, t, *positive, alt, rest)
             }
@@ -896,8 +928,8 @@ impl<'a> Search<'a> {
                 },
                 _,
             ) => {
-                let s = self.time(start)?;
-                let e = self.time(end)?;
+                let s = self.time(*start)?;
+                let e = self.time(*end)?;
                 let kind = self.theory.action_kind(self.b.deref(action))?;
                 if kind == ActionKind::Primitive {
                     if let Some(existing) = self.r.primitive_at(s) {
@@ -919,7 +951,7 @@ impl<'a> Search<'a> {
                 }
             }
             (Goal::Before(a, b), _) => {
-                let (a, b) = (self.time(a)?, self.time(b)?);
+                let (a, b) = (self.time(*a)?, self.time(*b)?);
                 self.r.add_before(a, b).then_some(rest)
             }
             (
@@ -931,7 +963,7 @@ impl<'a> Search<'a> {
                 },
                 _,
             ) => {
-                let (from, to) = (self.time(from)?, self.time(to)?);
+                let (from, to) = (self.time(*from)?, self.time(*to)?);
                 let l = self.r.add_link(Link {
                     from,
                     fluent: fluent.clone(),
@@ -1201,7 +1233,7 @@ impl<'a> Search<'a> {
             let guards: Vec<Term> = goals
                 .iter()
                 .filter_map(|g| match g {
-                    Goal::HoldsAt { fluent, time, .. } if *time == Term::Time(ev_start) => {
+                    Goal::HoldsAt { fluent, time, .. } if *time == TimeArg::Point(ev_start) => {
                         Some(fluent.clone())
                     }
                     _ => None,
@@ -1216,6 +1248,11 @@ impl<'a> Search<'a> {
         Some(rest)
     }
 
+    /// A clause's time argument in run-time form.
+    fn time_arg(&mut self, t: &Term, env: &mut Env) -> TimeArg {
+        TimeArg::of(&self.b.instantiate(t, env))
+    }
+
     /// Adds to `pending` the run-time goals for a clause body; `parent` is the compound
     /// event being decomposed.
     fn body_goals(&mut self, body: &[Literal], env: &mut Env, parent: Option<EventId>) {
@@ -1227,23 +1264,22 @@ impl<'a> Search<'a> {
                     positive,
                 } => Goal::HoldsAt {
                     fluent: self.b.instantiate(fluent, env),
-                    time: self.b.instantiate(time, env),
+                    time: self.time_arg(time, env),
                     positive: *positive,
                 },
                 Literal::Happens { action, start, end } => Goal::Happens {
                     action: self.b.instantiate(action, env),
-                    start: self.b.instantiate(start, env),
-                    end: self.b.instantiate(end, env),
+                    start: self.time_arg(start, env),
+                    end: self.time_arg(end, env),
                     parent,
                 },
-                Literal::Before { earlier, later } => Goal::Before(
-                    self.b.instantiate(earlier, env),
-                    self.b.instantiate(later, env),
-                ),
+                Literal::Before { earlier, later } => {
+                    Goal::Before(self.time_arg(earlier, env), self.time_arg(later, env))
+                }
                 Literal::NotClipped { from, fluent, to } => Goal::Protect {
-                    from: self.b.instantiate(from, env),
+                    from: self.time_arg(from, env),
                     fluent: self.b.instantiate(fluent, env),
-                    to: self.b.instantiate(to, env),
+                    to: self.time_arg(to, env),
                     positive: true,
                 },
                 Literal::Static { .. } | Literal::Compare { .. } => {

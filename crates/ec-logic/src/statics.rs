@@ -538,10 +538,14 @@ impl StaticDb {
     /// ask [`StaticDb::solve`]. One look-up is one resolution step of `solve`'s; the
     /// caller counts it.
     pub fn ground_fact(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<bool> {
-        /// Whether the ground `fact` is `pat` under `env` and `b` (`pat` is ground).
+        /// Whether the ground `fact` is `pat` under `env` and `b` (`false` where `pat` is
+        /// not ground there: a fact is ground).
         fn is_instance(fact: &Term, pat: &Term, env: &Env, b: &Bindings) -> bool {
             match pat {
-                Term::Var(v) => env.get(*v).is_some_and(|t| b.is_resolved_form(fact, t)),
+                Term::Var(v) => env.get(*v).is_some_and(|t| match fact {
+                    Term::App(..) => b.is_resolved_form(fact, t),
+                    atomic => b.deref(t) == atomic,
+                }),
                 Term::App(f, pargs) => match fact {
                     Term::App(g, fargs) => {
                         f == g
@@ -557,29 +561,38 @@ impl StaticDb {
             }
         }
         let key = pat.functor()?;
-        if self.on_demand.contains_key(&key) {
+        if !self.on_demand.is_empty() && self.on_demand.contains_key(&key) {
             return None;
         }
         let Some(pred) = self.preds.get(&key) else {
             return b.is_ground_instance(pat, env).then_some(false);
         };
-        if pred.rules || !b.is_ground_instance(pat, env) {
+        if pred.rules {
             return None;
         }
-        let first = pat.args().first().map(|a| match a {
-            Term::Var(v) => b.deref(env.get(*v).expect("a ground argument")),
-            other => other,
-        });
+        let first = match pat.args().first() {
+            Some(Term::Var(v)) => env.get(*v).and_then(|t| index_key(Some(t), b)),
+            stored => index_key(stored, b),
+        };
         let holds = |id: &u32| is_instance(&pred.clauses[*id as usize].head, pat, env, b);
-        Some(match index_key(first, b) {
+        match first {
+            // A fact that matches makes the atom ground; none that does, and the atom is
+            // a fact only if it is ground (else it is for `solve` to enumerate).
             Some(k) => {
-                pred.by_first.hits(&k).iter().any(holds) || pred.by_first.open.iter().any(holds)
+                if pred.by_first.hits(&k).iter().any(holds) || pred.by_first.open.iter().any(holds)
+                {
+                    Some(true)
+                } else {
+                    b.is_ground_instance(pat, env).then_some(false)
+                }
             }
-            None => pred
-                .clauses
-                .iter()
-                .any(|c| is_instance(&c.head, pat, env, b)),
-        })
+            None if !b.is_ground_instance(pat, env) => None,
+            None => Some(
+                pred.clauses
+                    .iter()
+                    .any(|c| is_instance(&c.head, pat, env, b)),
+            ),
+        }
     }
 
     /// Whether the conjunction has a solution. Bindings are undone.
@@ -1024,6 +1037,16 @@ mod tests {
         open.set(Var(1), Term::sym("n2"));
         assert_eq!(db.ground_fact(&pat("Next"), &open, &b), None);
         assert_eq!(db.ground_fact(&pat("Next"), &Env::new(2), &b), None);
+        // The first argument ground, the second not: some facts are about it, none
+        // matches, and still it is not a fact's look-up.
+        for second in [Some(b.fresh()), None] {
+            let mut half = Env::new(2);
+            half.set(Var(0), Term::sym("n2"));
+            if let Some(t) = second {
+                half.set(Var(1), t);
+            }
+            assert_eq!(db.ground_fact(&pat("Next"), &half, &b), None);
+        }
         // A predicate with a source is asked of it.
         db.add_source(
             Sym::new("Next"),

@@ -80,17 +80,20 @@ pub struct Effects {
 /// The effects of executing `action` in `state`: `None` if it is not executable.
 pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<Effects>, String> {
     let mut b = Bindings::new();
-    let mut adds = Vec::new();
-    let mut dels = Vec::new();
+    let mut out = Effects::default();
     let mut executable = true;
     for &id in theory.effects_of(action) {
         let ax = &theory.effects[id];
         let mut env = Env::new(ax.nvars);
         let mark = b.mark();
         if b.unify_pattern(&ax.action, &mut env, action) {
-            let mut results = Vec::new();
             let mut err = None;
             let kind = ax.kind;
+            let results = match kind {
+                EffectKind::Initiates => &mut out.initiated,
+                EffectKind::Terminates => &mut out.terminated,
+            };
+            let before = results.len();
             eval_body(theory, state, &ax.body, &mut b, &mut env, &mut |b, env| {
                 let f = b.ground_instance(&ax.fluent, env).unwrap_or_else(|| {
                     let f = b.instantiate(&ax.fluent, &mut env.clone());
@@ -124,18 +127,13 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<E
             if let Some(e) = err {
                 return Err(e);
             }
-            match ax.kind {
-                EffectKind::Initiates if results.is_empty() => executable = false,
-                EffectKind::Initiates => adds.extend(results),
-                EffectKind::Terminates => dels.extend(results),
+            if kind == EffectKind::Initiates && results.len() == before {
+                executable = false;
             }
         }
         b.undo(mark);
     }
-    Ok(executable.then_some(Effects {
-        initiated: adds,
-        terminated: dels,
-    }))
+    Ok(executable.then_some(out))
 }
 
 fn eval_body(

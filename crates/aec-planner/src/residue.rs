@@ -32,7 +32,8 @@ pub struct Event {
     /// Whether it was abduced by search to establish a fluent (these count against the
     /// depth bound), rather than introduced by a decomposition.
     pub abduced: bool,
-    /// Whether `action` is known to be ground and resolved (no bound variable inside).
+    /// Whether `action` is known to be ground under the bindings (it is kept as it was
+    /// abduced: its resolved form is the search's ground term `term_id`).
     pub ground: bool,
     /// Once ground: the action's number among the ground terms of the search (equal
     /// numbers, equal terms).
@@ -79,7 +80,8 @@ pub struct Link {
     pub to: TimePoint,
     /// Whether the fluent must keep holding (else: keep not holding).
     pub positive: bool,
-    /// Whether `fluent` is known to be ground and resolved.
+    /// Whether `fluent` is known to be ground under the bindings (its resolved form is
+    /// the search's ground term `term_id`).
     pub ground: bool,
     /// Once ground: the fluent's number among the ground terms of the search.
     pub term_id: u32,
@@ -105,8 +107,8 @@ enum Change {
     LoopKey(EventId),
     Support(EventId),
     Instance,
-    Action(EventId, Term),
-    Fluent(LinkId, Term),
+    Ground(EventId),
+    GroundFluent(LinkId),
     /// The last this many words saved by [`Closure::add`].
     Reach(usize),
 }
@@ -325,16 +327,14 @@ impl Residue {
                 Change::Instance => {
                     self.instances.pop();
                 }
-                Change::Action(e, old) => {
+                Change::Ground(e) => {
                     if let Some(ev) = self.events.get_mut(e as usize) {
-                        ev.action = old;
                         ev.ground = false;
                         ev.effects = None;
                     }
                 }
-                Change::Fluent(l, old) => {
+                Change::GroundFluent(l) => {
                     if let Some(link) = self.links.get_mut(l as usize) {
-                        link.fluent = old;
                         link.ground = false;
                     }
                 }
@@ -447,29 +447,23 @@ impl Residue {
         self.log.push(Change::Support(e));
     }
 
-    /// Replaces event `e`'s action by its ground, resolved form (undone on backtracking).
-    pub fn set_ground_action(
-        &mut self,
-        e: EventId,
-        action: Term,
-        term_id: u32,
-        effects: Rc<GroundEffects>,
-    ) {
+    /// Records that event `e`'s action is ground: the search's ground term `term_id`,
+    /// with these effects (undone on backtracking).
+    pub fn set_ground_action(&mut self, e: EventId, term_id: u32, effects: Rc<GroundEffects>) {
         let ev = &mut self.events[e as usize];
-        let old = std::mem::replace(&mut ev.action, action);
         ev.ground = true;
         ev.term_id = term_id;
         ev.effects = Some(effects);
-        self.log.push(Change::Action(e, old));
+        self.log.push(Change::Ground(e));
     }
 
-    /// Replaces link `l`'s fluent by its ground, resolved form (undone on backtracking).
-    pub fn set_ground_fluent(&mut self, l: LinkId, fluent: Term, term_id: u32) {
+    /// Records that link `l`'s fluent is ground: the search's ground term `term_id`
+    /// (undone on backtracking).
+    pub fn set_ground_fluent(&mut self, l: LinkId, term_id: u32) {
         let link = &mut self.links[l as usize];
-        let old = std::mem::replace(&mut link.fluent, fluent);
         link.ground = true;
         link.term_id = term_id;
-        self.log.push(Change::Fluent(l, old));
+        self.log.push(Change::GroundFluent(l));
     }
 
     /// Records the loop-check key of a decomposed compound event.

@@ -424,13 +424,6 @@ impl GroundTerms {
         }
     }
 
-    /// The number and resolved form of `t` under `b`, numbered if new; `None` if `t` is
-    /// not ground.
-    fn find(&mut self, t: &Term, b: &Bindings) -> Option<(u32, Term)> {
-        let id = self.id(t, b)?;
-        Some((id, self.terms[id as usize].clone()))
-    }
-
     /// The number of `t` under `b`, numbered if new; `None` if `t` is not ground.
     fn id(&mut self, t: &Term, b: &Bindings) -> Option<u32> {
         use std::hash::{BuildHasher, Hasher};
@@ -1321,18 +1314,19 @@ impl<'a> Search<'a> {
         if ev.ground {
             return true;
         }
-        let Some((id, a)) = self.term_ids.find(&ev.action, &self.b) else {
+        let Some(id) = self.term_ids.id(&ev.action, &self.b) else {
             return false;
         };
         let effects = match self.effects_memo.get(&id) {
             Some(fx) => fx.clone(),
             None => {
+                let a = self.term_ids.terms[id as usize].clone();
                 let fx = Rc::new(self.ground_effects(&a));
                 self.effects_memo.insert(id, fx.clone());
                 fx
             }
         };
-        self.r.set_ground_action(e, a, id, effects);
+        self.r.set_ground_action(e, id, effects);
         true
     }
 
@@ -1387,10 +1381,10 @@ impl<'a> Search<'a> {
         if link.ground {
             return true;
         }
-        let Some((id, f)) = self.term_ids.find(&link.fluent, &self.b) else {
+        let Some(id) = self.term_ids.id(&link.fluent, &self.b) else {
             return false;
         };
-        self.r.set_ground_fluent(l, f, id);
+        self.r.set_ground_fluent(l, id);
         true
     }
 
@@ -1534,7 +1528,11 @@ impl<'a> Search<'a> {
         let affects = match self.affects_memo.get(&key) {
             Some(&a) => a,
             None => {
-                let (action, fluent) = (ev.action.clone(), link.fluent.clone());
+                let terms = &self.term_ids.terms;
+                let (action, fluent) = (
+                    terms[ev.term_id as usize].clone(),
+                    terms[link.term_id as usize].clone(),
+                );
                 let a = self.may_affect(&action, &fluent, link.positive);
                 self.affects_memo.insert(key, a);
                 a

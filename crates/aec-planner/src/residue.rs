@@ -68,6 +68,20 @@ pub struct GroundEffects {
     pub initiates_mask: u64,
 }
 
+/// A term of a loop-check key: a ground term by its number among the search's ground
+/// terms (equal numbers, equal terms), or the resolved form of a term with unbound
+/// variables (never equal to a ground one).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum KeyTerm {
+    /// A ground term's number.
+    Ground(u32),
+    /// A term with unbound variables, resolved.
+    Open(Term),
+}
+
+/// The loop-check key of a decomposed compound event: its action and its guards.
+pub type LoopKey = (KeyTerm, SmallVec<[KeyTerm; 2]>);
+
 /// A protected interval: `not Clipped(from, F, to)` when `positive`, else
 /// `not Declipped(from, F, to)`.
 #[derive(Clone, Debug)]
@@ -239,7 +253,7 @@ pub struct Residue {
     /// The primitive event at each time point, if any.
     primitive_at: Vec<Option<EventId>>,
     refined: Vec<bool>,
-    loop_keys: Vec<Option<(Term, Vec<Term>)>>,
+    loop_keys: Vec<Option<LoopKey>>,
     support: Vec<bool>,
     /// For events whose preconditions are proved: the fluent each of their `Initiates`
     /// axioms establishes, as instantiated when the preconditions were proved (its
@@ -416,7 +430,7 @@ impl Residue {
     }
 
     /// The loop-check key recorded for a decomposed compound event.
-    pub fn loop_key(&self, e: EventId) -> Option<&(Term, Vec<Term>)> {
+    pub fn loop_key(&self, e: EventId) -> Option<&LoopKey> {
         self.loop_keys[e as usize].as_ref()
     }
 
@@ -467,7 +481,7 @@ impl Residue {
     }
 
     /// Records the loop-check key of a decomposed compound event.
-    pub fn set_loop_key(&mut self, e: EventId, key: (Term, Vec<Term>)) {
+    pub fn set_loop_key(&mut self, e: EventId, key: LoopKey) {
         self.loop_keys[e as usize] = Some(key);
         self.log.push(Change::LoopKey(e));
     }

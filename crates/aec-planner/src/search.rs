@@ -26,7 +26,7 @@
 
 use crate::plan::{Budget, Outcome, Plan, PlanEvent, Stats};
 use crate::residue::{
-    END, Event, EventId, GroundEffects, Link, LinkId, Residue, ResidueMark, id_mask,
+    END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue, ResidueMark, id_mask,
 };
 use ec_logic::bindings::Mark;
 use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
@@ -421,6 +421,14 @@ impl GroundTerms {
         GroundTerms {
             index: hashbrown::HashTable::with_capacity(n),
             terms: Vec::with_capacity(n),
+        }
+    }
+
+    /// `t` under `b` as a term of a loop-check key.
+    fn key_term(&mut self, t: &Term, b: &Bindings) -> KeyTerm {
+        match self.id(t, b) {
+            Some(id) => KeyTerm::Ground(id),
+            None => KeyTerm::Open(b.resolve(t)),
         }
     }
 
@@ -1048,8 +1056,9 @@ impl<'a> Search<'a> {
             }
             (Goal::Refine(e), Alts::Axioms(ids)) => self.refine(*e, ids[i], rest),
             (Goal::LoopCheck(e, guards), _) => {
-                let action = self.b.resolve(&self.r.events[*e as usize].action);
-                let guards: Vec<Term> = guards.iter().map(|g| self.b.resolve(g)).collect();
+                let ids = &mut self.term_ids;
+                let action = ids.key_term(&self.r.events[*e as usize].action, &self.b);
+                let guards = guards.iter().map(|g| ids.key_term(g, &self.b)).collect();
                 let key = (action, guards);
                 let mut up = self.r.events[*e as usize].parent;
                 while let Some(p) = up {

@@ -40,7 +40,13 @@ pub struct Event {
     pub term_id: u32,
     /// Once ground: the fluents it terminates and initiates, computed once.
     pub effects: Option<Rc<GroundEffects>>,
+    /// Once ground with effects that are not open: the [`id_mask`]s of the fluents it
+    /// terminates and initiates; else every bit set (any link may be threatened).
+    pub masks: [u64; 2],
 }
+
+/// [`Event::masks`] of an event whose effects are not known.
+pub const ANY_FLUENT: [u64; 2] = [!0, !0];
 
 /// A set of ground-term numbers as the bits of one word (number modulo 64): a number
 /// whose bit is clear is not in the set, so most threat checks end at one test.
@@ -345,6 +351,7 @@ impl Residue {
                     if let Some(ev) = self.events.get_mut(e as usize) {
                         ev.ground = false;
                         ev.effects = None;
+                        ev.masks = ANY_FLUENT;
                     }
                 }
                 Change::GroundFluent(l) => {
@@ -467,6 +474,9 @@ impl Residue {
         let ev = &mut self.events[e as usize];
         ev.ground = true;
         ev.term_id = term_id;
+        if !effects.open {
+            ev.masks = [effects.terminates_mask, effects.initiates_mask];
+        }
         ev.effects = Some(effects);
         self.log.push(Change::Ground(e));
     }

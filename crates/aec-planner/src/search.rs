@@ -26,7 +26,8 @@
 
 use crate::plan::{Budget, Outcome, Plan, PlanEvent, Stats};
 use crate::residue::{
-    END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue, ResidueMark, id_mask,
+    ANY_FLUENT, END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue, ResidueMark,
+    id_mask,
 };
 use ec_logic::bindings::Mark;
 use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
@@ -1098,6 +1099,7 @@ impl<'a> Search<'a> {
             ground: false,
             term_id: 0,
             effects: None,
+            masks: ANY_FLUENT,
         })
     }
 
@@ -1420,7 +1422,20 @@ impl<'a> Search<'a> {
                         .as_ref()
                         .is_some_and(|fx| !fx.open)
             });
-            if closed && self.ground_link(l) {
+            if !closed {
+                self.check_pair(e, l);
+                continue;
+            }
+            let link = &self.r.links[l as usize];
+            // A ground link the event's effects do not touch: settled by the masks.
+            if link.ground
+                && self.r.events[e as usize].masks[!link.positive as usize] >> (link.term_id % 64)
+                    & 1
+                    == 0
+            {
+                continue;
+            }
+            if self.ground_link(l) {
                 self.check_ground_pair(e, l);
             } else {
                 self.check_pair(e, l);
@@ -1435,28 +1450,25 @@ impl<'a> Search<'a> {
         // bindings it makes), so it is found once.
         let ground = self.ground_link(l);
         let link = &self.r.links[l as usize];
-        let (from, to, positive, id) = (link.from, link.to, link.positive, link.term_id);
+        let (from, to, id) = (link.from, link.to, link.term_id);
+        let side = !link.positive as usize;
         for e in 0..self.r.events.len() as EventId {
             let ev = &self.r.events[e as usize];
+            // A closed event whose effects do not touch the ground link: settled by the
+            // masks alone (most pairs).
+            if ground && ev.masks[side] >> (id % 64) & 1 == 0 {
+                continue;
+            }
             if ev.end == from
                 || ev.end == to
                 || ev.kind == ActionKind::Compound && self.r.is_refined(e)
             {
                 continue;
             }
-            match ev.effects.as_ref().filter(|fx| ev.ground && !fx.open) {
-                Some(fx) if ground => {
-                    let mask = if positive {
-                        fx.terminates_mask
-                    } else {
-                        fx.initiates_mask
-                    };
-                    // Most closed pairs are settled by the masks alone.
-                    if mask >> (id % 64) & 1 == 1 {
-                        self.check_ground_pair(e, l);
-                    }
-                }
-                _ => self.check_pair(e, l),
+            if ground && ev.ground && ev.effects.as_ref().is_some_and(|fx| !fx.open) {
+                self.check_ground_pair(e, l);
+            } else {
+                self.check_pair(e, l);
             }
         }
     }

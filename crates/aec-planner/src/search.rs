@@ -764,8 +764,16 @@ impl<'a> Search<'a> {
                 // Reuse first, the most recent event first: it is the likeliest not to
                 // be clipped before the goal's time. Reuse adds no event, so the order
                 // among these alternatives does not change a plan's length.
+                // The events' masks of what they establish: initiate, or terminate.
+                let side = *positive as usize;
                 for e in (0..self.r.events.len() as EventId).rev() {
                     let ev = &self.r.events[e as usize];
+                    if let Some(id) = ground
+                        && ev.masks[side] >> (id % 64) & 1 == 0
+                    {
+                        // A ground event whose effects do not include the fluent.
+                        continue;
+                    }
                     if let Some(t) = goal_time {
                         // An event ordered after the goal's time cannot be ordered before
                         // it (the alternative would fail at its ordering, binding nothing).

@@ -1066,7 +1066,12 @@ impl<'a> Search<'a> {
             (Goal::Refine(e), Alts::Axioms(ids)) => self.refine(*e, ids[i], rest),
             (Goal::LoopCheck(e, guards), _) => {
                 let ids = &mut self.term_ids;
-                let action = ids.key_term(&self.r.events[*e as usize].action, &self.b);
+                let ev = &self.r.events[*e as usize];
+                let action = if ev.ground {
+                    KeyTerm::Ground(ev.term_id)
+                } else {
+                    ids.key_term(&ev.action, &self.b)
+                };
                 let guards = guards.iter().map(|g| ids.key_term(g, &self.b)).collect();
                 let key = (action, guards);
                 let mut up = self.r.events[*e as usize].parent;

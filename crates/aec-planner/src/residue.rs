@@ -45,11 +45,21 @@ pub struct Event {
     pub masks: [u64; 2],
 }
 
+impl Event {
+    /// Whether the event may initiate (`initiates`) or terminate the ground fluent numbered
+    /// `id`: `false` only for a ground event whose known effects do not include it, which
+    /// settles most threat checks at one test.
+    #[inline]
+    pub fn may_touch(&self, initiates: bool, id: u32) -> bool {
+        self.masks[initiates as usize] >> (id % 64) & 1 == 1
+    }
+}
+
 /// [`Event::masks`] of an event whose effects are not known.
 pub const ANY_FLUENT: [u64; 2] = [!0, !0];
 
 /// A set of ground-term numbers as the bits of one word (number modulo 64): a number
-/// whose bit is clear is not in the set, so most threat checks end at one test.
+/// whose bit is clear is not in the set.
 pub fn id_mask(ids: &[u32]) -> u64 {
     ids.iter().fold(0, |m, &id| m | 1 << (id % 64))
 }
@@ -68,10 +78,9 @@ pub struct GroundEffects {
     pub terminates_ids: SmallVec<[u32; 2]>,
     /// The numbers of `initiates`.
     pub initiates_ids: SmallVec<[u32; 2]>,
-    /// [`id_mask`] of `terminates_ids`.
-    pub terminates_mask: u64,
-    /// [`id_mask`] of `initiates_ids`.
-    pub initiates_mask: u64,
+    /// [`id_mask`] of `terminates_ids` and of `initiates_ids`, made once per action for
+    /// [`Event::masks`].
+    pub masks: [u64; 2],
 }
 
 /// A term of a loop-check key: a ground term by its number among the search's ground
@@ -475,7 +484,7 @@ impl Residue {
         ev.ground = true;
         ev.term_id = term_id;
         if !effects.open {
-            ev.masks = [effects.terminates_mask, effects.initiates_mask];
+            ev.masks = effects.masks;
         }
         ev.effects = Some(effects);
         self.log.push(Change::Ground(e));

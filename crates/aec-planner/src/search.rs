@@ -764,12 +764,10 @@ impl<'a> Search<'a> {
                 // Reuse first, the most recent event first: it is the likeliest not to
                 // be clipped before the goal's time. Reuse adds no event, so the order
                 // among these alternatives does not change a plan's length.
-                // The events' masks of what they establish: initiate, or terminate.
-                let side = *positive as usize;
                 for e in (0..self.r.events.len() as EventId).rev() {
                     let ev = &self.r.events[e as usize];
                     if let Some(id) = ground
-                        && ev.masks[side] >> (id % 64) & 1 == 0
+                        && !ev.may_touch(*positive, id)
                     {
                         // A ground event whose effects do not include the fluent.
                         continue;
@@ -1394,8 +1392,7 @@ impl<'a> Search<'a> {
             self.b.undo(mark);
         }
         self.env = env;
-        out.terminates_mask = id_mask(&out.terminates_ids);
-        out.initiates_mask = id_mask(&out.initiates_ids);
+        out.masks = [id_mask(&out.terminates_ids), id_mask(&out.initiates_ids)];
         out
     }
 
@@ -1441,11 +1438,7 @@ impl<'a> Search<'a> {
             }
             let link = &self.r.links[l as usize];
             // A ground link the event's effects do not touch: settled by the masks.
-            if link.ground
-                && self.r.events[e as usize].masks[!link.positive as usize] >> (link.term_id % 64)
-                    & 1
-                    == 0
-            {
+            if link.ground && !self.r.events[e as usize].may_touch(!link.positive, link.term_id) {
                 continue;
             }
             if self.ground_link(l) {
@@ -1463,13 +1456,12 @@ impl<'a> Search<'a> {
         // bindings it makes), so it is found once.
         let ground = self.ground_link(l);
         let link = &self.r.links[l as usize];
-        let (from, to, id) = (link.from, link.to, link.term_id);
-        let side = !link.positive as usize;
+        let (from, to, id, positive) = (link.from, link.to, link.term_id, link.positive);
         for e in 0..self.r.events.len() as EventId {
             let ev = &self.r.events[e as usize];
             // A closed event whose effects do not touch the ground link: settled by the
             // masks alone (most pairs).
-            if ground && ev.masks[side] >> (id % 64) & 1 == 0 {
+            if ground && !ev.may_touch(!positive, id) {
                 continue;
             }
             if ev.end == from
@@ -1501,14 +1493,14 @@ impl<'a> Search<'a> {
         let ev = &self.r.events[e as usize];
         let link = &self.r.links[l as usize];
         let effects = ev.effects.as_ref().expect("known effects");
-        let (mask, list) = if link.positive {
-            (effects.terminates_mask, &effects.terminates_ids)
-        } else {
-            (effects.initiates_mask, &effects.initiates_ids)
-        };
-        if mask >> (link.term_id % 64) & 1 == 0 {
+        if !ev.may_touch(!link.positive, link.term_id) {
             return Threat::No;
         }
+        let list = if link.positive {
+            &effects.terminates_ids
+        } else {
+            &effects.initiates_ids
+        };
         let (at, from, to) = (ev.end, link.from, link.to);
         if list.contains(&link.term_id) && !(self.r.precedes(at, from) || self.r.precedes(to, at)) {
             Threat::Yes

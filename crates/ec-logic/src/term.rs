@@ -235,3 +235,26 @@ fn needs_quotes(name: &str) -> bool {
     }
     !chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::hash::BuildHasher;
+
+    #[test]
+    fn arguments_are_the_same_however_they_are_collected() {
+        let items = [Term::sym("n1"), Term::Int(3), Term::Var(Var(0))];
+        let exact: Args = items.iter().cloned().collect();
+        // A filter does not know its length: the arguments are gathered first.
+        let counted: Args = items.iter().filter(|_| true).cloned().collect();
+        let from_slice = Args::from(&items[..]);
+        assert_eq!(&exact[..], &items[..]);
+        assert_eq!(exact, counted);
+        assert_eq!(exact, from_slice);
+        let state = std::collections::hash_map::RandomState::new();
+        assert_eq!(state.hash_one(&exact), state.hash_one(&counted));
+        let shorter: Args = items[..2].iter().filter(|_| true).cloned().collect();
+        assert_ne!(exact, shorter);
+        assert_eq!(shorter.len(), 2);
+    }
+}

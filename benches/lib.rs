@@ -55,7 +55,7 @@ pub mod experiments {
     use hipawo_refine::{Limits, PlanReport, PlannerKind, parse_goal, plan};
     use jah_domain::{Hierarchy, WorldModel, load_hierarchy};
     use std::path::{Path, PathBuf};
-    use world_abstraction::world::{Node, Object, Robot, Space, World, check_world, load_world};
+    use world_model::world::{Node, Object, Robot, Space, World, check_world, load_world};
 
     /// The repository's root.
     pub fn repo() -> PathBuf {

@@ -3,7 +3,7 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
-use world_abstraction::world::{CheckedWorld, Format, parse_world};
+use world_model::world::{CheckedWorld, Format, parse_world};
 
 fn world() -> &'static CheckedWorld {
     static W: OnceLock<CheckedWorld> = OnceLock::new();
@@ -15,10 +15,10 @@ fn world() -> &'static CheckedWorld {
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
-    if let Ok(plan) = world_abstraction::execution::parse_plan(text, std::path::Path::new("fuzz.json")) {
-        if let Ok(state) = world_abstraction::execution::execute(world(), &plan.primitives) {
+    if let Ok(plan) = world_model::execution::parse_plan(text, std::path::Path::new("fuzz.json")) {
+        if let Ok(state) = world_model::execution::execute(world(), &plan.primitives) {
             if let Some(goal) = plan.goal {
-                let _ = world_abstraction::execution::goal_holds(world(), &state, &goal);
+                let _ = world_model::execution::goal_holds(world(), &state, &goal);
             }
         }
     }

@@ -11,7 +11,7 @@ fn setup() -> &'static (Hierarchy, WorldModel) {
     S.get_or_init(|| {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let h = jah_domain::load_hierarchy(&root.join("domains/fetch-report")).expect("shipped domain");
-        let w = world_abstraction::world::load_world(&root.join("domains/worlds/figure6.ron")).expect("shipped world");
+        let w = world_model::world::load_world(&root.join("domains/worlds/figure6.ron")).expect("shipped world");
         (h, WorldModel::new(w))
     })
 }

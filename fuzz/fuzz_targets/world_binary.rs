@@ -2,7 +2,7 @@
 //! loads becomes a world model without panicking.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use world_abstraction::world::decode_world;
+use world_model::world::decode_world;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(w) = decode_world(data, std::path::Path::new("fuzz.hwb")) {

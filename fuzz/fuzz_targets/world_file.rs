@@ -2,7 +2,7 @@
 //! that loads becomes a world model (pieces, levels) without panicking.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use world_abstraction::world::{Format, parse_world};
+use world_model::world::{Format, parse_world};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };

@@ -14,7 +14,7 @@
 //!   toolchain (no sanitizer); fails on a crash. Needs `cargo install cargo-fuzz`.
 //! - `cargo xtask gen-world --out W.ron [--seed S] [--rooms 3x2] [--room-nodes 4x4]
 //!   [--spaces 2] [--objects 3] [--isolated 0]`: a generated building
-//!   (`world_abstraction::synthetic`) as a world file.
+//!   (`world_model::synthetic`) as a world file.
 
 mod experiments;
 
@@ -367,7 +367,7 @@ fn per_room(rows: &[(usize, usize, u64, f64)], i: usize) -> String {
 
 /// `gen-world`: writes a generated building.
 fn gen_world(args: &[String]) -> Result<(), String> {
-    use world_abstraction::synthetic::{BuildingParams, building};
+    use world_model::synthetic::{BuildingParams, building};
     let value = |flag: &str| {
         args.iter()
             .position(|a| a == flag)
@@ -410,7 +410,7 @@ fn gen_world(args: &[String]) -> Result<(), String> {
         ..d
     };
     let world = building(&p);
-    world_abstraction::world::save_world(&world, std::path::Path::new(&out))
+    world_model::world::save_world(&world, std::path::Path::new(&out))
         .map_err(|e| e.to_string())?;
     eprintln!(
         "{out}: {} floors, {} rooms, {} spaces, {} nodes, {} edges",

@@ -321,7 +321,7 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
 }
 
 fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, String> {
-    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let world = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
     let model = jah_domain::WorldModel::new(world);
     let goal = hipawo_refine::parse_goal(&args.goal, &model).map_err(|e| format!("--goal: {e}"))?;
     let task = hipawo_refine::pddl::export(&model, &goal, args.action_costs)
@@ -343,8 +343,9 @@ fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, String> {
 
 fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
     use world_abstraction::{
-        build, gvd::GvdParams, occupancy, picture, segmentation::SegmentationParams, world,
+        build, gvd::GvdParams, occupancy, picture, segmentation::SegmentationParams,
     };
+    use world_model::world;
     world::format_of(&args.out).map_err(|e| e.to_string())?;
     if !(args.robot_radius.is_finite() && args.robot_radius > 0.0) {
         return Err(format!(
@@ -409,17 +410,17 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
 /// Reads a plan JSON file: its goal and primitives (errors give line:column).
 fn read_primitives(
     plan: &Path,
-) -> Result<(Option<String>, Vec<world_abstraction::execution::Primitive>), String> {
-    use world_abstraction::execution::{MAX_PLAN_BYTES, parse_plan};
-    let text = world_abstraction::error::read_capped(plan, MAX_PLAN_BYTES, "a plan file")
+) -> Result<(Option<String>, Vec<world_model::execution::Primitive>), String> {
+    use world_model::execution::{MAX_PLAN_BYTES, parse_plan};
+    let text = world_model::error::read_capped(plan, MAX_PLAN_BYTES, "a plan file")
         .map_err(|e| e.to_string())?;
     let p = parse_plan(&text, plan).map_err(|e| e.to_string())?;
     Ok((p.goal, p.primitives))
 }
 
 fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
-    use world_abstraction::execution::{execute, goal_holds};
-    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    use world_model::execution::{execute, goal_holds};
+    let world = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
     let (goal, plan) = read_primitives(&args.plan)?;
     let bad = |m: String| format!("{}: {m}", args.plan.display());
     let goal = goal.ok_or_else(|| bad("no `goal`".into()))?;
@@ -446,11 +447,8 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
 }
 
 /// The nodes a plan visits: the robot's start, then the node of each `Goto`.
-fn plan_path(
-    world: &world_abstraction::world::CheckedWorld,
-    plan: &Path,
-) -> Result<Vec<usize>, String> {
-    use world_abstraction::execution::Arg;
+fn plan_path(world: &world_model::world::CheckedWorld, plan: &Path) -> Result<Vec<usize>, String> {
+    use world_model::execution::Arg;
     let (_, primitives) = read_primitives(plan)?;
     let start = world.robot_node as usize;
     let mut path = vec![start];
@@ -477,7 +475,7 @@ fn plan_path(
 }
 
 fn render(args: &RenderArgs) -> Result<ExitCode, String> {
-    let world = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let world = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
     let path = match &args.plan {
         Some(p) => plan_path(&world, p)?,
         None => Vec::new(),
@@ -496,7 +494,7 @@ fn render(args: &RenderArgs) -> Result<ExitCode, String> {
 
 fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
     let WorldFormat::Json = args.format;
-    let w = world_abstraction::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let w = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
     out!(
         "{}",
         serde_json::to_string_pretty(w.world()).map_err(|e| e.to_string())?
@@ -505,7 +503,7 @@ fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
 }
 
 fn world_convert(args: &ConvertArgs) -> Result<ExitCode, String> {
-    use world_abstraction::world;
+    use world_model::world;
     world::format_of(&args.out).map_err(|e| e.to_string())?;
     let w = world::load_world(&args.world).map_err(|e| e.to_string())?;
     world::save_world(w.world(), &args.out).map_err(|e| e.to_string())?;

@@ -79,13 +79,13 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
         })?;
     }
     let world = match &args.world {
-        Some(p) => world_abstraction::world::load_world(p).map_err(|e| e.to_string())?,
+        Some(p) => world_model::world::load_world(p).map_err(|e| e.to_string())?,
         None => {
             let text =
                 shipped::read(Path::new(shipped::DEFAULT_WORLD)).map_err(|e| e.to_string())?;
-            world_abstraction::world::parse_world(
+            world_model::world::parse_world(
                 &text,
-                world_abstraction::world::Format::Ron,
+                world_model::world::Format::Ron,
                 Path::new(shipped::DEFAULT_WORLD),
             )
             .map_err(|e| e.to_string())?

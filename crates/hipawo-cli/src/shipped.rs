@@ -2,7 +2,7 @@
 //! works with no files: `--domain fetch-report` (or no `--domain`) and no `--world`.
 
 use std::path::{Path, PathBuf};
-use world_abstraction::error::FileError;
+use world_model::error::FileError;
 
 /// The folder name shipped files appear under in messages.
 pub const ROOT: &str = "<shipped>";

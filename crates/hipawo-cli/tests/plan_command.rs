@@ -4,8 +4,8 @@
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use world_abstraction::synthetic::{BuildingParams, building};
-use world_abstraction::world::save_world;
+use world_model::synthetic::{BuildingParams, building};
+use world_model::world::save_world;
 
 fn hipawo(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_hipawo"))

@@ -16,7 +16,7 @@
 //!
 //! let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
 //! let domain = load_hierarchy(&root.join("domains/fetch-report")).unwrap();
-//! let world = world_abstraction::world::load_world(&root.join("domains/worlds/figure6.ron")).unwrap();
+//! let world = world_model::world::load_world(&root.join("domains/worlds/figure6.ron")).unwrap();
 //! let model = WorldModel::new(world);
 //! let goal = parse_goal("Reported(cup)", &model).unwrap();
 //! let report = plan(&domain, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();

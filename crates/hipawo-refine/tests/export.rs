@@ -15,7 +15,7 @@ fn root() -> &'static Path {
 
 fn model(world: &str) -> WorldModel {
     WorldModel::new(
-        world_abstraction::world::load_world(&root().join("domains/worlds").join(world)).unwrap(),
+        world_model::world::load_world(&root().join("domains/worlds").join(world)).unwrap(),
     )
 }
 

@@ -23,8 +23,7 @@ fn run(domain: &str, levels: Option<usize>, world: &str, goal: &str) -> PlanRepo
     if let Some(n) = levels {
         h = h.lowest(n).unwrap();
     }
-    let w =
-        world_abstraction::world::load_world(&root().join("domains/worlds").join(world)).unwrap();
+    let w = world_model::world::load_world(&root().join("domains/worlds").join(world)).unwrap();
     let model = WorldModel::new(w);
     let goal = parse_goal(goal, &model).unwrap();
     let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();

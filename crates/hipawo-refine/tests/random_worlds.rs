@@ -7,9 +7,9 @@ use jah_domain::{Hierarchy, WorldModel, load_hierarchy};
 use petgraph::algo::dijkstra;
 use petgraph::graph::{NodeIndex, UnGraph};
 use std::path::Path;
-use world_abstraction::execution::{Arg, Primitive, execute, goal_holds};
-use world_abstraction::synthetic::{BuildingParams, building};
-use world_abstraction::world::{CheckedWorld, check_world};
+use world_model::execution::{Arg, Primitive, execute, goal_holds};
+use world_model::synthetic::{BuildingParams, building};
+use world_model::world::{CheckedWorld, check_world};
 
 fn domain() -> Hierarchy {
     load_hierarchy(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report"))

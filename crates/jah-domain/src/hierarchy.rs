@@ -23,8 +23,8 @@ use ec_logic::Theory;
 use ec_logic::domain_file;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
-use world_abstraction::error::parse_ron;
-use world_abstraction::error::{FileError, locate_quoted};
+use world_model::error::parse_ron;
+use world_model::error::{FileError, locate_quoted};
 
 /// The file a hierarchical domain folder must hold.
 pub const MANIFEST: &str = "hierarchy.ron";

@@ -19,7 +19,7 @@ use crate::hierarchy::{Hierarchy, Level};
 use ec_logic::theory::Literal;
 use ec_logic::{ActionKind, EffectKind, NameKind, Sym, Theory};
 use std::collections::{BTreeSet, VecDeque};
-use world_abstraction::error::FileError;
+use world_model::error::FileError;
 
 /// Fluents abstracted from level to level (the robot's location), not shared.
 pub const POSE_FLUENTS: [&str; 5] = ["AtNode", "AtSpace", "AtRoom", "AtFloor", "Heading"];

@@ -18,13 +18,13 @@
 //! let h = load_hierarchy(&dir).unwrap();
 //! assert_eq!(h.levels.len(), 3); // L0 nodes, L1 spaces, L2 rooms
 //!
-//! let world = world_abstraction::world::parse_world(
+//! let world = world_model::world::parse_world(
 //!     r#"(rooms: ["r1"], spaces: [(name: "s1", room: "r1")],
 //!         nodes: [(name: "n1", space: "s1", x: 0.0, y: 0.0),
 //!                 (name: "n2", space: "s1", x: 1.0, y: 0.0)],
 //!         edges: [("n1", "n2")], objects: [(name: "cup", node: "n2")],
 //!         robot: (node: "n1", heading: 0.0))"#,
-//!     world_abstraction::world::Format::Ron,
+//!     world_model::world::Format::Ron,
 //!     Path::new("tiny.ron"),
 //! ).unwrap();
 //! let model = WorldModel::new(world);

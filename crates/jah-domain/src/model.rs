@@ -12,7 +12,7 @@ use crate::lists::Lists;
 use ec_logic::{Sym, Term};
 use rustc_hash::FxHashMap;
 use serde::Deserialize;
-use world_abstraction::world::CheckedWorld;
+use world_model::world::CheckedWorld;
 
 /// A level of the world model.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Deserialize)]
@@ -417,8 +417,8 @@ fn neighbours_of(of: &[u32], count: usize, below: &Lists<u32>) -> Lists<u32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use world_abstraction::synthetic::{BuildingParams, building};
-    use world_abstraction::world::check_world;
+    use world_model::synthetic::{BuildingParams, building};
+    use world_model::world::check_world;
 
     #[test]
     fn neighbours_above_spaces_are_those_the_node_edges_give() {

@@ -665,8 +665,8 @@ pub fn distances_from(model: &WorldModel, sources: &[u32]) -> Arc<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use world_abstraction::synthetic::{BuildingParams, building};
-    use world_abstraction::world::check_world;
+    use world_model::synthetic::{BuildingParams, building};
+    use world_model::world::check_world;
 
     /// Distances from `source` by a plain Bellman–Ford relaxation over the model's edges.
     fn reference(model: &WorldModel, source: u32) -> Vec<f64> {

@@ -14,8 +14,8 @@ use crate::occupancy::OccupancyGrid;
 use crate::segmentation::{Labels, SegmentationParams, segment_rooms};
 use crate::semantics::Semantics;
 use crate::topology::{NodeGraph, topology_of};
-use crate::world::{Node, Object, Robot, Space, World};
 use std::collections::BTreeMap;
+use world_model::world::{Node, Object, Robot, Space, World};
 
 /// A world model built from a map, with what it was built from.
 #[derive(Clone, Debug)]

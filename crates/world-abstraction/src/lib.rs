@@ -8,9 +8,9 @@
 //! along long edges; edges with length, bearing and clearance); [`segmentation`] rooms by
 //! Voronoi critical points, regions of alike width ([`thickness`]) and openings in walls
 //! ([`wall_ends`]); [`semantics`] spaces and objects from a named-regions file;
-//! [`build`] the world model with entry nodes; [`world`] the world file of
-//! `docs/contract.md` §2; [`picture`] SVG and PNG pictures; [`execution`] the replay of a
-//! plan's primitives that `hipawo validate` runs; [`synthetic`] generated buildings.
+//! [`build`] the world model with entry nodes, as a `world_model::world::World`;
+//! [`picture`] SVG and PNG pictures. The world file and its forms are the
+//! `world-model` crate's.
 //!
 //! ```
 //! use world_abstraction::occupancy::load_map;
@@ -43,20 +43,14 @@
 
 pub mod build;
 pub mod distance;
-pub mod error;
-pub mod execution;
 pub mod gvd;
 pub mod occupancy;
 pub mod picture;
 pub mod scene;
 pub mod segmentation;
 pub mod semantics;
-pub mod synthetic;
 pub mod thickness;
 pub mod topology;
 pub mod wall_ends;
-pub mod world;
-pub mod world_binary;
 
-pub use error::FileError;
 pub use occupancy::{MapError, OccupancyGrid, load_map};

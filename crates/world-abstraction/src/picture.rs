@@ -202,14 +202,14 @@ pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> Stri
 /// An SVG of a world file alone (no map): edges, nodes coloured by space with their names,
 /// entry nodes ringed, objects, the robot's start and heading, and — if given — a path
 /// through nodes (by index), drawn on top.
-pub fn world_file_svg(world: &crate::world::CheckedWorld, path: &[usize]) -> String {
+pub fn world_file_svg(world: &world_model::world::CheckedWorld, path: &[usize]) -> String {
     world_file_svg_over(world, path, None)
 }
 
 /// The same picture over an occupancy map (drawn in the world's frame: the map's origin
 /// and resolution place it; a map's yaw is not drawn).
 pub fn world_file_svg_over(
-    world: &crate::world::CheckedWorld,
+    world: &world_model::world::CheckedWorld,
     path: &[usize],
     map: Option<&OccupancyGrid>,
 ) -> String {

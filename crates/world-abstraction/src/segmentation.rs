@@ -408,7 +408,8 @@ fn side_corridor_cuts(
         alike && (n > plateau || (next_disc > 0.0 && n > 0))
     };
     // Degrees between two directions given in radians.
-    let apart = |a: f64, b: f64| crate::execution::angle_diff(a.to_degrees(), b.to_degrees()).abs();
+    let apart =
+        |a: f64, b: f64| world_model::execution::angle_diff(a.to_degrees(), b.to_degrees()).abs();
     let mut lines = Vec::new();
     for j in &junctions {
         if j.branches.len() != 3 {

@@ -12,10 +12,10 @@
 //! )
 //! ```
 
-use crate::error::parse_ron;
-use crate::error::{FileError, locate_quoted};
 use serde::Deserialize;
 use std::path::Path;
+use world_model::error::parse_ron;
+use world_model::error::{FileError, locate_quoted};
 
 /// A named region.
 #[derive(Clone, Debug, PartialEq, Deserialize)]

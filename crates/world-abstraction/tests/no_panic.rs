@@ -3,7 +3,7 @@
 use proptest::prelude::*;
 use std::path::Path;
 use world_abstraction::semantics::parse_semantics;
-use world_abstraction::world::{Format, parse_world};
+use world_model::world::{Format, parse_world};
 
 const WORLD: &str = r#"(
     rooms: ["r1", "r2"],

@@ -6,7 +6,7 @@ use world_abstraction::gvd::GvdParams;
 use world_abstraction::occupancy::OccupancyGrid;
 use world_abstraction::segmentation::SegmentationParams;
 use world_abstraction::semantics::parse_semantics;
-use world_abstraction::world::parse_world;
+use world_model::world::parse_world;
 
 /// A 6 m × 3 m room (x 0.25–6.25 m) and a 3 m × 3 m one (x 6.45–9.45 m), joined by a
 /// 0.8 m door.
@@ -44,7 +44,7 @@ fn two_rooms_with(text: &str) -> world_abstraction::build::BuiltWorld {
 }
 
 /// The room of space `space`, if the world has that space.
-fn room_of(w: &world_abstraction::world::World, space: &str) -> Option<String> {
+fn room_of(w: &world_model::world::World, space: &str) -> Option<String> {
     w.spaces
         .iter()
         .find(|s| s.name == space)
@@ -76,12 +76,7 @@ fn a_room_split_by_its_objects() {
     assert_eq!(w.robot.heading, 180.0);
     // The world passes the world-file checks, and kitchen and living room meet at entry nodes.
     let text = ron::ser::to_string(w).unwrap();
-    let checked = parse_world(
-        &text,
-        world_abstraction::world::Format::Ron,
-        Path::new("w.ron"),
-    )
-    .unwrap();
+    let checked = parse_world(&text, world_model::world::Format::Ron, Path::new("w.ron")).unwrap();
     let entry_spaces: std::collections::BTreeSet<String> = checked
         .entry_nodes()
         .iter()
@@ -159,12 +154,7 @@ fn a_room_split_by_marked_objects() {
     assert_eq!(w.spaces.len(), 3, "{:?}", w.spaces);
     // The world passes the world-file checks.
     let text = ron::ser::to_string(w).unwrap();
-    parse_world(
-        &text,
-        world_abstraction::world::Format::Ron,
-        Path::new("w.ron"),
-    )
-    .unwrap();
+    parse_world(&text, world_model::world::Format::Ron, Path::new("w.ron")).unwrap();
     // The labels image agrees: a cell at the fridge is the kitchen's, at the sofa the
     // living room's (ids are 1-based space indices).
     let id = |name: &str| w.spaces.iter().position(|s| s.name == name).unwrap() as u16 + 1;

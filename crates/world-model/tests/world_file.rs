@@ -2,10 +2,8 @@
 //! malformed files.
 
 use std::path::{Path, PathBuf};
-use world_abstraction::world::{
-    Format, check_world, decode_world, load_world, parse_world, save_world,
-};
-use world_abstraction::world_binary;
+use world_model::world::{Format, check_world, decode_world, load_world, parse_world, save_world};
+use world_model::world_binary;
 
 const CONTRACT_EXAMPLE: &str = r#"(
     rooms: ["r1", "r2"],
@@ -25,9 +23,7 @@ const CONTRACT_EXAMPLE: &str = r#"(
     robot: (node: "n1", heading: 0.0),
 )"#;
 
-fn ron(
-    text: &str,
-) -> Result<world_abstraction::world::CheckedWorld, world_abstraction::world::WorldError> {
+fn ron(text: &str) -> Result<world_model::world::CheckedWorld, world_model::world::WorldError> {
     parse_world(text, Format::Ron, Path::new("w.ron"))
 }
 
@@ -148,10 +144,10 @@ fn json_errors_have_positions() {
 }
 
 /// The contract's example with what the text forms may leave out: a clearance, floors.
-fn full_world() -> world_abstraction::world::World {
+fn full_world() -> world_model::world::World {
     let mut w = ron(CONTRACT_EXAMPLE).unwrap().into_world();
     w.nodes[1].clearance = Some(0.75);
-    w.floors = vec![world_abstraction::world::Floor {
+    w.floors = vec![world_model::world::Floor {
         name: "ground".into(),
         rooms: vec!["r1".into(), "r2".into()],
     }];

@@ -88,7 +88,7 @@ pub struct Executed {
 }
 
 /// `a − b` as an angle in (−180, 180], degrees.
-pub(crate) fn angle_diff(a: f64, b: f64) -> f64 {
+pub fn angle_diff(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(360.0);
     if d > 180.0 { d - 360.0 } else { d }
 }

@@ -278,6 +278,98 @@ enum Compiled {
     Static(StaticClause),
 }
 
+/// Checks that every time point of a definition's body lies within the definition's
+/// interval: the body's orderings (`T1 < T2`, and each compound sub-action's start before
+/// its end) lead from the start `interval.0` to it, and from it to the end `interval.1`.
+/// A sub-action that could run past the end (or begin before the start) would make the
+/// compound action's interval a lie about when its parts happen.
+fn within_interval(
+    body: &[Literal],
+    (start, end): (Var, Var),
+    written: &[AstLiteral],
+    names: &[String],
+) -> Result<(), ClauseError> {
+    let var_of = |t: &Term| match t {
+        Term::Var(v) => Some(*v),
+        _ => None,
+    };
+    let times = |l: &Literal| -> Vec<Var> {
+        let ts: Vec<&Term> = match l {
+            Literal::HoldsAt { time, .. } => vec![time],
+            Literal::Happens { start, end, .. } => vec![start, end],
+            Literal::Before { earlier, later } => vec![earlier, later],
+            Literal::NotClipped { from, to, .. } => vec![from, to],
+            Literal::Static { .. } | Literal::Compare { .. } => Vec::new(),
+        };
+        ts.into_iter().filter_map(var_of).collect()
+    };
+    let n = names.len();
+    let mut after: Vec<Vec<usize>> = vec![Vec::new(); n];
+    after[start.0 as usize].push(end.0 as usize);
+    for l in body {
+        let edge = match l {
+            Literal::Before { earlier, later } => var_of(earlier).zip(var_of(later)),
+            Literal::Happens { start, end, .. } => var_of(start).zip(var_of(end)),
+            _ => None,
+        };
+        if let Some((a, b)) = edge {
+            after[a.0 as usize].push(b.0 as usize);
+        }
+    }
+    let reach = |from: usize, next: &dyn Fn(usize) -> Vec<usize>| {
+        let mut seen = vec![false; n];
+        let mut stack = vec![from];
+        seen[from] = true;
+        while let Some(v) = stack.pop() {
+            for w in next(v) {
+                if !seen[w] {
+                    seen[w] = true;
+                    stack.push(w);
+                }
+            }
+        }
+        seen
+    };
+    let from_start = reach(start.0 as usize, &|v| after[v].clone());
+    let to_end = reach(end.0 as usize, &|v| {
+        (0..n).filter(|&u| after[u].contains(&v)).collect()
+    });
+    // The time points outside, with the literal each is first met in; the one reported is
+    // where a chain of orderings stops (no time point before it, or none after it), else
+    // the first.
+    let mut outside: Vec<(usize, &AstLiteral, bool)> = Vec::new();
+    for (l, ast) in body.iter().zip(written) {
+        for v in times(l) {
+            let i = v.0 as usize;
+            if (!from_start[i] || !to_end[i]) && !outside.iter().any(|o| o.0 == i) {
+                outside.push((i, ast, !from_start[i]));
+            }
+        }
+    }
+    let stops = |&(i, _, early): &(usize, &AstLiteral, bool)| {
+        if early {
+            !after.iter().any(|a| a.contains(&i))
+        } else {
+            after[i].is_empty()
+        }
+    };
+    let Some(&(i, ast, early)) = outside.iter().find(|o| stops(o)).or(outside.first()) else {
+        return Ok(());
+    };
+    let (side, bound) = if early {
+        ("after its start", start)
+    } else {
+        ("before its end", end)
+    };
+    err(
+        ast.span,
+        format!(
+            "time point `{}` is not ordered {side} `{}`: the body's orderings must place every sub-action and condition within the definition's interval",
+            names[i], names[bound.0 as usize]
+        ),
+    )
+}
+
 struct Compiler<'t> {
     theory: &'t Theory,
     vars: Vec<String>,
@@ -553,6 +645,7 @@ impl Theory {
                     .iter()
                     .map(|l| c.literal(l))
                     .collect::<Result<Vec<_>, _>>()?;
+                within_interval(&body, (start, end), &ast.body, &c.vars)?;
                 Ok(Compiled::Decomposition(Decomposition {
                     action,
                     start,

@@ -186,6 +186,26 @@ fn misused_time_points() {
 }
 
 #[test]
+fn definition_body_outside_its_interval() {
+    // A sub-action that ends at `T4`, which nothing orders before the head's end `T3`.
+    expect(
+        "Happens(GoTo(Y), T2, T3)\",",
+        "Happens(GoTo(Y), T2, T4)\",",
+        10,
+        102,
+        "time point `T4` is not ordered before its end `T3`",
+    );
+    // A sub-action at `T0`, which nothing orders after the head's start `T1`.
+    expect(
+        "Happens(Go(X, Z), T1), T1 < T2",
+        "Happens(Go(X, Z), T0), T0 < T2",
+        10,
+        70,
+        "time point `T0` is not ordered after its start `T1`",
+    );
+}
+
+#[test]
 fn primitive_defined_as_compound() {
     expect(
         "\"Happens(GoTo(Y), T1, T2) <- HoldsAt(At(Y), T1)\",",

@@ -149,6 +149,8 @@ pub mod experiments {
             edges,
             objects,
             floors: Vec::new(),
+            initially: Vec::new(),
+            facts: Vec::new(),
         };
         WorldModel::new(check_world(world, "serpentine").expect("generated world"))
     }

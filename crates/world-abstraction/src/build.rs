@@ -214,6 +214,8 @@ pub fn build_world(
             objects,
             robot,
             floors: Vec::new(),
+            initially: sem.initially.clone(),
+            facts: sem.facts.clone(),
         },
         graph,
         skeleton,

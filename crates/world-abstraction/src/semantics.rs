@@ -9,6 +9,8 @@
 //!     ],
 //!     objects: [(name: "cup", x: 1.2, y: 0.8), (name: "sofa", x: 4.0, y: 1.0, space: Some("living"))],
 //!     robot: Some((x: 5.0, y: 1.0, heading: 90.0)),
+//!     initially: ["Locked(r2)"],       // task fluents at the start, for the world file
+//!     facts: ["KeyOf(key1, r2)"],      // static facts, for the world file
 //! )
 //! ```
 
@@ -70,6 +72,14 @@ pub struct Semantics {
     /// The robot's start.
     #[serde(default)]
     pub robot: Option<Start>,
+    /// Task fluents that hold at the start (`Locked(study)`), copied to the world file's
+    /// `initially`.
+    #[serde(default)]
+    pub initially: Vec<String>,
+    /// Static facts about the world's elements (`KeyOf(key1, study)`), copied to the
+    /// world file's `facts`.
+    #[serde(default)]
+    pub facts: Vec<String>,
 }
 
 impl Region {
@@ -151,6 +161,19 @@ pub fn parse_semantics(text: &str, path: &Path) -> Result<Semantics, FileError> 
                     o.name
                 ),
             ));
+        }
+    }
+    for (section, list) in [("initially", &s.initially), ("facts", &s.facts)] {
+        for a in list {
+            if let Err(why) = world_model::world::check_atom(a) {
+                let (line, column) = locate_quoted(text, Some(section), a, 0);
+                return Err(FileError {
+                    file: path.to_owned(),
+                    line,
+                    column,
+                    message: format!("`{a}` in `{section}`: {why}"),
+                });
+            }
         }
     }
     Ok(s)

@@ -253,5 +253,7 @@ pub fn building(p: &BuildingParams) -> World {
         objects,
         robot,
         floors,
+        initially: Vec::new(),
+        facts: Vec::new(),
     }
 }

@@ -77,6 +77,16 @@ pub struct World {
     /// given, every room is on exactly one floor.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub floors: Vec<Floor>,
+    /// Task fluents that hold at the start, such as `Locked(study)` or `Holding(box)`:
+    /// ground atoms in the domain language's syntax. Optional; a domain must declare
+    /// each one's fluent to plan with the world.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub initially: Vec<String>,
+    /// Static facts about the world's elements, such as `KeyOf(key1, study)` or
+    /// `Charger(n7)`: ground atoms. Optional; each level of a domain that declares a
+    /// fact's predicate gets it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub facts: Vec<String>,
 }
 
 /// A floor: a named set of rooms (the fourth level, above rooms).
@@ -151,6 +161,11 @@ pub struct CheckedWorld {
     pub object_node: Vec<u32>,
     /// The robot's start node, by index into `world.nodes`.
     pub robot_node: u32,
+    /// Where the world was read from (a path, or a name for a world made in memory).
+    pub origin: std::path::PathBuf,
+    /// Line and column of each of `initially`'s and of `facts`' strings in the file
+    /// (`(0, 0)` where the form has none).
+    pub statement_at: (Vec<(usize, usize)>, Vec<(usize, usize)>),
 }
 
 impl CheckedWorld {
@@ -622,6 +637,25 @@ fn check_resolved(
             "the robot's heading is not a finite number".into(),
         ));
     }
+    let mut statement_at = (Vec::new(), Vec::new());
+    for (section, list, at) in [
+        ("initially", &world.initially, &mut statement_at.0),
+        ("facts", &world.facts, &mut statement_at.1),
+    ] {
+        for (i, a) in list.iter().enumerate() {
+            let nth = list[..i].iter().filter(|b| *b == a).count();
+            let pos = locate_quoted(text, Some(section), a, nth);
+            if let Err(why) = check_atom(a) {
+                return Err(WorldError {
+                    file: path.to_owned(),
+                    line: pos.0,
+                    column: pos.1,
+                    message: format!("`{a}` in `{section}`: {why}"),
+                });
+            }
+            at.push(pos);
+        }
+    }
     Ok(CheckedWorld {
         read: world,
         unnamed,
@@ -635,5 +669,40 @@ fn check_resolved(
         floor_rooms,
         object_node,
         robot_node,
+        origin: path.to_owned(),
+        statement_at,
     })
+}
+
+/// Whether `text` has the shape of a ground atom, as the world's `initially` and `facts`
+/// hold them: `Name` or `Name(a, b, …)`, its arguments names, integers or such atoms (a
+/// domain reads it fully when it plans).
+pub fn check_atom(text: &str) -> Result<(), String> {
+    let t = text.trim();
+    let name_end = t
+        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .unwrap_or(t.len());
+    if name_end == 0 || !t.starts_with(|c: char| c.is_alphabetic()) {
+        return Err("expected an atom such as `Locked(study)`".into());
+    }
+    let rest = t[name_end..].trim_start();
+    if rest.is_empty() {
+        return Ok(());
+    }
+    let Some(inner) = rest.strip_prefix('(').and_then(|r| r.strip_suffix(')')) else {
+        return Err("expected `Name(argument, ...)` with its arguments in parentheses".into());
+    };
+    let mut depth = 0usize;
+    for c in inner.chars() {
+        match c {
+            '(' => depth += 1,
+            ')' if depth == 0 => return Err("a `)` without its `(`".into()),
+            ')' => depth -= 1,
+            _ => {}
+        }
+    }
+    if depth != 0 {
+        return Err("a `(` without its `)`".into());
+    }
+    Ok(())
 }

@@ -4,11 +4,12 @@
 //!
 //! Layout: the eight bytes `HIPAWO-W`, a format version (one byte), then the postcard
 //! encoding of the world (strings and lists length-prefixed, numbers as varints,
-//! coordinates as IEEE doubles). Version 2 (written since session 6) names each element
+//! coordinates as IEEE doubles). Version 2 names each element
 //! once: a space's room, a node's space, an edge's two nodes, an object's node, the
 //! robot's node and a floor's rooms are indices into the lists before them, so a
 //! 100,000-node world decodes 100,000 names instead of 600,000 and its edges need no look-up.
-//! Version 1 (every reference a name) is still read. Reading checks the header,
+//! Version 3 adds, after them, the world's `initially` and `facts` (lists of strings);
+//! versions 1 (every reference a name) and 2 are still read. Reading checks the header,
 //! decodes, refuses trailing bytes and out-of-range indices, and then runs the same
 //! checks as for the text forms.
 
@@ -18,8 +19,8 @@ use serde::{Deserialize, Serialize};
 
 /// The first bytes of every binary world file.
 pub const MAGIC: &[u8; 8] = b"HIPAWO-W";
-/// The format version written (version 1 is read too).
-pub const VERSION: u8 = 2;
+/// The format version written (versions 1 and 2 are read too).
+pub const VERSION: u8 = 3;
 
 /// A node as encoded: every field always present (postcard has no field names, so the
 /// text forms' optional `clearance` is an explicit option here).
@@ -126,9 +127,21 @@ impl<'de> Deserialize<'de> for DecodedNodes {
     }
 }
 
-/// The binary form of `world` (version 2). Every reference must name an element of
+/// The binary form of `world` (version 3). Every reference must name an element of
 /// its list (a world that passed the checks does).
 pub fn encode(world: &World) -> Result<Vec<u8>, String> {
+    encode_indexed(world, VERSION)
+}
+
+/// The binary form of `world` in version 2 (without `initially` and `facts`): for
+/// reading old files in tests.
+#[doc(hidden)]
+pub fn encode_v2(world: &World) -> Result<Vec<u8>, String> {
+    encode_indexed(world, 2)
+}
+
+/// Version 2 or 3 of the binary form.
+fn encode_indexed(world: &World, version: u8) -> Result<Vec<u8>, String> {
     fn index<'a>(names: impl Iterator<Item = &'a str>) -> FxHashMap<&'a str, u32> {
         let mut m = FxHashMap::default();
         for (i, n) in names.enumerate() {
@@ -188,13 +201,18 @@ pub fn encode(world: &World) -> Result<Vec<u8>, String> {
             .collect::<Result<_, String>>()?,
     };
     let mut out = MAGIC.to_vec();
-    out.push(VERSION);
-    postcard::to_io(&encoded, &mut out).map_err(|e| format!("cannot encode: {e}"))?;
+    out.push(version);
+    let written = if version == 2 {
+        postcard::to_io(&encoded, &mut out).map(|_| ())
+    } else {
+        postcard::to_io(&(encoded, &world.initially, &world.facts), &mut out).map(|_| ())
+    };
+    written.map_err(|e| format!("cannot encode: {e}"))?;
     Ok(out)
 }
 
-/// The binary form of `world` in version 1 (every reference a name), as sessions 4–5
-/// wrote it: for reading old files in tests.
+/// The binary form of `world` in version 1 (every reference a name): for reading old
+/// files in tests.
 #[doc(hidden)]
 pub fn encode_v1(world: &World) -> Result<Vec<u8>, String> {
     let nodes: Vec<EncodedNode<&str>> = world
@@ -254,8 +272,16 @@ pub(crate) fn decode_indexed(bytes: &[u8]) -> Result<(World, Option<References>)
     match rest.first() {
         Some(1) => take_all::<Decoded>(&rest[1..]).map(|d| (v1_world(d), None)),
         Some(2) => v2_world(take_all(&rest[1..])?).map(|(w, r)| (w, Some(r))),
+        Some(3) => {
+            let (v2, initially, facts): (DecodedV2, Vec<String>, Vec<String>) =
+                take_all(&rest[1..])?;
+            let (mut w, r) = v2_world(v2)?;
+            w.initially = initially;
+            w.facts = facts;
+            Ok((w, Some(r)))
+        }
         Some(v) => Err(format!(
-            "binary world format version {v}; this hipawo reads versions 1 and {VERSION}"
+            "binary world format version {v}; this hipawo reads versions 1 to {VERSION}"
         )),
         None => Err("truncated binary world file: no format version".into()),
     }
@@ -293,6 +319,8 @@ fn v1_world(d: Decoded) -> World {
         objects: d.objects,
         robot: d.robot,
         floors: d.floors,
+        initially: Vec::new(),
+        facts: Vec::new(),
     }
 }
 
@@ -321,6 +349,8 @@ fn v2_world(d: DecodedV2) -> Result<(World, References), String> {
             heading: d.robot.1,
         },
         floors: Vec::with_capacity(d.floors.len()),
+        initially: Vec::new(),
+        facts: Vec::new(),
     };
     let mut r = References {
         space_room: Vec::with_capacity(spaces),

@@ -125,6 +125,20 @@ fn malformed_worlds() {
         14,
         "joins a node to itself",
     );
+    expect(
+        "robot: (node: \"n1\", heading: 0.0),",
+        "robot: (node: \"n1\", heading: 0.0),\n    facts: [\"KeyOf(key1, r2\"],",
+        17,
+        13,
+        "`KeyOf(key1, r2` in `facts`: expected `Name(argument, ...)`",
+    );
+    expect(
+        "robot: (node: \"n1\", heading: 0.0),",
+        "robot: (node: \"n1\", heading: 0.0),\n    initially: [\"Locked(r2)\", \"2nd\"],",
+        17,
+        32,
+        "`2nd` in `initially`: expected an atom",
+    );
     expect("x: 4.0", "x: four", 12, 39, "Expected float");
     expect("robot: (node: \"n1\", heading: 0.0),", "", 17, 1, "robot");
 }
@@ -143,7 +157,8 @@ fn json_errors_have_positions() {
     assert!(e.message.contains(".ron, .json or .hwb"), "{e}");
 }
 
-/// The contract's example with what the text forms may leave out: a clearance, floors.
+/// The contract's example with what the text forms may leave out: a clearance, floors,
+/// initial task fluents and facts.
 fn full_world() -> world_model::world::World {
     let mut w = ron(CONTRACT_EXAMPLE).unwrap().into_world();
     w.nodes[1].clearance = Some(0.75);
@@ -151,6 +166,8 @@ fn full_world() -> world_model::world::World {
         name: "ground".into(),
         rooms: vec!["r1".into(), "r2".into()],
     }];
+    w.initially = vec!["Locked(r2)".into()];
+    w.facts = vec!["KeyOf(key1, r2)".into(), "Charger(n1)".into()];
     w
 }
 
@@ -186,9 +203,14 @@ fn malformed_binary_worlds() {
     longer.push(0);
     let e = err(&longer);
     assert!(e.message.contains("1 byte after the world"), "{e}");
-    // An index past its list (the last byte is the last floor's last room's index).
-    let mut bad = bytes.clone();
-    *bad.last_mut().unwrap() = 9;
+    // An index past its list (in a world without `initially` and `facts`, the last floor's
+    // last room's index is the last byte before the two empty lists).
+    let mut plain = full_world();
+    plain.initially.clear();
+    plain.facts.clear();
+    let mut bad = world_binary::encode(&plain).unwrap();
+    let at = bad.len() - 3;
+    bad[at] = 9;
     let e = err(&bad);
     assert!(
         e.message.contains("room 9 does not exist (there are 2)"),
@@ -211,14 +233,19 @@ fn malformed_binary_worlds() {
 }
 
 #[test]
-fn version_1_binary_worlds_are_still_read() {
-    let w = full_world();
+fn versions_1_and_2_binary_worlds_are_still_read() {
+    // Those versions have no `initially` and `facts`.
+    let mut w = full_world();
+    w.initially.clear();
+    w.facts.clear();
     let v1 = world_binary::encode_v1(&w).unwrap();
     assert_eq!(v1[8], 1);
-    let v2 = world_binary::encode(&w).unwrap();
-    assert_eq!(v2[8], world_binary::VERSION);
+    let v2 = world_binary::encode_v2(&w).unwrap();
+    assert_eq!(v2[8], 2);
+    let v3 = world_binary::encode(&w).unwrap();
+    assert_eq!(v3[8], world_binary::VERSION);
     assert!(v2.len() < v1.len());
-    for bytes in [v1, v2] {
+    for bytes in [v1, v2, v3] {
         let back = decode_world(&bytes, Path::new("w.hwb")).unwrap();
         assert_eq!(back.world(), &w);
         assert_eq!(

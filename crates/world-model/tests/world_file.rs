@@ -136,7 +136,7 @@ fn malformed_worlds() {
         "robot: (node: \"n1\", heading: 0.0),",
         "robot: (node: \"n1\", heading: 0.0),\n    initially: [\"Locked(r2)\", \"2nd\"],",
         17,
-        32,
+        31,
         "`2nd` in `initially`: expected an atom",
     );
     expect("x: 4.0", "x: four", 12, 39, "Expected float");

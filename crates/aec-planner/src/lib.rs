@@ -42,8 +42,10 @@
 #![forbid(unsafe_code)]
 
 pub mod plan;
+pub mod reachability;
 pub mod residue;
 pub mod search;
 
 pub use plan::{Budget, Outcome, Plan, PlanEvent, Stats};
+pub use reachability::{Reachability, relaxed_reachability};
 pub use search::{Abduce, Config, Planner};

@@ -80,6 +80,8 @@ pub struct Stats {
     /// Complete candidate plans whose replay failed (a domain whose compound actions'
     /// declared effects disagree with their decompositions).
     pub validation_failures: u64,
+    /// Complete plans the caller refused ([`crate::Planner::plan_with`]).
+    pub refused_plans: u64,
     /// Wall-clock milliseconds.
     pub wall_ms: f64,
 }

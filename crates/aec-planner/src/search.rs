@@ -102,6 +102,19 @@ impl<'t> Planner<'t> {
     /// Plans for `problem`: the initial fluents are the problem's and the theory's
     /// `Initially` clauses.
     pub fn plan(&self, problem: &Problem) -> (Outcome, Stats) {
+        self.plan_with(problem, &mut |_| true)
+    }
+
+    /// Plans for `problem`, returning the first plan `accept` takes: a plan it refuses is
+    /// backtracked over as a failed proof is, and the search goes on. Called with the
+    /// plans already returned refused, it gives the next plan in the search's order — the
+    /// alternatives a caller tries when a plan proves useless to it. A plan found again
+    /// at a deeper bound of the iterative deepening is refused by the same test.
+    pub fn plan_with(
+        &self,
+        problem: &Problem,
+        accept: &mut dyn FnMut(&Plan) -> bool,
+    ) -> (Outcome, Stats) {
         let started = Instant::now();
         let mut initially = self.theory.initially.clone();
         initially.extend(problem.initially.iter().cloned());
@@ -141,6 +154,7 @@ impl<'t> Planner<'t> {
             affects_memo: rustc_hash::FxHashMap::with_capacity_and_hasher(32, Default::default()),
             term_ids: GroundTerms::with_capacity(64),
             work: 0,
+            accept,
         };
         let outcome = search.iterate();
         search.stats.wall_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -343,6 +357,8 @@ struct Search<'a> {
     /// Work done since the clock was last read (threat scans, candidate scans): a step
     /// can be long in a large residue, so the clock is read by work as well as by steps.
     work: u64,
+    /// Whether the caller takes a complete plan (see [`Planner::plan_with`]).
+    accept: &'a mut dyn FnMut(&Plan) -> bool,
 }
 
 /// [`Search::statics_hold`], on the parts of the search it uses (so that a caller can
@@ -603,10 +619,11 @@ impl<'a> Search<'a> {
                         self.push_pending(NO_GOALS)
                     }
                     None => {
-                        if let Some(plan) = self.finish() {
-                            return Ok(Some(plan));
+                        match self.finish() {
+                            Some(plan) if (self.accept)(&plan) => return Ok(Some(plan)),
+                            Some(_) => self.stats.refused_plans += 1,
+                            None => self.stats.validation_failures += 1,
                         }
-                        self.stats.validation_failures += 1;
                         match self.backtrack()? {
                             Some(g) => {
                                 goals = g;

@@ -373,3 +373,96 @@ fn a_no_threat_answer_under_open_variables_is_checked_again() {
     let (plan, _) = solve(&d);
     assert_eq!(texts(&plan), ["Use(b)"]);
 }
+
+/// Two ways round a square of rooms, r1 to r4 through r2 or r3 (the compound `GoTo` with
+/// its loop check; compounds only, so the search space is finite).
+const SQUARE: &str = r#"(
+    fluents: ["At(room)"],
+    primitives: ["Go(from, to)"],
+    compounds: ["GoTo(room)"],
+    statics: ["Next(from, to)"],
+    axioms: [
+        "Initiates(Go(X, Y), At(Y), T) <- HoldsAt(At(X), T), Next(X, Y)",
+        "Terminates(Go(X, Y), At(X), T)",
+        "Initiates(GoTo(Y), At(Y), T)",
+        "Happens(GoTo(Y), T1, T2) <- HoldsAt(At(Y), T1)",
+        "Happens(GoTo(Y), T1, T3) <- HoldsAt(At(X), T1), Next(X, Z), Happens(Go(X, Z), T1), T1 < T2, Happens(GoTo(Y), T2, T3)",
+    ],
+    facts: ["Next(r1, r2)", "Next(r1, r3)", "Next(r2, r4)", "Next(r3, r4)", "Next(r2, r1)", "Next(r3, r1)"],
+    initially: ["At(r1)"],
+    goal: ["At(r4)"],
+)"#;
+
+/// Every plan `planner` gives for `problem`, each asked for by refusing those before it,
+/// until the search says there is none (or `most` are found).
+fn every_plan(
+    planner: &Planner,
+    problem: &ec_logic::Problem,
+    most: usize,
+) -> (Vec<Vec<String>>, Outcome) {
+    let mut seen: Vec<Vec<String>> = Vec::new();
+    loop {
+        let (outcome, stats) = planner.plan_with(problem, &mut |p| !seen.contains(&texts(p)));
+        match outcome {
+            Outcome::Found(p) if seen.len() < most => {
+                assert!(stats.refused_plans as usize >= seen.len());
+                seen.push(texts(&p));
+            }
+            other => return (seen, other),
+        }
+    }
+}
+
+#[test]
+fn refused_plans_give_the_next_ones_until_none_is_left() {
+    let d = load_str(SQUARE, Path::new("square.ron"), "square").unwrap();
+    let config = Config {
+        abduce: aec_planner::Abduce::Compounds,
+        ..Config::default()
+    };
+    let planner = Planner::new(&d.theory, config.clone());
+    // The task GoTo(r4), decomposed, in a theory where no compound action can be abduced
+    // for a guard (GoTo has no effect axiom of its own): both ways round, the first the
+    // facts' order tries first; no route repeats a room from the same state (the loop
+    // check), so there are no more, and the search says so.
+    let blind = load_str(
+        &SQUARE.replace("\"Initiates(GoTo(Y), At(Y), T)\",", ""),
+        Path::new("square.ron"),
+        "square",
+    )
+    .unwrap();
+    let task = ec_logic::Problem {
+        initially: d.problem.initially.clone(),
+        goal: Vec::new(),
+        tasks: vec![ec_logic::Term::app("GoTo", [ec_logic::Term::sym("r4")])],
+    };
+    let (plans, end) = every_plan(&Planner::new(&blind.theory, config), &task, 10);
+    assert_eq!(
+        plans,
+        [
+            vec!["Go(r1, r2)", "Go(r2, r4)"],
+            vec!["Go(r1, r3)", "Go(r3, r4)"],
+        ]
+    );
+    assert!(matches!(end, Outcome::NoPlan));
+    // The goal At(r4) instead: GoTo may also be abduced to establish a guard, so there
+    // are plans of every length, found shortest first, each valid and none twice.
+    let (plans, _) = every_plan(&planner, &d.problem, 6);
+    assert_eq!(plans.len(), 6);
+    assert_eq!(
+        &plans[..2],
+        &[
+            vec!["Go(r1, r2)", "Go(r2, r4)"],
+            vec!["Go(r1, r3)", "Go(r3, r4)"]
+        ]
+    );
+    for (i, p) in plans.iter().enumerate() {
+        assert!(!plans[..i].contains(p), "{p:?} twice");
+        assert!(i < 2 || p.len() > 2, "{p:?}");
+        let actions: Vec<ec_logic::Term> = p
+            .iter()
+            .map(|a| d.theory.parse_ground_term(a).unwrap())
+            .collect();
+        replay(&d.theory, &d.problem.initially, &actions, &d.problem.goal).expect("valid");
+    }
+}

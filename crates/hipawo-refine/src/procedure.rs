@@ -26,7 +26,7 @@ use crate::goal::Goal;
 use aec_planner::{Abduce, Config, Outcome, Plan, Planner};
 use ec_logic::narrative;
 use ec_logic::{GoalLiteral, NameKind, Problem, Sym, Term, Theory};
-use jah_domain::jah::POSE_FLUENTS;
+
 use jah_domain::vocabulary::distances_from;
 use jah_domain::{Hierarchy, LegTarget, Scope, WorldLevel, WorldModel, update_domain_theory};
 use rustc_hash::FxHashMap;
@@ -720,7 +720,7 @@ impl Run<'_> {
                         self.heading = h;
                     }
                 }
-                Some(name) if POSE_FLUENTS.contains(&name) || name == "At" => {}
+                Some(name) if self.h.roles.is_pose(name) => {}
                 _ => task.push(f),
             }
         }

@@ -19,6 +19,7 @@
 //! adjacent levels ([`crate::jah`]).
 
 use crate::model::WorldLevel;
+use crate::roles::Roles;
 use ec_logic::Theory;
 use ec_logic::domain_file;
 use serde::Deserialize;
@@ -41,6 +42,8 @@ struct HierarchyFile {
     legs: Vec<LegRule>,
     #[serde(default)]
     goals: Vec<String>,
+    #[serde(default)]
+    roles: Roles,
 }
 
 #[derive(Debug, Deserialize)]
@@ -104,6 +107,9 @@ pub struct Hierarchy {
     pub legs: Vec<LegRule>,
     /// The goal forms the domain documents, such as `Reported(object)`.
     pub goals: Vec<String>,
+    /// The roles of its names: the robot's pose fluents, the motion primitives, where
+    /// objects are.
+    pub roles: Roles,
 }
 
 impl Hierarchy {
@@ -128,8 +134,13 @@ impl Hierarchy {
 pub fn load_hierarchy(path: &Path) -> Result<Hierarchy, FileError> {
     let manifest = if path.is_dir() {
         path.join(MANIFEST)
-    } else {
+    } else if path.file_name().is_some_and(|n| n == MANIFEST) {
         path.to_owned()
+    } else {
+        return Err(FileError::whole(
+            path,
+            format!("a domain is a folder holding `{MANIFEST}`, or that file itself"),
+        ));
     };
     load_hierarchy_with(&manifest, &|p: &Path| {
         domain_file::read_text(p).map_err(load_error)
@@ -212,10 +223,21 @@ pub fn load_hierarchy_with(
             .zip(files.iter().map(PathBuf::as_path))
             .collect();
         let loaded = domain_file::load_texts(&parts, "").map_err(load_error)?;
+        // A level's goal is the request's; its initial fluents hold at the start of every
+        // sub-problem of the level, as `Initially(F)` axioms do.
+        if !loaded.problem.goal.is_empty() {
+            return Err(problem_part_error(
+                &parts,
+                "goal",
+                "a level's theory states no goal: the goal is the request's (`hipawo plan --goal`)",
+            ));
+        }
+        let mut theory = loaded.theory;
+        theory.initially.extend(loaded.problem.initially);
         levels.push(Level {
             number,
             world: lf.world,
-            theory: loaded.theory,
+            theory,
             files,
             sources,
         });
@@ -248,9 +270,34 @@ pub fn load_hierarchy_with(
         levels,
         legs: file.legs,
         goals: file.goals,
+        roles: file.roles,
     };
     crate::jah::check(&h)?;
     Ok(h)
+}
+
+/// An error at the first string of a theory file's `section` (such as `goal`), in the
+/// file of `parts` that has one.
+fn problem_part_error(parts: &[(&str, &Path)], section: &str, message: &str) -> FileError {
+    let key = format!("{section}:");
+    for &(text, path) in parts {
+        let Some(at) = text.find(&key) else { continue };
+        let Some(quote) = text[at..].find('"') else {
+            continue;
+        };
+        // An empty list (`goal: []`) states nothing.
+        if text[at..at + quote].contains(']') {
+            continue;
+        }
+        let (line, column) = domain_file::line_col(text, at + quote);
+        return FileError {
+            file: path.to_owned(),
+            line,
+            column,
+            message: message.to_owned(),
+        };
+    }
+    FileError::whole(parts.last().map_or(Path::new(""), |p| p.1), message)
 }
 
 fn load_error(e: domain_file::LoadError) -> FileError {

@@ -6,9 +6,9 @@
 //!   also declares is initiated by some primitive its lower decomposition can reach;
 //! - **pre-conditions:** every fluent the upper primitive requires that the lower level
 //!   also declares is required somewhere in its lower decomposition (a guard, or a
-//!   precondition of a primitive it reaches) — except the robot's location fluents
-//!   (`AtNode`, `AtSpace`, `AtRoom`, `Heading`), which are abstracted from level to level
-//!   rather than shared;
+//!   precondition of a primitive it reaches) — except the robot's pose fluents
+//!   ([`crate::roles::Roles::is_pose`]: `AtNode`, `AtSpace`, `AtRoom`, `Heading`, …),
+//!   which are abstracted from level to level rather than shared;
 //! - **root:** no other compound action of the lower level uses it as a sub-action
 //!   (but a whole task defined at both levels may, such as CA's `FindObjandReport` at L0).
 //!
@@ -20,9 +20,6 @@ use ec_logic::theory::Literal;
 use ec_logic::{ActionKind, EffectKind, NameKind, Sym, Theory};
 use std::collections::{BTreeSet, VecDeque};
 use world_model::error::FileError;
-
-/// Fluents abstracted from level to level (the robot's location), not shared.
-pub const POSE_FLUENTS: [&str; 5] = ["AtNode", "AtSpace", "AtRoom", "AtFloor", "Heading"];
 
 type Name = (Sym, usize);
 
@@ -82,7 +79,7 @@ pub fn check(h: &Hierarchy) -> Result<(), FileError> {
                 }
             }
             for f in required_by(&upper.theory, (name, arity)) {
-                if POSE_FLUENTS.contains(&f.0.as_str()) || !declared_fluent(&lower.theory, f) {
+                if h.roles.is_pose(f.0.as_str()) || !declared_fluent(&lower.theory, f) {
                     continue;
                 }
                 if !tree.required.contains(&f) {

@@ -39,8 +39,10 @@ pub mod jah;
 pub mod lists;
 pub mod model;
 mod node_facts;
+pub mod roles;
 pub mod vocabulary;
 
 pub use hierarchy::{Hierarchy, LegRule, LegTarget, Level, load_hierarchy};
 pub use model::{WorldLevel, WorldModel};
+pub use roles::Roles;
 pub use vocabulary::{Scope, update_domain_theory};

@@ -163,9 +163,11 @@ pub struct CheckedWorld {
     pub robot_node: u32,
     /// Where the world was read from (a path, or a name for a world made in memory).
     pub origin: std::path::PathBuf,
-    /// Line and column of each of `initially`'s and of `facts`' strings in the file
-    /// (`(0, 0)` where the form has none).
-    pub statement_at: (Vec<(usize, usize)>, Vec<(usize, usize)>),
+    /// Line and column of each of `initially`'s strings in the file (`(0, 0)` where the
+    /// form has none).
+    pub initially_at: Vec<(usize, usize)>,
+    /// Likewise for `facts`.
+    pub facts_at: Vec<(usize, usize)>,
 }
 
 impl CheckedWorld {
@@ -637,10 +639,10 @@ fn check_resolved(
             "the robot's heading is not a finite number".into(),
         ));
     }
-    let mut statement_at = (Vec::new(), Vec::new());
+    let (mut initially_at, mut facts_at) = (Vec::new(), Vec::new());
     for (section, list, at) in [
-        ("initially", &world.initially, &mut statement_at.0),
-        ("facts", &world.facts, &mut statement_at.1),
+        ("initially", &world.initially, &mut initially_at),
+        ("facts", &world.facts, &mut facts_at),
     ] {
         for (i, a) in list.iter().enumerate() {
             let nth = list[..i].iter().filter(|b| *b == a).count();
@@ -670,7 +672,8 @@ fn check_resolved(
         object_node,
         robot_node,
         origin: path.to_owned(),
-        statement_at,
+        initially_at,
+        facts_at,
     })
 }
 

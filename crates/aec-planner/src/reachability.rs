@@ -1,0 +1,564 @@
+//! Relaxed reachability: a proof, when there is one, that no plan exists.
+//!
+//! Every plan's primitives replay from the initial state to one where the goal holds
+//! ([`ec_logic::narrative::replay`]). Relax that: forget what actions undo, so that a fluent
+//! once made true stays reachable, and a fluent once made false (or false at the start)
+//! may be false whenever a precondition asks. Starting from the initial fluents, every
+//! primitive action whose preconditions the reachable fluents could satisfy adds its
+//! effects, until nothing new is added. What is not reached then cannot hold after any
+//! sequence of primitives: a goal literal outside the fixpoint proves the goal
+//! unreachable, whatever a search would try.
+//!
+//! The relaxation only over-approximates: a precondition it cannot decide (a negated
+//! literal with open variables, a comparison of unbound terms) counts as satisfiable, and
+//! an action's instances that another axiom's precondition might not cover count as
+//! executable. So the analysis proves nothing it should not; it proves less than a full
+//! search could (a goal reachable only in the relaxation: one object wanted at two places
+//! at once). Work is bounded: past the bound the answer is [`Reachability::Unknown`].
+
+use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
+use ec_logic::theory::{EffectKind, Literal};
+use ec_logic::{ActionKind, Bindings, Env, GoalLiteral, NameKind, Sym, Term, Theory};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+/// The analysis' answer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reachability {
+    /// This goal literal holds in no state any sequence of primitives reaches.
+    Unreachable(GoalLiteral),
+    /// Every goal literal is reachable in the relaxation (or the work bound ran out):
+    /// nothing is proved.
+    Unknown,
+}
+
+/// What the relaxation has reached.
+#[derive(Default)]
+struct Reached {
+    /// Ground fluents that may hold, by functor, in the order reached.
+    holds: FxHashMap<(Sym, usize), Vec<Term>>,
+    seen: FxHashSet<Term>,
+    /// Fluent patterns (with variables) every instance of which may hold.
+    holds_open: Vec<Term>,
+    /// Fluents that hold at the start (closed world: every other one starts false).
+    initial: FxHashSet<Term>,
+    /// Ground fluents some reachable action terminates, and patterns of them.
+    terminated: FxHashSet<Term>,
+    terminated_open: Vec<Term>,
+}
+
+impl Reached {
+    /// Whether `fluent` (ground) may be false at some point.
+    fn may_be_false(&self, fluent: &Term, b: &mut Bindings) -> bool {
+        !self.initial.contains(fluent)
+            || self.terminated.contains(fluent)
+            || self.terminated_open.iter().any(|p| {
+                let p = rename(p, b);
+                matches(&p, fluent, b)
+            })
+    }
+
+    /// Adds what an action's effect makes reachable; whether it is new.
+    fn add(&mut self, kind: EffectKind, fluent: Term) -> bool {
+        match (kind, fluent.is_ground()) {
+            (EffectKind::Initiates, true) => {
+                if !self.seen.insert(fluent.clone()) {
+                    return false;
+                }
+                let key = fluent.functor().expect("a fluent has a functor");
+                self.holds.entry(key).or_default().push(fluent);
+                true
+            }
+            (EffectKind::Initiates, false) => push_new(&mut self.holds_open, fluent),
+            (EffectKind::Terminates, true) => self.terminated.insert(fluent),
+            (EffectKind::Terminates, false) => push_new(&mut self.terminated_open, fluent),
+        }
+    }
+}
+
+fn push_new(list: &mut Vec<Term>, t: Term) -> bool {
+    if list.contains(&t) {
+        false
+    } else {
+        list.push(t);
+        true
+    }
+}
+
+/// Whether `ground` is an instance of `pattern` (whose variables are its own).
+fn matches(pattern: &Term, ground: &Term, b: &mut Bindings) -> bool {
+    let mark = b.mark();
+    let ok = b.unify(pattern, ground);
+    b.undo(mark);
+    ok
+}
+
+/// A precondition or effect condition as a run-time goal.
+#[derive(Clone)]
+enum Goal {
+    Holds(Term),
+    NotHolds(Term),
+    Static(StaticGoal),
+}
+
+/// Decides whether `goal` can be reached from `initially` by `theory`'s primitive
+/// actions, spending at most `max_work` units (candidate fluents and static proof steps).
+pub fn relaxed_reachability(
+    theory: &Theory,
+    initially: &[Term],
+    goal: &[GoalLiteral],
+    max_work: u64,
+) -> Reachability {
+    let mut reached = Reached::default();
+    for f in theory.initially.iter().chain(initially) {
+        reached.initial.insert(f.clone());
+        reached.add(EffectKind::Initiates, f.clone());
+    }
+    let actions: Vec<(Sym, usize)> = theory
+        .declarations()
+        .filter(|d| d.2 == NameKind::Action(ActionKind::Primitive))
+        .map(|d| (d.0, d.1))
+        .collect();
+    let mut work = 0u64;
+    loop {
+        let mut found: Vec<(EffectKind, Term)> = Vec::new();
+        for &(name, arity) in &actions {
+            let mut b = Bindings::new();
+            let args: Vec<Term> = (0..arity).map(|_| b.fresh()).collect();
+            let action = Term::app(name.as_str(), args);
+            let ok = instances(
+                theory,
+                &reached,
+                &action,
+                &mut b,
+                &mut work,
+                max_work,
+                &mut |b| {
+                    effects(theory, &reached, &action, b, &mut found);
+                },
+            );
+            if !ok {
+                return Reachability::Unknown;
+            }
+        }
+        let mut grew = false;
+        for (kind, f) in found {
+            grew |= reached.add(kind, f);
+        }
+        if !grew {
+            break;
+        }
+    }
+    let mut b = Bindings::new();
+    for g in goal {
+        let holds = if g.positive {
+            may_hold(&reached, &g.fluent, &mut b)
+        } else {
+            !g.fluent.is_ground() || reached.may_be_false(&g.fluent, &mut b)
+        };
+        if !holds {
+            return Reachability::Unreachable(g.clone());
+        }
+    }
+    Reachability::Unknown
+}
+
+/// Whether some instance of `fluent` may hold.
+fn may_hold(reached: &Reached, fluent: &Term, b: &mut Bindings) -> bool {
+    let Some(key) = fluent.functor() else {
+        return true;
+    };
+    let fluent = &rename(fluent, b);
+    reached
+        .holds
+        .get(&key)
+        .is_some_and(|l| l.iter().any(|f| matches(fluent, f, b)))
+        || reached.holds_open.iter().any(|p| {
+            let mark = b.mark();
+            let p = rename(p, b);
+            let ok = b.unify(&p, fluent);
+            b.undo(mark);
+            ok
+        })
+}
+
+/// `t` with fresh variables for its own.
+fn rename(t: &Term, b: &mut Bindings) -> Term {
+    let mut vars = Vec::new();
+    t.for_each_var(&mut |v| {
+        if !vars.contains(&v) {
+            vars.push(v);
+        }
+    });
+    let mut env = Env::new(vars.iter().map(|v| v.0 as usize + 1).max().unwrap_or(0));
+    b.instantiate(t, &mut env)
+}
+
+/// Calls `k` once for every executable instance of `action` in the relaxation (its run-time
+/// variables bound as far as the preconditions bind them). `false` if the work bound ran
+/// out.
+fn instances(
+    theory: &Theory,
+    reached: &Reached,
+    action: &Term,
+    b: &mut Bindings,
+    work: &mut u64,
+    max_work: u64,
+    k: &mut dyn FnMut(&mut Bindings),
+) -> bool {
+    let initiates: Vec<usize> = theory
+        .effects_of(action)
+        .iter()
+        .copied()
+        .filter(|&i| theory.effects[i].kind == EffectKind::Initiates)
+        .collect();
+    if initiates.is_empty() {
+        // No precondition: always executable.
+        k(b);
+        return true;
+    }
+    // An axiom whose action pattern is general (distinct variables) is a precondition
+    // of every instance: its body enumerates them all. Without one, each axiom
+    // enumerates those it covers.
+    let general = initiates
+        .iter()
+        .copied()
+        .find(|&i| is_general(&theory.effects[i].action));
+    let generators = general.map_or_else(|| initiates.clone(), |g| vec![g]);
+    let mut ctx = Ctx {
+        theory,
+        reached,
+        work,
+        max_work,
+        out_of_work: false,
+    };
+    for g in generators {
+        let mut env = Env::new(theory.effects[g].nvars);
+        let mark = b.mark();
+        if b.unify_pattern(&theory.effects[g].action, &mut env, action) {
+            let goals = goals_of(&theory.effects[g].body, &mut env, b);
+            ctx.solve(&goals, b, &mut |ctx, b| {
+                // The other preconditions that certainly apply to this instance.
+                ctx.rest_hold(action, &initiates, g, 0, b, k);
+            });
+        }
+        b.undo(mark);
+        if ctx.out_of_work {
+            return false;
+        }
+    }
+    true
+}
+
+/// Whether `pattern`'s arguments are distinct variables.
+fn is_general(pattern: &Term) -> bool {
+    let mut seen = Vec::new();
+    pattern.args().iter().all(|a| match a {
+        Term::Var(v) if !seen.contains(v) => {
+            seen.push(*v);
+            true
+        }
+        _ => false,
+    })
+}
+
+/// Run-time goals for an axiom body, under `env`.
+fn goals_of(body: &[Literal], env: &mut Env, b: &mut Bindings) -> Vec<Goal> {
+    body.iter()
+        .map(|lit| match lit {
+            Literal::HoldsAt {
+                fluent, positive, ..
+            } => {
+                let f = b.instantiate(fluent, env);
+                if *positive {
+                    Goal::Holds(f)
+                } else {
+                    Goal::NotHolds(f)
+                }
+            }
+            _ => Goal::Static(lit.to_static_goal(b, env)),
+        })
+        .collect()
+}
+
+/// Adds the effects of the instance `action` (bound in `b`) to `found`.
+fn effects(
+    theory: &Theory,
+    reached: &Reached,
+    action: &Term,
+    b: &mut Bindings,
+    found: &mut Vec<(EffectKind, Term)>,
+) {
+    let mut work = 0;
+    let mut ctx = Ctx {
+        theory,
+        reached,
+        work: &mut work,
+        max_work: u64::MAX,
+        out_of_work: false,
+    };
+    for &i in theory.effects_of(action) {
+        let ax = &theory.effects[i];
+        let mut env = Env::new(ax.nvars);
+        let mark = b.mark();
+        if b.unify_pattern(&ax.action, &mut env, action) {
+            let fluent = b.instantiate(&ax.fluent, &mut env);
+            let goals = goals_of(&ax.body, &mut env, b);
+            ctx.solve(&goals, b, &mut |_, b| {
+                found.push((ax.kind, b.resolve(&fluent)));
+            });
+        }
+        b.undo(mark);
+    }
+}
+
+struct Ctx<'a, 'w> {
+    theory: &'a Theory,
+    reached: &'a Reached,
+    work: &'w mut u64,
+    max_work: u64,
+    out_of_work: bool,
+}
+
+impl Ctx<'_, '_> {
+    fn spend(&mut self, n: u64) -> bool {
+        *self.work += n;
+        if *self.work > self.max_work {
+            self.out_of_work = true;
+        }
+        !self.out_of_work
+    }
+
+    /// The Initiates axioms of `action` from position `from` of `axioms` on (but
+    /// `generator`), each whose pattern covers the instance as bound: their bodies must
+    /// hold too.
+    fn rest_hold(
+        &mut self,
+        action: &Term,
+        axioms: &[usize],
+        generator: usize,
+        from: usize,
+        b: &mut Bindings,
+        k: &mut dyn FnMut(&mut Bindings),
+    ) {
+        let Some(&ax_id) = axioms.get(from) else {
+            k(b);
+            return;
+        };
+        if ax_id == generator {
+            return self.rest_hold(action, axioms, generator, from + 1, b, k);
+        }
+        let ax = &self.theory.effects[ax_id];
+        let mut env = Env::new(ax.nvars);
+        let mark = b.mark();
+        let before = b.len();
+        let unified = b.unify_pattern(&ax.action, &mut env, action);
+        // It covers the instance when unifying bound none of the instance's variables
+        // (only the axiom's own).
+        let covers = unified && b.len() == before;
+        if !covers {
+            b.undo(mark);
+            return self.rest_hold(action, axioms, generator, from + 1, b, k);
+        }
+        let goals = goals_of(&ax.body, &mut env, b);
+        self.solve(&goals, b, &mut |ctx, b| {
+            ctx.rest_hold(action, axioms, generator, from + 1, b, k);
+        });
+        b.undo(mark);
+    }
+
+    /// Calls `k` for each way the relaxed state satisfies `goals`.
+    fn solve(
+        &mut self,
+        goals: &[Goal],
+        b: &mut Bindings,
+        k: &mut dyn FnMut(&mut Self, &mut Bindings),
+    ) {
+        let Some((first, rest)) = goals.split_first() else {
+            return k(self, b);
+        };
+        if self.out_of_work {
+            return;
+        }
+        match first {
+            Goal::Holds(f) => {
+                let f = b.resolve(f);
+                let Some(key) = f.functor() else { return };
+                let reached = self.reached;
+                let candidates = reached.holds.get(&key).map_or(&[][..], |l| l);
+                if !self.spend(candidates.len() as u64 + 1) {
+                    return;
+                }
+                for c in candidates {
+                    let mark = b.mark();
+                    if b.unify(&f, c) {
+                        self.solve(rest, b, k);
+                    }
+                    b.undo(mark);
+                }
+                for p in &reached.holds_open {
+                    let mark = b.mark();
+                    let p = rename(p, b);
+                    if b.unify(&f, &p) {
+                        self.solve(rest, b, k);
+                    }
+                    b.undo(mark);
+                }
+            }
+            Goal::NotHolds(f) => {
+                let f = b.resolve(f);
+                // An open one cannot be decided here: it may hold.
+                if !f.is_ground() || self.reached.may_be_false(&f, b) {
+                    self.solve(rest, b, k);
+                }
+            }
+            Goal::Static(g) => {
+                let g = match g {
+                    StaticGoal::Atom(a, p) => StaticGoal::Atom(b.resolve(a), *p),
+                    StaticGoal::Compare(op, l, r, p) => {
+                        StaticGoal::Compare(*op, b.resolve(l), b.resolve(r), *p)
+                    }
+                };
+                let open = match &g {
+                    StaticGoal::Atom(a, false) => !a.is_ground(),
+                    StaticGoal::Compare(_, l, r, _) => !(l.is_ground() && r.is_ground()),
+                    StaticGoal::Atom(_, true) => false,
+                };
+                if open {
+                    // Negation or comparison of unbound terms: undecided, so satisfiable
+                    // (a `=` binds, as the planner's would).
+                    if let StaticGoal::Compare(ec_logic::syntax::CmpOp::Eq, l, r, true) = &g {
+                        let mark = b.mark();
+                        if b.unify(l, r) {
+                            self.solve(rest, b, k);
+                        }
+                        b.undo(mark);
+                        return;
+                    }
+                    return self.solve(rest, b, k);
+                }
+                let mut steps = 0;
+                let statics = &self.theory.statics;
+                let mut solutions: Vec<Vec<(ec_logic::Var, Term)>> = Vec::new();
+                let mut vars = Vec::new();
+                if let StaticGoal::Atom(a, _) = &g {
+                    a.for_each_var(&mut |v| {
+                        if !vars.contains(&v) {
+                            vars.push(v);
+                        }
+                    });
+                }
+                let r = statics.solve(
+                    std::slice::from_ref(&g),
+                    b,
+                    StaticLimits::default(),
+                    &mut steps,
+                    &mut |b| {
+                        solutions.push(
+                            vars.iter()
+                                .map(|&v| (v, b.resolve(&Term::Var(v))))
+                                .collect(),
+                        );
+                        Flow::Continue
+                    },
+                );
+                if !self.spend(steps + 1) {
+                    return;
+                }
+                if r.is_err() {
+                    // A proof the solver could not finish: undecided, so satisfiable.
+                    return self.solve(rest, b, k);
+                }
+                for s in solutions {
+                    let mark = b.mark();
+                    if s.iter().all(|(v, t)| b.unify(&Term::Var(*v), t)) {
+                        self.solve(rest, b, k);
+                    }
+                    b.undo(mark);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ec_logic::domain_file::load_str;
+    use std::path::Path;
+
+    /// Rooms joined by doors; a locked room is entered only once unlocked, by the key
+    /// that opens it, which the robot picks up where it lies.
+    const DOORS: &str = r#"(
+        fluents: ["At(room)", "Locked(room)", "Has(key)", "Seen(thing)"],
+        primitives: ["Go(from, to)", "Take(key)", "Unlock(room)", "Look(thing)"],
+        statics: ["Next(from, to)", "KeyOf(key, room)", "KeyIn(key, room)", "ThingIn(thing, room)"],
+        axioms: [
+            "Initiates(Go(X, Y), At(Y), T) <- HoldsAt(At(X), T), Next(X, Y), not HoldsAt(Locked(Y), T)",
+            "Terminates(Go(X, Y), At(X), T)",
+            "Initiates(Take(K), Has(K), T) <- HoldsAt(At(R), T), KeyIn(K, R)",
+            "Initiates(Unlock(R), At(R0), T) <- HoldsAt(At(R0), T), Next(R0, R), KeyOf(K, R), HoldsAt(Has(K), T)",
+            "Terminates(Unlock(R), Locked(R), T)",
+            "Initiates(Look(O), Seen(O), T) <- HoldsAt(At(R), T), ThingIn(O, R)",
+        ],
+        facts: ["Next(r1, r2)", "Next(r2, r1)", "Next(r2, r3)", "Next(r3, r2)", "Next(r1, r4)", "Next(r4, r1)",
+                "KeyOf(k3, r3)", "KeyOf(k4, r4)", "ThingIn(cup, r3)", "ThingIn(box, r5)"],
+        initially: ["At(r1)", "Locked(r3)", "Locked(r4)"],
+    )"#;
+
+    fn answer(extra_facts: &[&str], goal: &str) -> Reachability {
+        let mut text = DOORS.to_owned();
+        let facts: String = extra_facts.iter().map(|f| format!("\"{f}\", ")).collect();
+        text = text.replace("facts: [", &format!("facts: [{facts}"));
+        let mut d = load_str(&text, Path::new("doors.ron"), "doors").unwrap();
+        let (goal, _) = d.theory.parse_goal(goal).unwrap();
+        d.problem.goal = vec![goal];
+        relaxed_reachability(&d.theory, &d.problem.initially, &d.problem.goal, 1_000_000)
+    }
+
+    #[test]
+    fn a_key_where_the_robot_can_reach_it_proves_nothing() {
+        // k3 lies in r2, open: r3 can be unlocked, the cup seen.
+        assert_eq!(
+            answer(&["KeyIn(k3, r2)"], "Seen(cup)"),
+            Reachability::Unknown
+        );
+        // A negated goal that can become true: r3 unlocked.
+        assert_eq!(
+            answer(&["KeyIn(k3, r2)"], "not Locked(r3)"),
+            Reachability::Unknown
+        );
+    }
+
+    #[test]
+    fn a_key_behind_its_own_door_is_proved_unreachable() {
+        let Reachability::Unreachable(g) = answer(&["KeyIn(k3, r3)"], "Seen(cup)") else {
+            panic!("not proved");
+        };
+        assert_eq!(g.fluent.to_string(), "Seen(cup)");
+        // Locked behind each other: k3 in r4, k4 in r3.
+        assert!(matches!(
+            answer(&["KeyIn(k3, r4)", "KeyIn(k4, r3)"], "Seen(cup)"),
+            Reachability::Unreachable(_)
+        ));
+        assert!(matches!(
+            answer(&["KeyIn(k3, r3)"], "not Locked(r3)"),
+            Reachability::Unreachable(_)
+        ));
+    }
+
+    #[test]
+    fn a_room_no_door_leads_to_is_proved_unreachable() {
+        // The box is in r5, which no `Next` fact joins.
+        assert!(matches!(
+            answer(&["KeyIn(k3, r2)"], "Seen(box)"),
+            Reachability::Unreachable(_)
+        ));
+        // And the work bound gives up rather than answer.
+        let mut d = load_str(DOORS, Path::new("doors.ron"), "doors").unwrap();
+        d.problem.goal = vec![d.theory.parse_goal("Seen(box)").unwrap().0];
+        assert_eq!(
+            relaxed_reachability(&d.theory, &d.problem.initially, &d.problem.goal, 3),
+            Reachability::Unknown
+        );
+    }
+}

@@ -221,22 +221,43 @@ pub trait FactSource: Send + Sync {
     ) -> bool {
         false
     }
+    /// Appends the facts of `name/arity` whose first and third arguments are `first` and
+    /// `third` (constants or integers): the sub-list of [`FactSource::facts_with_first`]
+    /// with that third argument, in its order (`NextNodeToward(n4, B, n9)`: the moves from
+    /// n4 toward n9). Returns `false`, appending nothing, if the source does not index
+    /// that predicate so (the list by the first argument is then filtered).
+    fn facts_with_first_and_third(
+        &self,
+        _name: Sym,
+        _arity: usize,
+        _first: &Term,
+        _third: &Term,
+        _out: &mut Vec<Term>,
+    ) -> bool {
+        false
+    }
 }
 
 /// Lists of facts kept by a key.
 type FactLists<K> = Mutex<HashMap<K, Arc<[Term]>>>;
+
+/// Lists of facts kept by a key, for a source that may not index them so (`None`).
+type IndexedFactLists<K> = Mutex<HashMap<K, Option<Arc<[Term]>>>>;
 
 /// A predicate of a [`FactSource`], and the facts it has produced so far.
 struct OnDemand {
     source: Arc<dyn FactSource>,
     by_first: FactLists<Key>,
     /// By the second argument, for sources that index it (`None`: one that does not).
-    by_second: Mutex<HashMap<Key, Option<Arc<[Term]>>>>,
+    by_second: IndexedFactLists<Key>,
     /// By the first two arguments: the sub-lists of `by_first` (`Rotation(n4, 90, …)`,
     /// `Dist(n4, n5, …)` match a few of a node's facts).
     by_first_two: FactLists<(Key, Key)>,
     /// How many of those the source produced (the others are copies from `by_first`).
     produced_by_first_two: std::sync::atomic::AtomicUsize,
+    /// By the first and third arguments, for sources that index them so (`None`: one
+    /// that does not).
+    by_first_third: IndexedFactLists<(Key, Key)>,
     all: OnceLock<Arc<[Term]>>,
 }
 
@@ -248,8 +269,34 @@ impl OnDemand {
             by_second: Mutex::default(),
             by_first_two: Mutex::default(),
             produced_by_first_two: Default::default(),
+            by_first_third: Mutex::default(),
             all: OnceLock::new(),
         }
+    }
+
+    /// The facts whose first and third arguments have keys `keys`, if the source indexes
+    /// them so.
+    fn facts_by_first_third(
+        &self,
+        (name, arity): (Sym, usize),
+        keys: (Key, Key),
+        (first, third): (&Term, &Term),
+    ) -> Option<Arc<[Term]>> {
+        let lock = || {
+            self.by_first_third
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+        };
+        if let Some(facts) = lock().get(&keys) {
+            return facts.clone();
+        }
+        let mut out = Vec::new();
+        let facts = self
+            .source
+            .facts_with_first_and_third(name, arity, first, third, &mut out)
+            .then(|| Arc::<[Term]>::from(out));
+        lock().insert(keys, facts.clone());
+        facts
     }
 
     /// The facts whose first two arguments have keys `keys` (the terms `first`, `second`): those
@@ -344,8 +391,16 @@ impl OnDemand {
             .values()
             .map(|f| f.as_ref().map_or(0, |f| f.len()))
             .sum();
+        let by_first_third: usize = self
+            .by_first_third
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .values()
+            .map(|f| f.as_ref().map_or(0, |f| f.len()))
+            .sum();
         by_first
             + by_second
+            + by_first_third
             + self
                 .produced_by_first_two
                 .load(std::sync::atomic::Ordering::Relaxed)
@@ -370,7 +425,13 @@ impl Clone for OnDemand {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .clone();
+        let by_first_third = self
+            .by_first_third
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
         OnDemand {
+            by_first_third: Mutex::new(by_first_third),
             source: self.source.clone(),
             by_first: Mutex::new(by_first),
             by_second: Mutex::new(by_second),
@@ -694,9 +755,21 @@ impl StaticDb {
                 };
                 let second = atom.args().get(1).map(|a| b.deref(a).clone());
                 let second_key = index_key(second.as_ref(), b);
+                let third = atom.args().get(2).map(|a| b.deref(a).clone());
+                let third_key = index_key(third.as_ref(), b);
                 let facts = match (first_key, second_key, &first, &second) {
                     (Some(k1), Some(k2), Some(first), Some(second)) => {
                         on_demand.facts_by_first_two((f, n), (k1, k2), (first, second))
+                    }
+                    (Some(k1), None, Some(first_t), _)
+                        if let (Some(k3), Some(third)) = (third_key, &third)
+                            && let Some(facts) = on_demand.facts_by_first_third(
+                                (f, n),
+                                (k1, k3),
+                                (first_t, third),
+                            ) =>
+                    {
+                        facts
                     }
                     (None, Some(k2), _, _) => second
                         .as_ref()

@@ -115,7 +115,7 @@ pub fn export(model: &WorldModel, goal: &Goal) -> Result<PddlTask, String> {
     let (name, arity) = goal.fluent.functor().ok_or("the goal is not a fluent")?;
     let args: Vec<String> = goal.fluent.args().iter().map(|a| a.to_string()).collect();
     let mut taken = HashSet::new();
-    let [l0, l1, l2, _] = &model.levels;
+    let [l0, l1, l2, _] = &*model.levels;
     let nodes = pddl_names(&l0.names, "n", &mut taken);
     let spaces = pddl_names(&l1.names, "s", &mut taken);
     let rooms = pddl_names(&l2.names, "r", &mut taken);

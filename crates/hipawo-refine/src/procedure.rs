@@ -27,7 +27,7 @@ use aec_planner::{Abduce, Config, Outcome, Plan, Planner};
 use ec_logic::narrative;
 use ec_logic::{GoalLiteral, NameKind, Problem, Sym, Term, Theory};
 
-use jah_domain::vocabulary::distances_from;
+use jah_domain::distances::distances_from;
 use jah_domain::{Hierarchy, LegTarget, Scope, WorldLevel, WorldModel, update_domain_theory};
 use rustc_hash::FxHashMap;
 use std::fmt;
@@ -408,6 +408,7 @@ impl Run<'_> {
             goal_nodes: self.goal.nodes.clone(),
             goal_spaces: self.goal.spaces.clone(),
             task_nodes: self.task_nodes.clone(),
+            object: Sym::new(&self.h.roles.object),
         }
     }
 

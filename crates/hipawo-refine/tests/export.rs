@@ -109,7 +109,7 @@ fn the_hddl_export_states_the_hierarchy_and_declares_what_it_uses() {
                 _ => {}
             }
         }
-        let [l0, l1, l2, _] = &m.levels;
+        let [l0, l1, l2, _] = &*m.levels;
         assert_eq!(space_of.len(), l0.len(), "{world}");
         assert_eq!(room_of.len(), l1.len(), "{world}");
         for (n, name) in l0.names.iter().enumerate() {

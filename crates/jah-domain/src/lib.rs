@@ -34,6 +34,8 @@
 
 #![forbid(unsafe_code)]
 
+pub mod distances;
+mod element_facts;
 pub mod hierarchy;
 pub mod jah;
 pub mod lists;

@@ -12,6 +12,7 @@ use crate::lists::Lists;
 use ec_logic::{Sym, Term};
 use rustc_hash::FxHashMap;
 use serde::Deserialize;
+use std::sync::Arc;
 use world_model::world::CheckedWorld;
 
 /// A level of the world model.
@@ -106,17 +107,22 @@ impl Elements {
 pub struct WorldModel {
     /// The world file it was made from.
     pub world: CheckedWorld,
-    /// Elements of L0 (nodes), L1 (spaces), L2 (rooms), L3 (floors).
-    pub levels: [Elements; 4],
+    /// Elements of L0 (nodes), L1 (spaces), L2 (rooms), L3 (floors); shared with the
+    /// sources of facts produced on demand.
+    pub levels: Arc<[Elements; 4]>,
     /// Node positions, metres.
     pub xy: Vec<(f64, f64)>,
     /// Each node's neighbours with the edge length in metres, ascending by node, without
     /// duplicates or self-loops.
-    pub edges: Lists<(u32, f64)>,
-    /// The robot's start node.
+    pub edges: Arc<Lists<(u32, f64)>>,
+    /// The node the robot plans from: the world's start, or where [`WorldModel::with_start`]
+    /// puts it.
     pub start: u32,
-    /// The robot's start heading, degrees.
+    /// The heading the robot plans from, degrees: the reference of the `Heading` fluent's
+    /// whole degrees.
     pub heading: f64,
+    /// The robot's home: the world file's start node, where a task reports back.
+    pub home: u32,
     /// Each object's node, by name.
     pub objects: FxHashMap<String, u32>,
     /// Objects in file order, with their node.
@@ -124,7 +130,7 @@ pub struct WorldModel {
     /// Spaces or rooms of the file that were split into connected pieces.
     pub splits: Vec<String>,
     /// Shortest-path trees over the whole graph, computed once for the same seeds.
-    pub whole_trees: crate::vocabulary::WholeTrees,
+    pub whole_trees: crate::distances::WholeTrees,
 }
 
 impl WorldModel {
@@ -267,15 +273,24 @@ impl WorldModel {
         WorldModel {
             objects: object_list.iter().cloned().collect(),
             object_list,
-            levels,
+            levels: Arc::new(levels),
             xy,
-            edges,
+            edges: Arc::new(edges),
             start,
             heading,
+            home: start,
             splits,
             world,
             whole_trees: Default::default(),
         }
+    }
+
+    /// The same world with the robot planning from `node` facing `heading` (degrees, REP
+    /// 103): its home stays the world file's start.
+    pub fn with_start(mut self, node: u32, heading: f64) -> WorldModel {
+        self.start = node;
+        self.heading = heading;
+        self
     }
 
     /// The element of level `level` that L0 node `node` belongs to.

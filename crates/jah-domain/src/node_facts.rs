@@ -1,7 +1,8 @@
 //! The L0 facts of a sub-problem that are produced when the planner first asks for them
-//! (an [`ec_logic::statics::FactSource`]): `NextNode`, `InSpace`, `Dist`, `Bearing`,
-//! `Rotation` and `NextNodeToward`, by their first argument, a node (and `NextNode` by
-//! its second too).
+//! (an [`ec_logic::statics::FactSource`]): `NextNode`, `InSpace` (and `InRoom`,
+//! `InFloor`), `Dist`, `Bearing`, `Rotation` and `NextNodeToward`, by their first
+//! argument, a node (and `NextNode` by its second too; `NextNodeToward` by its first and
+//! third, toward any node of the region, the task's targets or not).
 //!
 //! These are most of a region's facts (`Rotation` alone is one per heading the robot can
 //! have at a node and neighbour to face), and a plan asks about the few nodes its search
@@ -10,12 +11,12 @@
 //! same order ([`FactSource::all_facts`] is that list; the lists by first argument are its
 //! sub-lists).
 
-use crate::model::{WorldModel, quantised_heading, turn_between};
-use crate::vocabulary::Region;
+use crate::distances::Region;
+use crate::model::{Elements, WorldModel, quantised_heading, turn_between};
 use ec_logic::statics::FactSource;
 use ec_logic::{Sym, Term};
 use rustc_hash::FxHashMap;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// An edge from a node of the region to a neighbour in it.
 #[derive(Clone, Copy)]
@@ -47,8 +48,9 @@ pub(crate) struct Wanted {
     pub toward: Option<Sym>,
     /// `NextNode(A, B)`: B is a neighbour of A in the region.
     pub next: Option<Sym>,
-    /// `InSpace(A, S)`: node A is in space S.
-    pub in_parent: Option<Sym>,
+    /// `InSpace(A, S)`, `InRoom(A, R)`, `InFloor(A, F)`: node A is in that element of L1,
+    /// L2, L3.
+    pub in_level: [Option<Sym>; 3],
 }
 
 impl Wanted {
@@ -59,7 +61,7 @@ impl Wanted {
             || self.rotation.is_some()
             || self.toward.is_some()
             || self.next.is_some()
-            || self.in_parent.is_some()
+            || self.in_level.iter().any(Option::is_some)
     }
 }
 
@@ -70,8 +72,8 @@ pub(crate) struct NodeFacts {
     /// Node constant → position in the region.
     local: FxHashMap<Sym, u32>,
     terms: Vec<Term>,
-    /// Each node's space (by position in the region), for `InSpace`.
-    parents: Vec<Term>,
+    /// The world's elements, for `In<Level>`.
+    levels: Arc<[Elements; 4]>,
     /// Each node's position (by position in the region).
     xy: Vec<(f64, f64)>,
     /// The edges of each node to neighbours in the region, in edge order.
@@ -86,31 +88,35 @@ pub(crate) struct NodeFacts {
     robot: (Option<u32>, i64),
     start_heading: f64,
     towards: Vec<Toward>,
+    /// `towards`' positions by target.
+    target_index: FxHashMap<u32, usize>,
+    /// Distance inside the region from the robot's node: where moves toward a target no
+    /// toward the task names come from.
+    from_robot: Arc<Vec<f64>>,
+    /// The `Toward`s of the other targets asked about.
+    other_towards: Mutex<FxHashMap<u32, Arc<Toward>>>,
     left: Term,
     right: Term,
 }
 
 impl NodeFacts {
     /// The facts of `region` (an L0 region: its nodes are the scope's elements) with the
-    /// robot at `robot` facing `heading`; `towards` for the targets of `NextNodeToward`,
-    /// in their order.
+    /// robot at `robot` facing `heading`; `towards` for the task's targets of
+    /// `NextNodeToward`, in their order; `from_robot` the distances from the robot's node
+    /// inside the region.
     pub(crate) fn new(
         model: &WorldModel,
         region: Arc<Region>,
         (robot, heading): (u32, i64),
         wanted: Wanted,
         towards: Vec<Toward>,
+        from_robot: Arc<Vec<f64>>,
     ) -> NodeFacts {
         let lv = &model.levels[0];
         let nodes = region.nodes();
         let mut local = FxHashMap::default();
         local.reserve(nodes.len());
         let mut terms = Vec::with_capacity(nodes.len());
-        let mut parents = Vec::with_capacity(if wanted.in_parent.is_some() {
-            nodes.len()
-        } else {
-            0
-        });
         let mut xy = Vec::with_capacity(nodes.len());
         let (mut edge_start, mut edges) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
         let (mut from_start, mut from) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
@@ -123,9 +129,6 @@ impl NodeFacts {
                 local.insert(s, i as u32);
             }
             terms.push(term);
-            if wanted.in_parent.is_some() {
-                parents.push(model.levels[1].terms[lv.parent[a as usize] as usize].clone());
-            }
             xy.push(model.xy[a as usize]);
             for &(b, length) in &model.edges[a as usize] {
                 let at = model.xy[b as usize];
@@ -137,12 +140,17 @@ impl NodeFacts {
             edge_start.push(edges.len() as u32);
             from_start.push(from.len() as u32);
         }
+        let target_index = towards
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (t.target, i))
+            .collect();
         NodeFacts {
             wanted,
             region,
             local,
             terms,
-            parents,
+            levels: model.levels.clone(),
             xy,
             edge_start,
             edges,
@@ -151,6 +159,9 @@ impl NodeFacts {
             robot: (robot_at, heading),
             start_heading: model.heading,
             towards,
+            target_index,
+            from_robot,
+            other_towards: Mutex::default(),
             left: Term::sym("left"),
             right: Term::sym("right"),
         }
@@ -191,8 +202,10 @@ impl NodeFacts {
     fn facts_at(&self, name: Sym, i: usize, t: Option<usize>, out: &mut Vec<Term>) {
         let w = self.wanted;
         let a = &self.terms[i];
-        if Some(name) == w.in_parent {
-            out.push(app(name, [a.clone(), self.parents[i].clone()]));
+        if let Some(q) = w.in_level.iter().position(|&s| s == Some(name)) {
+            let lv = &self.levels[q + 1];
+            let e = lv.of_node[self.region.nodes()[i] as usize];
+            out.push(app(name, [a.clone(), lv.terms[e as usize].clone()]));
         } else if [w.next, w.dist, w.bearing].contains(&Some(name)) {
             for e in self.edges_of(i) {
                 self.edge_fact(name, i, e, out);
@@ -206,7 +219,31 @@ impl NodeFacts {
             for tw in &self.towards[range] {
                 self.toward_at(name, i, tw, out);
             }
+            if t.is_none() {
+                // And toward every other node of the region, in node order.
+                for &other in self.region.nodes() {
+                    if !self.target_index.contains_key(&other) {
+                        self.toward_at(name, i, &self.other_toward(other), out);
+                    }
+                }
+            }
         }
+    }
+
+    /// The `Toward` of target `t`, a node of the region the task does not name: moves
+    /// toward it are ordered from the robot's node.
+    fn other_toward(&self, t: u32) -> Arc<Toward> {
+        let mut cache = self.other_towards.lock().unwrap_or_else(|e| e.into_inner());
+        cache
+            .entry(t)
+            .or_insert_with(|| {
+                Arc::new(Toward {
+                    target: t,
+                    to_target: Arc::new(self.region.dijkstra_seeded(&[(t, 0.0)])),
+                    from_source: self.from_robot.clone(),
+                })
+            })
+            .clone()
     }
 
     /// The fact of predicate `name` (`NextNode`, `Dist` or `Bearing`) for edge `e` of the
@@ -276,7 +313,9 @@ impl NodeFacts {
         let w = self.wanted;
         [
             (w.next, 2),
-            (w.in_parent, 2),
+            (w.in_level[0], 2),
+            (w.in_level[1], 2),
+            (w.in_level[2], 2),
             (w.dist, 3),
             (w.bearing, 3),
             (w.rotation, 5),
@@ -329,6 +368,29 @@ impl FactSource for NodeFacts {
         true
     }
 
+    /// `NextNodeToward`: the moves from the first toward the third.
+    fn facts_with_first_and_third(
+        &self,
+        name: Sym,
+        _arity: usize,
+        first: &Term,
+        third: &Term,
+        out: &mut Vec<Term>,
+    ) -> bool {
+        if Some(name) != self.wanted.toward {
+            return false;
+        }
+        let at = |t: &Term| t.as_sym().and_then(|s| self.local.get(&s)).copied();
+        if let (Some(i), Some(t)) = (at(first), at(third)) {
+            let t = self.region.nodes()[t as usize];
+            match self.target_index.get(&t) {
+                Some(&k) => self.toward_at(name, i as usize, &self.towards[k], out),
+                None => self.toward_at(name, i as usize, &self.other_toward(t), out),
+            }
+        }
+        true
+    }
+
     /// `NextNode` only: the region's edges are both ways, so the facts `NextNode(A, B)`
     /// of a node B are B's neighbours A, ascending as in the list of all.
     fn facts_with_second(
@@ -352,10 +414,19 @@ impl FactSource for NodeFacts {
     fn all_facts(&self, name: Sym, _arity: usize, out: &mut Vec<Term>) {
         let n = self.terms.len();
         if Some(name) == self.wanted.toward {
-            // Target by target, as the planner is to try them.
+            // Target by target, as the planner is to try them: the task's, then every
+            // other node of the region.
             for t in 0..self.towards.len() {
                 for i in 0..n {
                     self.facts_at(name, i, Some(t), out);
+                }
+            }
+            for &other in self.region.nodes() {
+                if !self.target_index.contains_key(&other) {
+                    let tw = self.other_toward(other);
+                    for i in 0..n {
+                        self.toward_at(name, i, &tw, out);
+                    }
                 }
             }
         } else {

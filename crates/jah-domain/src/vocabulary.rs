@@ -23,88 +23,18 @@
 //! knowledge from the world model (distances to a target); they decide which choice the
 //! planner tries first, never what it accepts: every step is still proved.
 
-use crate::model::{WorldLevel, WorldModel};
+use crate::distances::{Region, Trees, seeds_key};
+use crate::element_facts::{CrossEdge, ElementFacts, ElementWanted, toward_choices};
+use crate::model::{Elements, WorldLevel, WorldModel};
 use crate::node_facts::{NodeFacts, Toward, Wanted};
 use ec_logic::statics::FactSource;
 use ec_logic::{NameKind, Sym, Term, Theory};
 use rustc_hash::{FxHashMap, FxHashSet};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 use std::sync::Arc;
 
 /// `f(args…)` for an interned functor.
 fn app<const N: usize>(f: Sym, args: [Term; N]) -> Term {
     Term::App(f, ec_logic::Args::from_exact(args.into_iter()))
-}
-
-/// The seeds of a shortest-path tree, as a key: nodes and their starting costs' bits,
-/// sorted.
-type Seeds = Vec<(u32, u64)>;
-
-fn seeds_key(seeds: &[(u32, f64)]) -> Seeds {
-    let mut key: Seeds = seeds.iter().map(|&(n, c)| (n, c.to_bits())).collect();
-    key.sort_unstable();
-    key.dedup();
-    key
-}
-
-/// Shortest-path trees by their seeds, oldest first.
-#[derive(Clone, Default)]
-struct Trees(Vec<(Seeds, Arc<Vec<f64>>)>);
-
-impl Trees {
-    fn find(&self, key: &Seeds) -> Option<Arc<Vec<f64>>> {
-        self.0
-            .iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, t)| t.clone())
-    }
-
-    /// Keeps `tree`, forgetting the oldest first when `limit` are kept.
-    fn keep(&mut self, key: Seeds, tree: Arc<Vec<f64>>, limit: usize) {
-        if self.0.len() >= limit {
-            self.0.remove(0);
-        }
-        self.0.push((key, tree));
-    }
-}
-
-/// Shortest-path trees over the whole L0 graph, by their seeds, kept with the world model:
-/// the highest level's orderings and the legs' potentials ask for the same ones (from the
-/// robot's start, from the object), each a Dijkstra over every node. The last
-/// [`WholeTrees::KEPT`] are kept.
-#[derive(Default)]
-pub struct WholeTrees(std::sync::Mutex<Trees>);
-
-impl WholeTrees {
-    /// How many trees are kept.
-    pub const KEPT: usize = 8;
-
-    /// The tree of `seeds`, computed (outside the lock) if it is not kept.
-    fn get_or(&self, seeds: &[(u32, f64)], compute: impl FnOnce() -> Vec<f64>) -> Arc<Vec<f64>> {
-        let key = seeds_key(seeds);
-        let lock = || self.0.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(tree) = lock().find(&key) {
-            return tree;
-        }
-        let tree = Arc::new(compute());
-        lock().keep(key, tree.clone(), Self::KEPT);
-        tree
-    }
-}
-
-impl Clone for WholeTrees {
-    fn clone(&self) -> WholeTrees {
-        let kept = self.0.lock().unwrap_or_else(|e| e.into_inner()).clone();
-        WholeTrees(std::sync::Mutex::new(kept))
-    }
-}
-
-impl std::fmt::Debug for WholeTrees {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let n = self.0.lock().map_or(0, |k| k.0.len());
-        write!(f, "WholeTrees({n} kept)")
-    }
 }
 
 /// What a (sub-)problem's facts are generated for.
@@ -133,6 +63,9 @@ pub struct Scope {
     /// The L0 nodes the task is about (the goal's objects and nodes, the robot's start):
     /// with no leg known, `Next…Toward` facts lead to these inside a target element.
     pub task_nodes: Vec<u32>,
+    /// The predicate that places objects ([`crate::roles::Roles::object`]): its facts
+    /// are generated when the theory declares it a static.
+    pub object: Sym,
     /// When to give up: generation stops (and returns `None`) once it has passed.
     pub deadline: Option<std::time::Instant>,
 }
@@ -161,9 +94,19 @@ pub fn update_domain_theory(
     scope: &Scope,
 ) -> Option<(Theory, Generated)> {
     let mut theory = base.clone();
-    let Facts { stored, on_demand } = split_facts(&theory, model, scope)?;
+    let Facts {
+        stored,
+        nodes,
+        elements,
+    } = split_facts(&theory, model, scope)?;
     let count = stored.len();
-    if let Some(source) = on_demand {
+    if let Some(source) = nodes {
+        let source = Arc::new(source);
+        for (name, arity) in source.predicates() {
+            theory.statics.add_source(name, arity, source.clone());
+        }
+    }
+    if let Some(source) = elements {
         let source = Arc::new(source);
         for (name, arity) in source.predicates() {
             theory.statics.add_source(name, arity, source.clone());
@@ -192,13 +135,20 @@ pub fn update_domain_theory(
 /// The facts of `scope`, for the predicates `theory` declares, in the order they are to
 /// be tried; `None` if the scope's deadline passed first. (A sub-problem's theory gets
 /// the L0 ones about nodes — `NextNode`, `InSpace`, `Dist`, `Bearing`, `Rotation`,
-/// `NextNodeToward` — on demand instead.)
+/// `NextNodeToward` — and those about elements the task does not name on demand
+/// instead.)
 pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<Term>> {
     let Facts {
         mut stored,
-        on_demand,
+        nodes,
+        elements,
     } = split_facts(theory, model, scope)?;
-    if let Some(source) = on_demand {
+    if let Some(source) = nodes {
+        for (name, arity) in source.predicates() {
+            source.all_facts(name, arity, &mut stored);
+        }
+    }
+    if let Some(source) = elements {
         for (name, arity) in source.predicates() {
             source.all_facts(name, arity, &mut stored);
         }
@@ -206,118 +156,178 @@ pub fn facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Vec<T
     Some(stored)
 }
 
-/// A scope's facts: those to store, and the L0 ones to produce on demand.
+/// A scope's facts: those to store, and the sources of those produced on demand (the L0
+/// ones, or those of the elements the task does not name).
 struct Facts {
     stored: Vec<Term>,
-    on_demand: Option<NodeFacts>,
+    nodes: Option<NodeFacts>,
+    elements: Option<ElementFacts>,
 }
 
 fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Facts> {
-    let mut ticks = 0u32;
-    let mut late = || {
-        ticks = ticks.wrapping_add(1);
-        ticks.is_multiple_of(512)
-            && scope
+    let mut g = Generation::new(theory, model, scope);
+    g.next_elements();
+    g.toward()?;
+    g.parents();
+    g.objects_and_home();
+    g.named_nodes_and_spaces();
+    Some(g.finish())
+}
+
+/// The facts of one scope as they are generated, family by family.
+struct Generation<'a> {
+    theory: &'a Theory,
+    model: &'a WorldModel,
+    scope: &'a Scope,
+    /// The level, and its elements.
+    k: usize,
+    lv: &'a Elements,
+    region: Arc<Region>,
+    in_scope: FxHashSet<u32>,
+    /// Shortest-path trees inside the region, each computed once per call: the same seeds
+    /// come back (at the highest level the robot's node is home, and the object's node is
+    /// both a target and where the way home starts). A region of the whole world shares
+    /// its trees with the model (and so with the legs' potentials and later calls).
+    trees: Trees,
+    /// Distances inside the region from the robot's node.
+    from_robot: Arc<Vec<f64>>,
+    /// The L0 edges between two elements of the region, `(A, B, x, y, length)` for x in
+    /// A and y in B, by (A, B) and then x (both ways: an edge is there as x–y and as
+    /// y–x). Routes from an element to a neighbour go through these.
+    cross: Vec<CrossEdge>,
+    stored: Vec<Term>,
+    /// What the L0 source produces, and for which targets.
+    wanted: Wanted,
+    towards: Vec<Toward>,
+    /// What the source of the elements the task does not name produces.
+    element_wanted: ElementWanted,
+    ticks: u32,
+}
+
+impl<'a> Generation<'a> {
+    fn new(theory: &'a Theory, model: &'a WorldModel, scope: &'a Scope) -> Generation<'a> {
+        let k = scope.level.index();
+        let region = Arc::new(Region::new(model, k, &scope.elements));
+        let mut g = Generation {
+            theory,
+            model,
+            scope,
+            k,
+            lv: &model.levels[k],
+            region,
+            in_scope: scope.elements.iter().copied().collect(),
+            trees: Trees::default(),
+            from_robot: Arc::new(Vec::new()),
+            cross: Vec::new(),
+            stored: Vec::new(),
+            wanted: Wanted::default(),
+            towards: Vec::new(),
+            element_wanted: ElementWanted::default(),
+            ticks: 0,
+        };
+        g.from_robot = g.shortest(&[(scope.node, 0.0)]);
+        g
+    }
+
+    fn wants(&self, name: &str, arity: usize) -> bool {
+        self.theory.kind_of(Sym::new(name), arity) == Some(NameKind::Static)
+    }
+
+    fn term(&self, e: u32) -> Term {
+        self.lv.terms[e as usize].clone()
+    }
+
+    /// Whether the scope's deadline has passed (read every 512 calls).
+    fn late(&mut self) -> bool {
+        self.ticks = self.ticks.wrapping_add(1);
+        self.ticks.is_multiple_of(512)
+            && self
+                .scope
                 .deadline
                 .is_some_and(|d| std::time::Instant::now() >= d)
-    };
-    let k = scope.level.index();
-    let noun = scope.level.noun();
-    let sym = Sym::new;
-    let parent_noun = WorldLevel::from_index(k + 1).map(WorldLevel::noun);
-    let wants =
-        |name: &str, arity: usize| theory.kind_of(Sym::new(name), arity) == Some(NameKind::Static);
-    let lv = &model.levels[k];
-    let term = |e: u32| lv.terms[e as usize].clone();
-    let region = Arc::new(Region::new(model, k, &scope.elements));
-    let mut wanted = Wanted::default();
-    let mut towards = Vec::new();
-    let in_scope: FxHashSet<u32> = scope.elements.iter().copied().collect();
-    let mut out = Vec::new();
+    }
 
-    // Next<K>(A, B).
-    let next = format!("Next{noun}");
-    let next_s = Sym::new(&next);
-    if wants(&next, 2) && k == 0 {
-        wanted.next = Some(next_s);
-    } else if wants(&next, 2) {
-        for &a in &scope.elements {
-            for &b in &lv.neighbours[a as usize] {
-                if in_scope.contains(&b) {
-                    out.push(app(next_s, [term(a), term(b)]));
+    /// The shortest-path tree of `seeds` inside the region.
+    fn shortest(&mut self, seeds: &[(u32, f64)]) -> Arc<Vec<f64>> {
+        let region = &self.region;
+        if region.nodes().len() == self.model.node_count() {
+            return self
+                .model
+                .whole_trees
+                .get_or(seeds, || region.dijkstra_seeded(seeds));
+        }
+        let key = seeds_key(seeds);
+        if let Some(tree) = self.trees.find(&key) {
+            return tree;
+        }
+        let tree = Arc::new(region.dijkstra_seeded(seeds));
+        self.trees.keep(key, tree.clone(), usize::MAX);
+        tree
+    }
+
+    /// `Next<K>(A, B)`.
+    fn next_elements(&mut self) {
+        let next = format!("Next{}", self.scope.level.noun());
+        if !self.wants(&next, 2) {
+            return;
+        }
+        let next_s = Sym::new(&next);
+        if self.k == 0 {
+            self.wanted.next = Some(next_s);
+            return;
+        }
+        for &a in &self.scope.elements {
+            for &b in &self.lv.neighbours[a as usize] {
+                if self.in_scope.contains(&b) {
+                    let f = app(next_s, [self.term(a), self.term(b)]);
+                    self.stored.push(f);
                 }
             }
         }
     }
 
-    // Shortest-path trees inside the region, each computed once per call: the same seeds
-    // come back (at the highest level the robot's node is home, and the object's node is
-    // both a target and where the way home starts).
-    // A region of the whole world shares its trees with the model (and so with the legs'
-    // potentials and later calls).
-    let whole = region.nodes.len() == model.node_count();
-    let mut trees = Trees::default();
-    let mut shortest = |seeds: &[(u32, f64)]| -> Arc<Vec<f64>> {
-        if whole {
-            return model
-                .whole_trees
-                .get_or(seeds, || region.dijkstra_seeded(model, seeds));
-        }
-        let key = seeds_key(seeds);
-        if let Some(tree) = trees.find(&key) {
-            return tree;
-        }
-        let tree = Arc::new(region.dijkstra_seeded(model, seeds));
-        trees.keep(key, tree.clone(), usize::MAX);
-        tree
-    };
-    // Distances inside the region from the robot's node.
-    let from_robot = shortest(&[(scope.node, 0.0)]);
-
-    // Next<K>Toward(A, B, T).
-    let toward = format!("Next{noun}Toward");
-    let toward_s = Sym::new(&toward);
-    let entry = format!("Entry{noun}");
-    // The L0 edges between two elements of the region, `(A, B, x, y, length)` for x in A
-    // and y in B, by (A, B) and then x (both ways: an edge is there as x–y and as y–x).
-    // Routes from an element to a neighbour go through these.
-    let mut cross: Vec<(u32, u32, u32, u32, f64)> = Vec::new();
-    if (k >= 1 && wants(&toward, 3)) || (parent_noun.is_some() && wants(&entry, 3)) {
-        for &a in &scope.elements {
-            for &x in &lv.members[a as usize] {
-                for &(y, w) in &model.edges[x as usize] {
-                    let b = lv.of_node[y as usize];
-                    if b != a && in_scope.contains(&b) {
-                        cross.push((a, b, x, y, w));
+    /// `Next<K>Toward(A, B, T)` for the scope's targets (L0: their distances, for the
+    /// source); the cross edges that `Entry<K>` needs too. `None` if the deadline passed.
+    fn toward(&mut self) -> Option<()> {
+        let (k, noun) = (self.k, self.scope.level.noun());
+        let toward = format!("Next{noun}Toward");
+        let toward_s = Sym::new(&toward);
+        let entry = format!("Entry{noun}");
+        let has_parent = WorldLevel::from_index(k + 1).is_some();
+        let wants_toward = self.wants(&toward, 3);
+        if (k >= 1 && wants_toward) || (has_parent && self.wants(&entry, 3)) {
+            let lv = self.lv;
+            for &a in &self.scope.elements {
+                for &x in &lv.members[a as usize] {
+                    for &(y, w) in &self.model.edges[x as usize] {
+                        let b = lv.of_node[y as usize];
+                        if b != a && self.in_scope.contains(&b) {
+                            self.cross.push((a, b, x, y, w));
+                        }
                     }
                 }
             }
+            self.cross.sort_by_key(|c| (c.0, c.1));
         }
-        cross.sort_by_key(|c| (c.0, c.1));
-    }
-    // The edges of `cross` from element `a`, found from `from` on (elements are visited
-    // in ascending order).
-    let from_element = |a: u32, from: &mut usize| -> std::ops::Range<usize> {
-        while *from < cross.len() && cross[*from].0 < a {
-            *from += 1;
+        if !wants_toward {
+            return Some(());
         }
-        let start = *from;
-        while *from < cross.len() && cross[*from].0 == a {
-            *from += 1;
+        if k == 0 {
+            self.wanted.toward = Some(toward_s);
+        } else {
+            self.element_wanted.toward = Some(toward_s);
         }
-        start..*from
-    };
-    if wants(&toward, 3) {
+        let scope = self.scope;
         for &t in &scope.targets {
-            if !in_scope.contains(&t) {
+            if !self.in_scope.contains(&t) {
                 continue;
             }
             // The cost of reaching the leg's end through T when the leg is known; else
             // the distance to the task's nodes in T, or to T.
-            let members: Vec<u32> = lv.members[t as usize]
+            let members: Vec<u32> = self.lv.members[t as usize]
                 .iter()
                 .copied()
-                .filter(|&n| region.contains(n))
+                .filter(|&n| self.region.contains(n))
                 .collect();
             let seeds: Vec<(u32, f64)> = match &scope.leg {
                 Some(leg) => members.iter().map(|&n| (n, leg[n as usize])).collect(),
@@ -334,7 +344,7 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
                     }
                 }
             };
-            let dt = shortest(&seeds);
+            let dt = self.shortest(&seeds);
             // Where the robot comes from on its way to T: the key of a move A→B is the
             // length of the best route from there through A and B to T, exact for the
             // elements of a shortest route.
@@ -343,67 +353,71 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
                 .iter()
                 .find(|s| s.0 == t)
                 .map_or(scope.node, |s| s.1);
-            let ds = if source == scope.node {
-                None
+            let from_source = if source == scope.node {
+                self.from_robot.clone()
             } else {
-                Some(shortest(&[(source, 0.0)]))
+                self.shortest(&[(source, 0.0)])
             };
             if k == 0 {
-                wanted.toward = Some(toward_s);
-                towards.push(Toward {
+                self.towards.push(Toward {
                     target: t,
                     to_target: dt,
-                    from_source: ds.unwrap_or_else(|| from_robot.clone()),
+                    from_source,
                 });
                 continue;
             }
-            let base = |x: u32| region.get(ds.as_ref().unwrap_or(&from_robot), x);
             let mut cursor = 0;
             for &a in &scope.elements {
-                if late() {
+                if self.late() {
                     return None;
                 }
-                let edges = &cross[from_element(a, &mut cursor)];
+                let from = cursor + self.cross[cursor..].partition_point(|c| c.0 < a);
+                let to = from + self.cross[from..].partition_point(|c| c.0 == a);
+                cursor = to;
                 if a == t {
                     continue;
                 }
-                // For each neighbour B (ascending), the best route through an edge to it.
-                let mut choices: Vec<(f64, u32)> = Vec::new();
-                for run in edges.chunk_by(|p, q| p.1 == q.1) {
-                    let best = run
-                        .iter()
-                        .map(|&(_, _, x, y, w)| base(x) + w + region.get(&dt, y))
-                        .fold(f64::INFINITY, f64::min);
-                    if best.is_finite() {
-                        choices.push((best, run[0].1));
-                    }
-                }
-                choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
-                for (_, b) in choices {
-                    out.push(app(toward_s, [term(a), term(b), term(t)]));
+                let region = &self.region;
+                let choices = toward_choices(
+                    &self.cross[from..to],
+                    |x| region.get(&from_source, x),
+                    |y| region.get(&dt, y),
+                );
+                for b in choices {
+                    let f = app(toward_s, [self.term(a), self.term(b), self.term(t)]);
+                    self.stored.push(f);
                 }
             }
         }
+        Some(())
     }
 
-    if let Some(pn) = parent_noun {
-        let up = &model.levels[k + 1];
+    /// `Entry<K>(P1, E, P2)`, `Next<P>(P1, P2)` and `In<Q>(E, Q)` for every level Q above.
+    fn parents(&mut self) {
+        let k = self.k;
+        let Some(pn) = WorldLevel::from_index(k + 1).map(WorldLevel::noun) else {
+            return;
+        };
+        let (lv, up) = (self.lv, &self.model.levels[k + 1]);
         let parent = |e: u32| lv.parent[e as usize];
         let pterm = |p: u32| up.terms[p as usize].clone();
+        let scope = self.scope;
         // Entry<K>(P1, E, P2), by the length of the route through E: from the robot to a
         // node x of another parent P1, then over an edge to y in E.
-        if wants(&entry, 3) {
+        let entry = format!("Entry{}", scope.level.noun());
+        if self.wants(&entry, 3) {
             let mut entries: Vec<(f64, u32, u32, u32)> = Vec::new();
-            let mut cursor = 0;
             for &e in &scope.elements {
+                let from = self.cross.partition_point(|c| c.0 < e);
+                let to = self.cross.partition_point(|c| c.0 <= e);
                 let pe = parent(e);
                 let mut best: FxHashMap<u32, f64> = FxHashMap::default();
-                for &(_, a, y, x, w) in &cross[from_element(e, &mut cursor)] {
+                for &(_, a, y, x, w) in &self.cross[from..to] {
                     if parent(a) == pe {
                         continue;
                     }
                     let after = scope.leg.as_ref().map_or(0.0, |leg| leg[y as usize]);
-                    let cost = region.get(&from_robot, x) + w + after;
+                    let cost = self.region.get(&self.from_robot, x) + w + after;
                     if !cost.is_finite() {
                         continue;
                     }
@@ -415,251 +429,155 @@ fn split_facts(theory: &Theory, model: &WorldModel, scope: &Scope) -> Option<Fac
                 }
             }
             entries.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
+            let entry_s = Sym::new(&entry);
             for (_, p1, e, p2) in entries {
-                out.push(app(Sym::new(&entry), [pterm(p1), term(e), pterm(p2)]));
+                let f = app(entry_s, [pterm(p1), self.term(e), pterm(p2)]);
+                self.stored.push(f);
             }
         }
         // Next<P>(P1, P2) between the parents of the region.
         let next_parent = format!("Next{pn}");
-        let next_parent_s = Sym::new(&next_parent);
-        if wants(&next_parent, 2) {
+        if self.wants(&next_parent, 2) {
+            let next_parent_s = Sym::new(&next_parent);
             let mut parents: Vec<u32> = scope.elements.iter().map(|&e| parent(e)).collect();
             parents.sort_unstable();
             parents.dedup();
             for &p in &parents {
                 for &q in &up.neighbours[p as usize] {
                     if parents.binary_search(&q).is_ok() {
-                        out.push(app(next_parent_s, [pterm(p), pterm(q)]));
+                        self.stored.push(app(next_parent_s, [pterm(p), pterm(q)]));
                     }
                 }
             }
         }
-        // In<P>(E, P).
-        let in_parent = format!("In{pn}");
-        let in_parent_s = Sym::new(&in_parent);
-        if wants(&in_parent, 2) && k == 0 {
-            wanted.in_parent = Some(in_parent_s);
-        } else if wants(&in_parent, 2) {
-            for &e in &scope.elements {
-                out.push(app(in_parent_s, [term(e), pterm(parent(e))]));
-            }
-        }
-    }
-
-    if wants("ObjectAt", 2) {
-        for (name, node) in &model.object_list {
-            out.push(app(
-                sym("ObjectAt"),
-                [Term::sym(name), term(lv.of_node[*node as usize])],
-            ));
-        }
-    }
-    if wants("Home", 1) {
-        out.push(app(sym("Home"), [term(lv.of_node[model.start as usize])]));
-    }
-    if wants("NodeIn", 2) {
-        for &n in &scope.goal_nodes {
-            out.push(app(
-                sym("NodeIn"),
-                [
-                    model.levels[0].terms[n as usize].clone(),
-                    term(lv.of_node[n as usize]),
-                ],
-            ));
-        }
-    }
-    if k >= 1 && wants("SpaceIn", 2) {
-        for &s in &scope.goal_spaces {
-            // The space's element at this level: itself, its room, its room's floor.
-            let mut e = s;
-            for up in 1..k {
-                e = model.levels[up].parent[e as usize];
-            }
-            out.push(app(
-                sym("SpaceIn"),
-                [model.levels[1].terms[s as usize].clone(), term(e)],
-            ));
-        }
-    }
-
-    if k == 0 {
-        let name = |n: &str, arity| wants(n, arity).then(|| sym(n));
-        wanted.dist = name("Dist", 3);
-        wanted.bearing = name("Bearing", 3);
-        wanted.rotation = name("Rotation", 5);
-    }
-    // (A theory that declares none of them gets no source.)
-    let on_demand = wanted.any().then(|| {
-        NodeFacts::new(
-            model,
-            region.clone(),
-            (scope.node, scope.heading),
-            wanted,
-            towards,
-        )
-    });
-    Some(Facts {
-        stored: out,
-        on_demand,
-    })
-}
-
-/// The L0 nodes of a region, with shortest-path distances computed inside it.
-pub(crate) struct Region {
-    local: LocalIndex,
-    nodes: Vec<u32>,
-    /// For a part of the world, its edges by position: those of the node at position
-    /// `i` are `edges[starts[i]..starts[i + 1]]` (the whole world's are the model's).
-    starts: Vec<u32>,
-    edges: Vec<(u32, f64)>,
-}
-
-/// Node → position in the region: the node itself when the region is the whole world
-/// (of that many nodes), a table when it is most of it, a map when it is a small part.
-enum LocalIndex {
-    Whole(u32),
-    Dense(Vec<u32>),
-    Sparse(FxHashMap<u32, u32>),
-}
-
-impl LocalIndex {
-    #[inline]
-    fn get(&self, n: u32) -> Option<u32> {
-        match self {
-            LocalIndex::Whole(count) => (n < *count).then_some(n),
-            LocalIndex::Dense(v) => v.get(n as usize).copied().filter(|&i| i != u32::MAX),
-            LocalIndex::Sparse(m) => m.get(&n).copied(),
-        }
-    }
-}
-
-impl Region {
-    fn new(model: &WorldModel, level: usize, elements: &[u32]) -> Region {
-        // `elements` are ascending and distinct: all of them are the whole world.
-        if elements.len() == model.levels[level].len() {
-            let count = model.node_count() as u32;
-            return Region {
-                local: LocalIndex::Whole(count),
-                nodes: (0..count).collect(),
-                starts: Vec::new(),
-                edges: Vec::new(),
-            };
-        }
-        let mut nodes = Vec::new();
-        for &e in elements {
-            nodes.extend_from_slice(&model.levels[level].members[e as usize]);
-        }
-        nodes.sort_unstable();
-        nodes.dedup();
-        let local = if nodes.len() * 8 >= model.node_count() {
-            let mut v = vec![u32::MAX; model.node_count()];
-            for (i, &n) in nodes.iter().enumerate() {
-                v[n as usize] = i as u32;
-            }
-            LocalIndex::Dense(v)
-        } else {
-            LocalIndex::Sparse(
-                nodes
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &n)| (n, i as u32))
-                    .collect(),
-            )
-        };
-        let mut starts = Vec::with_capacity(nodes.len() + 1);
-        let mut edges = Vec::new();
-        starts.push(0);
-        for &n in &nodes {
-            edges.extend(
-                model.edges[n as usize]
-                    .iter()
-                    .filter_map(|&(m, w)| Some((local.get(m)?, w))),
-            );
-            starts.push(edges.len() as u32);
-        }
-        Region {
-            local,
-            nodes,
-            starts,
-            edges,
-        }
-    }
-
-    pub(crate) fn contains(&self, n: u32) -> bool {
-        self.local.get(n).is_some()
-    }
-
-    /// The region's nodes, ascending.
-    pub(crate) fn nodes(&self) -> &[u32] {
-        &self.nodes
-    }
-
-    /// Node `n`'s position in [`Region::nodes`].
-    pub(crate) fn position(&self, n: u32) -> Option<u32> {
-        self.local.get(n)
-    }
-
-    /// `d`'s value at node `n` (`d` is indexed by position; infinite outside).
-    pub(crate) fn get(&self, d: &[f64], n: u32) -> f64 {
-        self.local.get(n).map_or(f64::INFINITY, |i| d[i as usize])
-    }
-
-    /// `min over seeds (n, c) of c + distance(n, ·)`, moving only inside the region.
-    fn dijkstra_seeded(&self, model: &WorldModel, seeds: &[(u32, f64)]) -> Vec<f64> {
-        // A key is one word: a distance's bits (for the non-negative numbers here they
-        // order as the numbers do) with the position in the low bits. The key orders by
-        // distance only up to those bits, so a node may be settled before one a hair
-        // nearer, and then settled again when its distance falls: the distances are
-        // exact all the same (they are read from `d`, and every decrease is pushed).
-        let n = self.nodes.len();
-        let low = n.next_power_of_two().trailing_zeros();
-        let position = (1u64 << low) - 1;
-        let key = |dist: f64, i: u32| (dist.to_bits() & !position) | u64::from(i);
-        let mut d = vec![f64::INFINITY; n];
-        let mut heap = BinaryHeap::new();
-        for &(s, c) in seeds {
-            debug_assert!(c >= 0.0, "a seed's cost is a distance");
-            if let Some(i) = self.local.get(s)
-                && c < d[i as usize]
-            {
-                d[i as usize] = c;
-                heap.push(Reverse(key(c, i)));
-            }
-        }
-        let whole = matches!(self.local, LocalIndex::Whole(_));
-        while let Some(Reverse(k)) = heap.pop() {
-            let i = (k & position) as u32;
-            let dist = d[i as usize];
-            if key(dist, i) < k {
-                // Pushed before its distance fell.
+        // In<Q>(E, Q): the parent, the parent's parent, …
+        for q in k + 1..4 {
+            let name = format!("In{}", WorldLevel::from_index(q).expect("a level").noun());
+            if !self.wants(&name, 2) {
                 continue;
             }
-            // Positions are nodes in the whole world, whose edges are the model's.
-            let edges = if whole {
-                &model.edges[i as usize][..]
-            } else {
-                &self.edges[self.starts[i as usize] as usize..self.starts[i as usize + 1] as usize]
-            };
-            for &(j, w) in edges {
-                let nd = dist + w;
-                if nd < d[j as usize] {
-                    d[j as usize] = nd;
-                    heap.push(Reverse(key(nd, j)));
+            let s = Sym::new(&name);
+            if k == 0 {
+                self.wanted.in_level[q - 1] = Some(s);
+                continue;
+            }
+            let above = &self.model.levels[q];
+            for &e in &scope.elements {
+                let mut a = e;
+                for l in k..q {
+                    a = self.model.levels[l].parent[a as usize];
                 }
+                let f = app(s, [self.term(e), above.terms[a as usize].clone()]);
+                self.stored.push(f);
             }
         }
-        d
     }
-}
 
-/// Distances from `sources` over the whole L0 graph (computed once per model for the same
-/// sources: [`WholeTrees`]).
-pub fn distances_from(model: &WorldModel, sources: &[u32]) -> Arc<Vec<f64>> {
-    let seeds: Vec<(u32, f64)> = sources.iter().map(|&s| (s, 0.0)).collect();
-    model.whole_trees.get_or(&seeds, || {
-        let all: Vec<u32> = (0..model.node_count() as u32).collect();
-        Region::new(model, 0, &all).dijkstra_seeded(model, &seeds)
-    })
+    /// `ObjectAt(O, E)` (when the predicate that places objects is a static) and
+    /// `Home(E)`.
+    fn objects_and_home(&mut self) {
+        let lv = self.lv;
+        let object = self.scope.object;
+        if self.theory.kind_of(object, 2) == Some(NameKind::Static) {
+            for (name, node) in &self.model.object_list {
+                let f = app(
+                    object,
+                    [Term::sym(name), self.term(lv.of_node[*node as usize])],
+                );
+                self.stored.push(f);
+            }
+        }
+        if self.wants("Home", 1) {
+            let f = app(
+                Sym::new("Home"),
+                [self.term(lv.of_node[self.model.home as usize])],
+            );
+            self.stored.push(f);
+        }
+    }
+
+    /// `NodeIn(N, E)` and `SpaceIn(S, E)`: stored for those the goal names, on demand for
+    /// the others (above L0).
+    fn named_nodes_and_spaces(&mut self) {
+        let (k, lv, scope) = (self.k, self.lv, self.scope);
+        if self.wants("NodeIn", 2) {
+            for &n in &scope.goal_nodes {
+                let f = app(
+                    Sym::new("NodeIn"),
+                    [
+                        self.model.levels[0].terms[n as usize].clone(),
+                        self.term(lv.of_node[n as usize]),
+                    ],
+                );
+                self.stored.push(f);
+            }
+            if k >= 1 {
+                self.element_wanted.node_in = Some(Sym::new("NodeIn"));
+            }
+        }
+        if k >= 1 && self.wants("SpaceIn", 2) {
+            for &s in &scope.goal_spaces {
+                // The space's element at this level: itself, its room, its room's floor.
+                let mut e = s;
+                for up in 1..k {
+                    e = self.model.levels[up].parent[e as usize];
+                }
+                let f = app(
+                    Sym::new("SpaceIn"),
+                    [self.model.levels[1].terms[s as usize].clone(), self.term(e)],
+                );
+                self.stored.push(f);
+            }
+            self.element_wanted.space_in = Some(Sym::new("SpaceIn"));
+        }
+    }
+
+    /// The stored facts and the sources.
+    fn finish(mut self) -> Facts {
+        let scope = self.scope;
+        if self.k == 0 {
+            let name = |n: &str, arity| self.wants(n, arity).then(|| Sym::new(n));
+            let (dist, bearing, rotation) =
+                (name("Dist", 3), name("Bearing", 3), name("Rotation", 5));
+            self.wanted.dist = dist;
+            self.wanted.bearing = bearing;
+            self.wanted.rotation = rotation;
+        }
+        // (A theory that declares none of them gets no source.)
+        let nodes = self.wanted.any().then(|| {
+            NodeFacts::new(
+                self.model,
+                self.region.clone(),
+                (scope.node, scope.heading),
+                self.wanted,
+                std::mem::take(&mut self.towards),
+                self.from_robot.clone(),
+            )
+        });
+        let elements = (self.k >= 1 && self.element_wanted.any()).then(|| ElementFacts {
+            wanted: self.element_wanted,
+            levels: self.model.levels.clone(),
+            k: self.k,
+            region: self.region.clone(),
+            elements: scope.elements.clone(),
+            known_targets: scope
+                .targets
+                .iter()
+                .copied()
+                .filter(|t| self.in_scope.contains(t))
+                .collect(),
+            known_nodes: scope.goal_nodes.iter().copied().collect(),
+            known_spaces: scope.goal_spaces.iter().copied().collect(),
+            cross: std::mem::take(&mut self.cross),
+            from_robot: self.from_robot.clone(),
+            to_target: Default::default(),
+        });
+        Facts {
+            stored: self.stored,
+            nodes,
+            elements,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -667,43 +585,6 @@ mod tests {
     use super::*;
     use world_model::synthetic::{BuildingParams, building};
     use world_model::world::check_world;
-
-    /// Distances from `source` by a plain Bellman–Ford relaxation over the model's edges.
-    fn reference(model: &WorldModel, source: u32) -> Vec<f64> {
-        let mut d = vec![f64::INFINITY; model.node_count()];
-        d[source as usize] = 0.0;
-        loop {
-            let mut changed = false;
-            for a in 0..model.node_count() {
-                for &(b, w) in &model.edges[a] {
-                    if d[a] + w < d[b as usize] {
-                        d[b as usize] = d[a] + w;
-                        changed = true;
-                    }
-                }
-            }
-            if !changed {
-                return d;
-            }
-        }
-    }
-
-    #[test]
-    fn whole_world_trees_are_kept_and_right() {
-        let world = building(&BuildingParams::default());
-        let model = WorldModel::new(check_world(world, "generated").unwrap());
-        let first = distances_from(&model, &[0]);
-        assert_eq!(*first, reference(&model, 0));
-        // Asked again: the same tree, not a new one.
-        assert!(Arc::ptr_eq(&first, &distances_from(&model, &[0])));
-        // Only the last few are kept; a forgotten one is computed again, the same.
-        for s in 1..=WholeTrees::KEPT as u32 {
-            distances_from(&model, &[s]);
-        }
-        let again = distances_from(&model, &[0]);
-        assert!(!Arc::ptr_eq(&first, &again));
-        assert_eq!(first, again);
-    }
 
     /// Every solution of `name(first, X, …)` (or with the first argument open), as text.
     fn answers(theory: &Theory, name: &str, arity: usize, first: Option<Term>) -> Vec<String> {
@@ -772,6 +653,7 @@ mod tests {
             task_nodes: Vec::new(),
             deadline: None,
             elements: elements.clone(),
+            object: Sym::new("ObjectAt"),
         };
         let (lazy, generated) = update_domain_theory(base, &model, &scope).unwrap();
         let mut eager = base.clone();
@@ -836,6 +718,18 @@ mod tests {
             }
         }
         assert!(pairs > 50, "{pairs} answers with two arguments compared");
+        // With the first and third given, toward a target of the task or any other node:
+        // the moves the list by the first argument has toward it, in its order.
+        let mut toward = 0;
+        for &a in elements.iter().take(5) {
+            for &t in &elements {
+                let at = [(0, node(a)), (2, node(t))];
+                let want = answers_at(&eager, "NextNodeToward", 3, &at);
+                toward += want.len();
+                assert_eq!(answers_at(&lazy, "NextNodeToward", 3, &at), want, "{at:?}");
+            }
+        }
+        assert!(toward > 20, "{toward} moves toward a node compared");
         assert!(asked > 100, "{asked} answers compared");
         // And the facts are those of the first version, which stored them all (its code,
         // as the reference): per predicate, the same list in the same order.
@@ -856,7 +750,30 @@ mod tests {
             "NextNodeToward",
         ] {
             assert!(!of(name, &want).is_empty(), "{name}");
-            assert_eq!(of(name, &all), of(name, &want), "{name}");
+            let (all, want) = (of(name, &all), of(name, &want));
+            if name != "NextNodeToward" {
+                assert_eq!(all, want, "{name}");
+                continue;
+            }
+            // The task's targets first, as the first version had them; then toward every
+            // other node of the region (any node can be travelled to).
+            assert_eq!(all[..want.len()], want[..], "{name}");
+            let targets_after: std::collections::BTreeSet<String> = all[want.len()..]
+                .iter()
+                .map(|f| {
+                    f.rsplit_once(", ")
+                        .unwrap()
+                        .1
+                        .trim_end_matches(')')
+                        .to_owned()
+                })
+                .collect();
+            let known = scope.targets.iter().filter(|t| elements.contains(t));
+            assert_eq!(
+                targets_after.len(),
+                elements.len() - known.count(),
+                "{targets_after:?}"
+            );
         }
     }
 
@@ -873,13 +790,13 @@ mod tests {
             if !in_scope.contains(&t) {
                 continue;
             }
-            let dt = region.dijkstra_seeded(model, &[(t, 0.0)]);
+            let dt = region.dijkstra_seeded(&[(t, 0.0)]);
             let source = scope
                 .sources
                 .iter()
                 .find(|s| s.0 == t)
                 .map_or(scope.node, |s| s.1);
-            let ds = region.dijkstra_seeded(model, &[(source, 0.0)]);
+            let ds = region.dijkstra_seeded(&[(source, 0.0)]);
             for &a in &scope.elements {
                 if a == t {
                     continue;

@@ -47,5 +47,5 @@ pub mod residue;
 pub mod search;
 
 pub use plan::{Budget, Outcome, Plan, PlanEvent, Stats};
-pub use reachability::{Reachability, relaxed_reachability};
+pub use reachability::{Effort, Reachability, relaxed_reachability};
 pub use search::{Abduce, Config, Planner};

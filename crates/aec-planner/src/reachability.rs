@@ -47,6 +47,16 @@ struct Reached {
 }
 
 impl Reached {
+    /// Whether an effect of `kind` on `fluent` is known already.
+    fn has(&self, kind: EffectKind, fluent: &Term) -> bool {
+        match kind {
+            EffectKind::Initiates => self.seen.contains(fluent) || self.holds_open.contains(fluent),
+            EffectKind::Terminates => {
+                self.terminated.contains(fluent) || self.terminated_open.contains(fluent)
+            }
+        }
+    }
+
     /// Whether `fluent` (ground) may be false at some point.
     fn may_be_false(&self, fluent: &Term, b: &mut Bindings) -> bool {
         !self.initial.contains(fluent)
@@ -100,13 +110,22 @@ enum Goal {
     Static(StaticGoal),
 }
 
+/// How much a relaxed-reachability analysis may spend.
+#[derive(Copy, Clone, Debug)]
+pub struct Effort {
+    /// Units of work: candidate fluents tried and static proof steps.
+    pub work: u64,
+    /// A time after which the analysis gives up.
+    pub deadline: Option<std::time::Instant>,
+}
+
 /// Decides whether `goal` can be reached from `initially` by `theory`'s primitive
-/// actions, spending at most `max_work` units (candidate fluents and static proof steps).
+/// actions, within `effort`.
 pub fn relaxed_reachability(
     theory: &Theory,
     initially: &[Term],
     goal: &[GoalLiteral],
-    max_work: u64,
+    effort: Effort,
 ) -> Reachability {
     let mut reached = Reached::default();
     for f in theory.initially.iter().chain(initially) {
@@ -125,18 +144,25 @@ pub fn relaxed_reachability(
             let mut b = Bindings::new();
             let args: Vec<Term> = (0..arity).map(|_| b.fresh()).collect();
             let action = Term::app(name.as_str(), args);
+            let mut effect_work = 0u64;
             let ok = instances(
                 theory,
                 &reached,
                 &action,
                 &mut b,
                 &mut work,
-                max_work,
+                effort,
                 &mut |b| {
-                    effects(theory, &reached, &action, b, &mut found);
+                    effect_work += effects(theory, &reached, &action, b, &mut found);
                 },
             );
-            if !ok {
+            work += effect_work;
+            if !ok
+                || work > effort.work
+                || effort
+                    .deadline
+                    .is_some_and(|d| std::time::Instant::now() >= d)
+            {
                 return Reachability::Unknown;
             }
         }
@@ -202,7 +228,7 @@ fn instances(
     action: &Term,
     b: &mut Bindings,
     work: &mut u64,
-    max_work: u64,
+    effort: Effort,
     k: &mut dyn FnMut(&mut Bindings),
 ) -> bool {
     let initiates: Vec<usize> = theory
@@ -228,7 +254,8 @@ fn instances(
         theory,
         reached,
         work,
-        max_work,
+        max_work: effort.work,
+        deadline: effort.deadline,
         out_of_work: false,
     };
     for g in generators {
@@ -280,20 +307,22 @@ fn goals_of(body: &[Literal], env: &mut Env, b: &mut Bindings) -> Vec<Goal> {
         .collect()
 }
 
-/// Adds the effects of the instance `action` (bound in `b`) to `found`.
+/// Adds the effects of the instance `action` (bound in `b`) not yet known to `found`;
+/// the work it took.
 fn effects(
     theory: &Theory,
     reached: &Reached,
     action: &Term,
     b: &mut Bindings,
     found: &mut Vec<(EffectKind, Term)>,
-) {
+) -> u64 {
     let mut work = 0;
     let mut ctx = Ctx {
         theory,
         reached,
         work: &mut work,
         max_work: u64::MAX,
+        deadline: None,
         out_of_work: false,
     };
     for &i in theory.effects_of(action) {
@@ -304,11 +333,15 @@ fn effects(
             let fluent = b.instantiate(&ax.fluent, &mut env);
             let goals = goals_of(&ax.body, &mut env, b);
             ctx.solve(&goals, b, &mut |_, b| {
-                found.push((ax.kind, b.resolve(&fluent)));
+                let f = b.resolve(&fluent);
+                if !reached.has(ax.kind, &f) {
+                    found.push((ax.kind, f));
+                }
             });
         }
         b.undo(mark);
     }
+    work
 }
 
 struct Ctx<'a, 'w> {
@@ -316,13 +349,23 @@ struct Ctx<'a, 'w> {
     reached: &'a Reached,
     work: &'w mut u64,
     max_work: u64,
+    deadline: Option<std::time::Instant>,
     out_of_work: bool,
 }
 
 impl Ctx<'_, '_> {
     fn spend(&mut self, n: u64) -> bool {
+        let before = *self.work;
         *self.work += n;
         if *self.work > self.max_work {
+            self.out_of_work = true;
+        }
+        // The clock, every 4,096 units.
+        if before >> 12 != *self.work >> 12
+            && self
+                .deadline
+                .is_some_and(|d| std::time::Instant::now() >= d)
+        {
             self.out_of_work = true;
         }
         !self.out_of_work
@@ -512,7 +555,15 @@ mod tests {
         let mut d = load_str(&text, Path::new("doors.ron"), "doors").unwrap();
         let (goal, _) = d.theory.parse_goal(goal).unwrap();
         d.problem.goal = vec![goal];
-        relaxed_reachability(&d.theory, &d.problem.initially, &d.problem.goal, 1_000_000)
+        relaxed_reachability(
+            &d.theory,
+            &d.problem.initially,
+            &d.problem.goal,
+            Effort {
+                work: 1_000_000,
+                deadline: None,
+            },
+        )
     }
 
     #[test]
@@ -557,7 +608,15 @@ mod tests {
         let mut d = load_str(DOORS, Path::new("doors.ron"), "doors").unwrap();
         d.problem.goal = vec![d.theory.parse_goal("Seen(box)").unwrap().0];
         assert_eq!(
-            relaxed_reachability(&d.theory, &d.problem.initially, &d.problem.goal, 3),
+            relaxed_reachability(
+                &d.theory,
+                &d.problem.initially,
+                &d.problem.goal,
+                Effort {
+                    work: 3,
+                    deadline: None
+                }
+            ),
             Reachability::Unknown
         );
     }

@@ -116,7 +116,12 @@ impl Parser<'_> {
                     self.at += 1;
                     return Ok(Term::app(&name, args));
                 }
-                _ => return Err(self.error("expected `,` or `)`")),
+                None => return Err(self.error("expected `,` or a closing `)`")),
+                Some(c) => {
+                    return Err(self.error(&format!(
+                        "`{c}` cannot be part of a name: expected `,` or `)`"
+                    )));
+                }
             }
         }
     }
@@ -162,7 +167,8 @@ mod tests {
     fn malformed_atoms_say_where() {
         for (text, offset, message) in [
             ("Delivered(cup, ", 15, "expected a name"),
-            ("Delivered(cup n9)", 14, "expected `,` or `)`"),
+            ("Delivered(cup n9)", 14, "`n` cannot be part of a name"),
+            ("Delivered(cup, n9", 17, "closing `)`"),
             ("At(2nd)", 3, "starts with a letter"),
             ("At(n1) x", 7, "end of the atom"),
             ("At('n1)", 3, "unterminated"),

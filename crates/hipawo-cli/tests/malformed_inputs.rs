@@ -295,8 +295,10 @@ fn cases() -> Vec<Case> {
         goal_case("goal: unknown object", "Reported(teapot)", &["teapot", "not an object"]),
         goal_case("goal: unbalanced", "Reported(cup", &["closing `)`"]),
         goal_case("goal: unknown fluent", "Flying(cup)", &["Flying/1", "not a fluent"]),
-        goal_case("goal: not a name", "Reported(c!p)", &["c!p", "not a name"]),
-        goal_case("goal: empty", "", &["not a fluent name"]),
+        goal_case("goal: not a name", "Reported(c!p)", &["c!p", "column 11", "`!` cannot be part of a name"]),
+        goal_case("goal: empty", "", &["expected a literal"]),
+        goal_case("goal: empty literal", "Reported(cup), ", &["column 16", "expected a literal"]),
+        goal_case("goal: unknown name", "Reported(cup), Reported(mug)", &["column 16", "`mug` is not an object"]),
         // Map YAML and images.
         map_case("map: YAML syntax", "image: m.pgm\nresolution: [0.05\n".into(), None, &["m.yaml:"]),
         map_case("map: negative resolution", map_yaml("resolution: -1"), Some(room.clone()), &["m.yaml:6:", "resolution must be a positive number"]),

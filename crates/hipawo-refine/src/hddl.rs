@@ -112,8 +112,6 @@ const DOMAIN: &str = r#";; Exported by hipawo export-pddl: the HiPAWO task as HD
 /// The task of `goal` in `model` as HDDL: `domain` is `domain.hddl`, `problem` is
 /// `problem.hddl`.
 pub fn export(model: &WorldModel, goal: &Goal) -> Result<PddlTask, String> {
-    let (name, arity) = goal.fluent.functor().ok_or("the goal is not a fluent")?;
-    let args: Vec<String> = goal.fluent.args().iter().map(|a| a.to_string()).collect();
     let mut taken = HashSet::new();
     let [l0, l1, l2, _] = &*model.levels;
     let nodes = pddl_names(&l0.names, "n", &mut taken);
@@ -128,32 +126,47 @@ pub fn export(model: &WorldModel, goal: &Goal) -> Result<PddlTask, String> {
             .position(|x| x == o)
             .map(|i| objects[i].clone())
     };
-    let unknown_object = || format!("goal `{}`: unknown object", goal.text);
-    let unknown_node = || format!("goal `{}`: unknown node", goal.text);
-    let (task, goal_hddl) = match (name.as_str(), arity) {
-        ("Reported", 1) => {
-            let o = object_of(&args[0]).ok_or_else(unknown_object)?;
-            (format!("(fetch-report {o})"), format!("(reported {o})"))
-        }
-        ("Found", 1) => {
-            let o = object_of(&args[0]).ok_or_else(unknown_object)?;
-            (format!("(find {o})"), format!("(found {o})"))
-        }
-        ("At", 1) => {
-            let n = node_of(&args[0]).ok_or_else(unknown_node)?;
-            (format!("(goto {n})"), format!("(at {n})"))
-        }
-        ("Delivered", 2) => {
-            let o = object_of(&args[0]).ok_or_else(unknown_object)?;
-            let n = node_of(&args[1]).ok_or_else(unknown_node)?;
-            (format!("(deliver {o} {n})"), format!("(delivered {o} {n})"))
-        }
-        _ => {
-            return Err(format!(
-                "goal `{}`: HDDL export knows Reported(O), Found(O), At(N), Delivered(O, N)",
-                goal.text
-            ));
-        }
+    let (mut tasks, mut goals) = (Vec::new(), Vec::new());
+    for (lit, text) in goal.literals.iter().zip(&goal.literal_texts) {
+        let (name, arity) = lit.fluent.functor().ok_or("the goal is not a fluent")?;
+        let args: Vec<String> = lit.fluent.args().iter().map(crate::goal::written).collect();
+        let unknown_object = || format!("goal `{text}`: unknown object");
+        let unknown_node = || format!("goal `{text}`: unknown node");
+        let (task, goal_hddl) = match (lit.positive, name.as_str(), arity) {
+            (true, "Reported", 1) => {
+                let o = object_of(&args[0]).ok_or_else(unknown_object)?;
+                (format!("(fetch-report {o})"), format!("(reported {o})"))
+            }
+            (true, "Found", 1) => {
+                let o = object_of(&args[0]).ok_or_else(unknown_object)?;
+                (format!("(find {o})"), format!("(found {o})"))
+            }
+            (true, "At", 1) => {
+                let n = node_of(&args[0]).ok_or_else(unknown_node)?;
+                (format!("(goto {n})"), format!("(at {n})"))
+            }
+            (true, "Delivered", 2) => {
+                let o = object_of(&args[0]).ok_or_else(unknown_object)?;
+                let n = node_of(&args[1]).ok_or_else(unknown_node)?;
+                (format!("(deliver {o} {n})"), format!("(delivered {o} {n})"))
+            }
+            _ => {
+                return Err(format!(
+                    "goal `{text}`: HDDL export knows Reported(O), Found(O), At(N), Delivered(O, N)"
+                ));
+            }
+        };
+        tasks.push(task);
+        goals.push(goal_hddl);
+    }
+    let subtasks: Vec<String> = tasks
+        .iter()
+        .enumerate()
+        .map(|(i, t)| format!("(task{i} {t})"))
+        .collect();
+    let goal_hddl = match goals.as_slice() {
+        [one] => one.clone(),
+        many => format!("(and {})", many.join(" ")),
     };
     let mut p = String::new();
     let _ = writeln!(
@@ -186,11 +199,12 @@ pub fn export(model: &WorldModel, goal: &Goal) -> Result<PddlTask, String> {
     p.push_str(")\n");
     let _ = writeln!(
         p,
-        "  (:htn :parameters () :ordered-subtasks (and (task0 {task})))"
+        "  (:htn :parameters () :ordered-subtasks (and {}))",
+        subtasks.join(" ")
     );
     p.push_str("  (:init\n");
-    let start = &nodes[model.start as usize];
-    let _ = writeln!(p, "    (at {start}) (home {start}) (hand-empty)");
+    let (start, home) = (&nodes[model.start as usize], &nodes[model.home as usize]);
+    let _ = writeln!(p, "    (at {start}) (home {home}) (hand-empty)");
     for (a, list) in model.edges.iter().enumerate() {
         for &(b, _) in list {
             let _ = writeln!(p, "    (adjacent {} {})", nodes[a], nodes[b as usize]);

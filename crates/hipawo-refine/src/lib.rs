@@ -29,10 +29,17 @@
 
 pub mod goal;
 pub mod hddl;
+mod ordering;
 pub mod pddl;
 pub mod procedure;
+mod refinement;
+pub mod state;
+pub mod tree;
 
-pub use goal::{Goal, parse_goal};
+pub use goal::{Goal, GoalError, parse_goal};
 pub use procedure::{
-    Limits, PlanReport, PlannerKind, RequestError, RunStats, Status, TreeNode, plan,
+    DEFAULT_TIMEOUT, Limits, PlanReport, PlannerKind, RequestError, RunStats, Status, plan,
+    plan_from, start_state,
 };
+pub use state::TaskState;
+pub use tree::TreeNode;

@@ -57,8 +57,6 @@ pub(crate) fn pddl_names(
 
 /// The task of `goal` in `model` as PDDL.
 pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<PddlTask, String> {
-    let (name, arity) = goal.fluent.functor().ok_or("the goal is not a fluent")?;
-    let args: Vec<String> = goal.fluent.args().iter().map(|a| a.to_string()).collect();
     let mut taken = HashSet::new();
     let nodes = pddl_names(&model.levels[0].names, "n", &mut taken);
     let object_names: Vec<String> = model.object_list.iter().map(|(n, _)| n.clone()).collect();
@@ -70,24 +68,38 @@ pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<Pdd
             .position(|x| x == o)
             .map(|i| objects[i].clone())
     };
-    let goal_pddl = match (name.as_str(), arity) {
-        ("Reported", 1) => format!(
-            "(reported {})",
-            object_of(&args[0]).ok_or("unknown object")?
-        ),
-        ("Found", 1) => format!("(found {})", object_of(&args[0]).ok_or("unknown object")?),
-        ("At", 1) => format!("(at {})", node_of(&args[0]).ok_or("unknown node")?),
-        ("Delivered", 2) => format!(
-            "(delivered {} {})",
-            object_of(&args[0]).ok_or("unknown object")?,
-            node_of(&args[1]).ok_or("unknown node")?
-        ),
-        _ => {
-            return Err(format!(
-                "goal `{}`: PDDL export knows Reported(O), Found(O), At(N), Delivered(O, N)",
-                goal.text
-            ));
-        }
+    let mut literals = Vec::new();
+    for (lit, text) in goal.literals.iter().zip(&goal.literal_texts) {
+        let (name, arity) = lit.fluent.functor().ok_or("the goal is not a fluent")?;
+        let args: Vec<String> = lit.fluent.args().iter().map(crate::goal::written).collect();
+        let unknown = |what: &str| format!("goal `{text}`: unknown {what}");
+        literals.push(match (lit.positive, name.as_str(), arity) {
+            (true, "Reported", 1) => format!(
+                "(reported {})",
+                object_of(&args[0]).ok_or_else(|| unknown("object"))?
+            ),
+            (true, "Found", 1) => format!(
+                "(found {})",
+                object_of(&args[0]).ok_or_else(|| unknown("object"))?
+            ),
+            (true, "At", 1) => {
+                format!("(at {})", node_of(&args[0]).ok_or_else(|| unknown("node"))?)
+            }
+            (true, "Delivered", 2) => format!(
+                "(delivered {} {})",
+                object_of(&args[0]).ok_or_else(|| unknown("object"))?,
+                node_of(&args[1]).ok_or_else(|| unknown("node"))?
+            ),
+            _ => {
+                return Err(format!(
+                    "goal `{text}`: PDDL export knows Reported(O), Found(O), At(N), Delivered(O, N)"
+                ));
+            }
+        });
+    }
+    let goal_pddl = match literals.as_slice() {
+        [one] => one.clone(),
+        many => format!("(and {})", many.join(" ")),
     };
     let requirements = if action_costs {
         ":strips :typing :action-costs"
@@ -169,7 +181,7 @@ pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<Pdd
     let _ = writeln!(
         p,
         "    (at {}) (home {}) (hand-empty)",
-        nodes[model.start as usize], nodes[model.start as usize]
+        nodes[model.start as usize], nodes[model.home as usize]
     );
     if action_costs {
         let _ = writeln!(p, "    (= (total-cost) 0)");

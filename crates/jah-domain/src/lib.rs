@@ -43,8 +43,10 @@ pub mod model;
 mod node_facts;
 pub mod roles;
 pub mod vocabulary;
+pub mod world_statements;
 
 pub use hierarchy::{Hierarchy, LegRule, LegTarget, Level, load_hierarchy};
 pub use model::{WorldLevel, WorldModel};
 pub use roles::Roles;
 pub use vocabulary::{Scope, update_domain_theory};
+pub use world_statements::{WorldStatements, read_world_statements};

@@ -255,7 +255,8 @@ fn world_pictures(out: &std::path::Path) -> Result<(), String> {
             &params,
             &world_abstraction::segmentation::SegmentationParams::default(),
             None,
-        )?;
+        )
+        .map_err(|e| e.to_string())?;
         for (file, svg) in [
             (
                 format!("gvd-{name}.svg"),

@@ -60,6 +60,35 @@ impl State {
         self.fluents.into_iter().collect()
     }
 
+    /// Applies an action's effects: the terminated fluents removed, then the initiated
+    /// ones added.
+    pub fn apply(&mut self, fx: Effects) {
+        for d in fx.terminated {
+            self.fluents.remove(&d);
+        }
+        self.fluents.extend(fx.initiated);
+    }
+
+    /// The first literal of `goal` that does not hold (a positive one no fluent is an
+    /// instance of, a negated one some fluent is).
+    pub fn unsatisfied<'g>(&self, goal: &'g [GoalLiteral]) -> Option<&'g GoalLiteral> {
+        let mut b = Bindings::new();
+        goal.iter().find(|g| {
+            // A goal's variables (`At(X)`) are its own: any instance will do.
+            let mut nvars = 0;
+            g.fluent
+                .for_each_var(&mut |v| nvars = nvars.max(v.0 as usize + 1));
+            let fluent = b.instantiate(&g.fluent, &mut Env::new(nvars));
+            let holds = self.fluents.iter().any(|s| {
+                let m = b.mark();
+                let u = b.unify(&fluent, s);
+                b.undo(m);
+                u
+            });
+            holds != g.positive
+        })
+    }
+
     /// The fluents, sorted by their text.
     pub fn sorted(&self) -> Vec<Term> {
         let mut v: Vec<Term> = self.fluents.iter().cloned().collect();
@@ -134,6 +163,36 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<E
         b.undo(mark);
     }
     Ok(executable.then_some(out))
+}
+
+/// Where the first precondition of `action` that does not hold in `state` was written: the
+/// origin of an `Initiates` axiom about it whose body has no solution there.
+pub fn unmet_precondition<'t>(
+    theory: &'t Theory,
+    state: &State,
+    action: &Term,
+) -> Option<&'t crate::theory::Origin> {
+    let mut b = Bindings::new();
+    for &id in theory.effects_of(action) {
+        let ax = &theory.effects[id];
+        if ax.kind != EffectKind::Initiates {
+            continue;
+        }
+        let mut env = Env::new(ax.nvars);
+        let mark = b.mark();
+        if b.unify_pattern(&ax.action, &mut env, action) {
+            let mut holds = false;
+            let r = eval_body(theory, state, &ax.body, &mut b, &mut env, &mut |_, _| {
+                holds = true;
+                Flow::Stop
+            });
+            if r.is_ok() && !holds {
+                return Some(&ax.origin);
+            }
+        }
+        b.undo(mark);
+    }
+    None
 }
 
 fn eval_body(
@@ -280,30 +339,13 @@ pub fn replay(
                 "`{a}` is not executable: its preconditions do not hold"
             )));
         };
-        for d in fx.terminated {
-            state.fluents.remove(&d);
-        }
-        state.fluents.extend(fx.initiated);
+        state.apply(fx);
     }
-    let mut b = Bindings::new();
-    for g in goal {
-        // A goal's variables (`At(X)`) are its own: any instance will do.
-        let mut nvars = 0;
-        g.fluent
-            .for_each_var(&mut |v| nvars = nvars.max(v.0 as usize + 1));
-        let fluent = b.instantiate(&g.fluent, &mut Env::new(nvars));
-        let holds = state.fluents.iter().any(|s| {
-            let m = b.mark();
-            let u = b.unify(&fluent, s);
-            b.undo(m);
-            u
+    if let Some(g) = state.unsatisfied(goal) {
+        return Err(ReplayError {
+            step: actions.len(),
+            message: format!("goal `{g}` does not hold at the end"),
         });
-        if holds != g.positive {
-            return Err(ReplayError {
-                step: actions.len(),
-                message: format!("goal `{g}` does not hold at the end"),
-            });
-        }
     }
     Ok(state)
 }

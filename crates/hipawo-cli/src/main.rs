@@ -1,27 +1,25 @@
 //! The `hipawo` command. Thin: argument parsing and wiring of the library crates.
 //!
-//! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain
-//!   with the abductive planner (default: the shipped paper-navigation domain).
-//! - `hipawo world build --map M.yaml|--scene S.ron --out W.ron|W.json [--svg F.svg]
-//!   [--labels F.png]` builds a world file from a map or an obstacle scene; `hipawo world show --world W --format json` prints one.
-//!
+//! - `hipawo plan --world W --goal G [--domain D] [--planner P] [--from N[:H]] [--holds F]…`
+//!   plans a task with a hierarchical domain (contract §1, §3, §5).
+//! - `hipawo validate --world W --plan P.json [--domain D] [--changes C]` checks a plan of
+//!   any domain on a world.
+//! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain.
+//! - `hipawo world build|show|convert|apply`: world files from maps, as JSON, in another
+//!   form, with a change set applied.
 //! - `hipawo render --world W [--plan P.json] [--map M.yaml|--scene S.ron] --out F.svg`
 //!   draws a world and a plan's path, over the map it came from if given.
-//!
-//! - `hipawo validate --world W --plan P.json` replays a plan's L0 primitives (contract §4).
-//!
-//! - `hipawo plan --world W --goal G [--domain D] [--planner P]` plans a task with a
-//!   hierarchical domain (contract §1, §3).
-//! - `hipawo export-pddl --world W --goal G --out DIR` writes the task as flat PDDL.
+//! - `hipawo export-pddl --world W --goal G --out DIR` writes the task as flat PDDL and HDDL.
 
 use aec_planner::{Config, Outcome, Plan, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
+use ec_logic::GoalLiteral;
 use ec_logic::domain_file::{self, DomainFile};
-use ec_logic::{GoalLiteral, Term};
+use hipawo_refine::plan_file::{Action, PlanFile, StatsFile, TreeFile};
+use inputs::Failure;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Duration;
 
 /// Prints a line to stdout. When stdout is a closed pipe (`hipawo plan … | head`) the
 /// program ends quietly rather than panicking; another write error is reported (exit 2).
@@ -34,6 +32,7 @@ macro_rules! out {
     }};
 }
 
+mod inputs;
 mod plan_command;
 mod shipped;
 
@@ -75,13 +74,14 @@ enum Command {
     /// Plan the problem of a single-level event-calculus domain file with the abductive
     /// planner (AEC).
     Aec(AecArgs),
-    /// World files: build from a map, show, convert.
+    /// World files: build from a map, show, convert, apply a change set.
     #[command(subcommand)]
     World(WorldCommand),
     /// Draw a world file (and a plan's path on it) as SVG.
     Render(RenderArgs),
-    /// Replay a plan's primitives on a world: exit 0 only if it is executable and reaches
-    /// its goal.
+    /// Check a plan of any domain on a world: exit 0 only if every primitive is
+    /// executable (motion by its geometry, the rest by the domain's L0 theory) and the
+    /// goal holds at its end.
     Validate(ValidateArgs),
 }
 
@@ -90,9 +90,10 @@ struct ExportPddlArgs {
     /// The world file.
     #[arg(long)]
     world: PathBuf,
-    /// The goal: Reported(O), Found(O), At(N) or Delivered(O, N).
-    #[arg(long)]
-    goal: String,
+    /// The goal: Reported(O), Found(O), At(N) or Delivered(O, N), or several of them
+    /// separated by commas (or the option repeated).
+    #[arg(long, required = true)]
+    goal: Vec<String>,
     /// The folder to write domain.pddl and problem.pddl into (made if missing).
     #[arg(long)]
     out: PathBuf,
@@ -107,9 +108,17 @@ struct ValidateArgs {
     /// The world file.
     #[arg(long)]
     world: PathBuf,
-    /// The plan JSON (its `primitives` and `goal`).
+    /// The plan JSON (as `hipawo plan --format json` writes).
     #[arg(long)]
     plan: PathBuf,
+    /// The plan's domain: a folder or a shipped one's name; default: the plan's own
+    /// `domain`, else fetch-report.
+    #[arg(long)]
+    domain: Option<String>,
+    /// A change set that became true after the plan's `done` primitives (after none if
+    /// the plan has no `done`).
+    #[arg(long)]
+    changes: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -117,6 +126,9 @@ struct RenderArgs {
     /// The world file.
     #[arg(long)]
     world: PathBuf,
+    /// A change set applied to the world as it is read.
+    #[arg(long)]
+    changes: Option<PathBuf>,
     /// A plan JSON (as `hipawo plan --format json` writes): its Goto primitives are drawn
     /// as the robot's path from its start.
     #[arg(long)]
@@ -142,6 +154,22 @@ enum WorldCommand {
     /// Write a world file in another form (by the extensions: .ron, .json, or the binary
     /// .hwb that loads fastest), after checking it.
     Convert(ConvertArgs),
+    /// Write the world with a change set applied (edges blocked or reopened, nodes
+    /// closed, objects moved).
+    Apply(ApplyArgs),
+}
+
+#[derive(clap::Args)]
+struct ApplyArgs {
+    /// The world file to read.
+    #[arg(long)]
+    world: PathBuf,
+    /// The change set (JSON or RON).
+    #[arg(long)]
+    changes: PathBuf,
+    /// The world file to write (.ron, .json or .hwb).
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(clap::Args)]
@@ -186,6 +214,9 @@ struct ShowArgs {
     /// The world file.
     #[arg(long)]
     world: PathBuf,
+    /// A change set applied to the world as it is read.
+    #[arg(long)]
+    changes: Option<PathBuf>,
     /// Output format (JSON only).
     #[arg(long, value_enum, default_value_t = WorldFormat::Json)]
     format: WorldFormat,
@@ -212,9 +243,9 @@ struct AecArgs {
     /// Cap on the number of abduced actions (iterative deepening bound).
     #[arg(long, default_value_t = 64)]
     max_depth: usize,
-    /// Wall-clock budget in milliseconds.
-    #[arg(long)]
-    timeout_ms: Option<u64>,
+    /// Wall-clock budget in milliseconds; 0 for none.
+    #[arg(long, default_value_t = 10_000)]
+    timeout_ms: u64,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -232,27 +263,33 @@ fn main() -> ExitCode {
         Command::World(WorldCommand::Show(args)) => world_show(&args),
         Command::World(WorldCommand::Build(args)) => world_build(&args),
         Command::World(WorldCommand::Convert(args)) => world_convert(&args),
+        Command::World(WorldCommand::Apply(args)) => world_apply(&args),
         Command::Render(args) => render(&args),
         Command::Validate(args) => validate(&args),
     };
     match result {
         Ok(code) => code,
-        Err(message) => {
+        Err(Failure::Input(message)) => {
             eprintln!("hipawo: {message}");
             ExitCode::from(2)
         }
     }
 }
 
-fn aec(args: &AecArgs) -> Result<ExitCode, String> {
+/// A failure with this message.
+fn input(message: impl Into<String>) -> Failure {
+    Failure::Input(message.into())
+}
+
+fn aec(args: &AecArgs) -> Result<ExitCode, Failure> {
     let mut d: DomainFile = match &args.domain {
-        Some(path) => domain_file::load_file(path).map_err(|e| e.to_string())?,
+        Some(path) => domain_file::load_file(path).map_err(|e| input(e.to_string()))?,
         None => domain_file::load_str(
             DEFAULT_DOMAIN,
             Path::new("<shipped>/paper-navigation.ron"),
             "paper-navigation",
         )
-        .map_err(|e| e.to_string())?,
+        .map_err(|e| input(e.to_string()))?,
     };
     if !args.initially.is_empty() {
         d.problem.initially = args
@@ -260,7 +297,11 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
             .iter()
             .map(|f| {
                 d.theory.parse_fluent(f).map_err(|e| {
-                    format!("--initially `{f}`: column {}: {}", e.offset + 1, e.message)
+                    input(format!(
+                        "--initially `{f}`: column {}: {}",
+                        e.offset + 1,
+                        e.message
+                    ))
                 })
             })
             .collect::<Result<_, _>>()?;
@@ -271,32 +312,26 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
                 .iter()
                 .map(|g| {
                     d.theory.parse_goal(g).map(|(lit, _)| lit).map_err(|e| {
-                        format!("--goal `{g}`: column {}: {}", e.offset + 1, e.message)
+                        input(format!("--goal `{g}`: column {}: {}", e.offset + 1, e.message))
                     })
                 })
                 .collect::<Result<_, _>>()?;
     }
     if d.problem.goal.is_empty() {
-        return Err(format!(
+        return Err(input(format!(
             "domain `{}` states no goal: give one with --goal",
             d.name
-        ));
+        )));
     }
     let config = Config {
         max_depth: args.max_depth,
-        timeout: args.timeout_ms.map(Duration::from_millis),
+        timeout: plan_command::timeout(args.timeout_ms),
         ..Config::default()
     };
     let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
     let goal_text = goal_text(&d.problem.goal);
     match args.format {
-        Format::Json => {
-            let out = plan_json(&outcome, &stats, &goal_text);
-            out!(
-                "{}",
-                serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
-            );
-        }
+        Format::Json => out!("{}", aec_plan_file(&outcome, &stats, &goal_text).to_json()),
         Format::Text => print_text(&outcome, &stats, &goal_text, &d.name),
     }
     Ok(if outcome.plan().is_some() {
@@ -307,28 +342,30 @@ fn aec(args: &AecArgs) -> Result<ExitCode, String> {
 }
 
 /// Writes `bytes` to `path` through a temporary file, so nothing half-written is left.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     let tmp = path.with_file_name(format!(
         ".{}.tmp",
         path.file_name()
             .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned())
     ));
-    std::fs::write(&tmp, bytes).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    std::fs::write(&tmp, bytes)
+        .map_err(|e| input(format!("{}: cannot write: {e}", path.display())))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        format!("{}: cannot write: {e}", path.display())
+        input(format!("{}: cannot write: {e}", path.display()))
     })
 }
 
-fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, String> {
-    let world = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
+fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, Failure> {
+    let world = world_model::world::load_world(&args.world)?;
     let model = jah_domain::WorldModel::new(world);
-    let goal = hipawo_refine::parse_goal(&args.goal, &model).map_err(|e| format!("--goal: {e}"))?;
+    let goal = hipawo_refine::parse_goal(&args.goal.join(", "), &model)
+        .map_err(|e| input(format!("--goal: {e}")))?;
     let task = hipawo_refine::pddl::export(&model, &goal, args.action_costs)
-        .map_err(|e| format!("--goal: {e}"))?;
-    let htn = hipawo_refine::hddl::export(&model, &goal).map_err(|e| format!("--goal: {e}"))?;
+        .map_err(|e| input(format!("--goal: {e}")))?;
+    let htn = hipawo_refine::hddl::export(&model, &goal).map_err(|e| input(format!("--goal: {e}")))?;
     std::fs::create_dir_all(&args.out)
-        .map_err(|e| format!("{}: cannot make the folder: {e}", args.out.display()))?;
+        .map_err(|e| input(format!("{}: cannot make the folder: {e}", args.out.display())))?;
     write_atomically(&args.out.join("domain.pddl"), task.domain.as_bytes())?;
     write_atomically(&args.out.join("problem.pddl"), task.problem.as_bytes())?;
     write_atomically(&args.out.join("domain.hddl"), htn.domain.as_bytes())?;
@@ -341,34 +378,29 @@ fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
+fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
     use world_abstraction::{
         build, gvd::GvdParams, occupancy, picture, segmentation::SegmentationParams,
     };
     use world_model::world;
-    world::format_of(&args.out).map_err(|e| e.to_string())?;
+    world::format_of(&args.out)?;
     if !(args.robot_radius.is_finite() && args.robot_radius > 0.0) {
-        return Err(format!(
+        return Err(input(format!(
             "--robot-radius must be a positive number of metres, not {}",
             args.robot_radius
-        ));
+        )));
     }
     let semantics = match &args.semantics {
-        Some(p) => {
-            Some(world_abstraction::semantics::load_semantics(p).map_err(|e| e.to_string())?)
-        }
+        Some(p) => Some(world_abstraction::semantics::load_semantics(p)?),
         None => None,
     };
-    let (grid, input) = match (&args.map, &args.scene) {
-        (Some(map), _) => (occupancy::load_map(map).map_err(|e| e.to_string())?, map),
-        (None, Some(scene)) => (
-            world_abstraction::scene::load_scene(scene).map_err(|e| e.to_string())?,
-            scene,
-        ),
-        (None, None) => return Err("give --map or --scene".into()),
+    let (grid, input_path) = match (&args.map, &args.scene) {
+        (Some(map), _) => (occupancy::load_map(map)?, map),
+        (None, Some(scene)) => (world_abstraction::scene::load_scene(scene)?, scene),
+        (None, None) => return Err(input("give --map or --scene")),
     };
     if grid.free_count() == 0 {
-        return Err(format!("{}: no free cell", input.display()));
+        return Err(input(format!("{}: no free cell", input_path.display())));
     }
     let params = GvdParams {
         robot_radius: args.robot_radius,
@@ -380,9 +412,9 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
         &SegmentationParams::default(),
         semantics.as_ref(),
     )
-    .map_err(|e| match &args.semantics {
-        Some(s) if e.starts_with("region") => format!("{}: {e}", s.display()),
-        _ => format!("{}: {e}", input.display()),
+    .map_err(|e| match (&args.semantics, e) {
+        (Some(s), build::BuildError::Semantics(m)) => input(format!("{}: {m}", s.display())),
+        (_, e) => input(format!("{}: {e}", input_path.display())),
     })?;
     // Render everything first, write after: a failure leaves no partial output.
     let svg = args.svg.as_ref().map(|_| picture::world_svg(&grid, &built));
@@ -390,7 +422,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
         .labels
         .as_ref()
         .map(|_| build::labels_png(&built, grid.width(), grid.height()));
-    world::save_world(&built.world, &args.out).map_err(|e| e.to_string())?;
+    world::save_world(&built.world, &args.out)?;
     if let (Some(path), Some(svg)) = (&args.svg, svg) {
         write_atomically(path, svg.as_bytes())?;
     }
@@ -407,84 +439,130 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Reads a plan JSON file: its goal and primitives (errors give line:column).
-fn read_primitives(
-    plan: &Path,
-) -> Result<(Option<String>, Vec<world_model::execution::Primitive>), String> {
-    use world_model::execution::{MAX_PLAN_BYTES, parse_plan};
-    let text = world_model::error::read_capped(plan, MAX_PLAN_BYTES, "a plan file")
-        .map_err(|e| e.to_string())?;
-    let p = parse_plan(&text, plan).map_err(|e| e.to_string())?;
-    Ok((p.goal, p.primitives))
-}
-
-fn validate(args: &ValidateArgs) -> Result<ExitCode, String> {
-    use world_model::execution::{execute, goal_holds};
-    let world = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
-    let (goal, plan) = read_primitives(&args.plan)?;
-    let bad = |m: String| format!("{}: {m}", args.plan.display());
-    let goal = goal.ok_or_else(|| bad("no `goal`".into()))?;
-    let goal = goal.as_str();
-    match execute(&world, &plan) {
+fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {
+    use hipawo_refine::validation::{Worlds, validate};
+    let plan = PlanFile::load(&args.plan)?;
+    let path = args.plan.display();
+    if plan.goal.trim().is_empty() {
+        return Err(input(format!("{path}: no `goal`")));
+    }
+    if plan.status != "found" {
+        out!(
+            "invalid: {path} holds no plan ({}{})",
+            plan.status,
+            plan.reason
+                .as_deref()
+                .map_or_else(String::new, |r| format!(": {r}"))
+        );
+        return Ok(ExitCode::from(1));
+    }
+    let domain = args
+        .domain
+        .clone()
+        .or_else(|| plan.domain.clone())
+        .unwrap_or_else(|| shipped::DEFAULT_DOMAIN.to_owned());
+    let hierarchy = inputs::domain(&domain, None)?;
+    let world = inputs::world(Some(&args.world), None)?;
+    let (start, heading) = match &plan.from {
+        Some(from) => {
+            let n = world.node(&from.node).ok_or_else(|| {
+                input(format!(
+                    "{path}: `from` node `{}` is not a node of the world",
+                    from.node
+                ))
+            })?;
+            (n as u32, from.heading)
+        }
+        None => (world.robot_node, world.elements().robot.heading),
+    };
+    // The worlds the plan runs through: its own events, then the change set given after
+    // its `done` primitives.
+    let mut changes: Vec<(usize, world_model::changes::ChangeSet, String, PathBuf)> = plan
+        .events
+        .iter()
+        .map(|e| (e.after, e.changes.clone(), String::new(), args.plan.clone()))
+        .collect();
+    if let Some(c) = &args.changes {
+        let (set, text) = world_model::changes::load_changes(c)?;
+        changes.push((plan.done.unwrap_or(0), set, text, c.clone()));
+    }
+    changes.sort_by_key(|c| c.0);
+    let mut models = Vec::new();
+    let mut current = world.clone();
+    for (after, set, text, file) in &changes {
+        current = set.apply_to(&current, text, file)?;
+        models.push((
+            *after,
+            jah_domain::WorldModel::new(current.clone()).with_start(start, heading),
+        ));
+    }
+    let first = jah_domain::WorldModel::new(world).with_start(start, heading);
+    let worlds = Worlds {
+        first: &first,
+        then: models.iter().map(|(k, m)| (*k, m)).collect(),
+    };
+    match validate(&hierarchy, &worlds, &plan).map_err(|e| input(format!("{path}: {e}")))? {
+        Ok(v) => {
+            out!(
+                "valid: {} primitives, {:.2} m driven, {} holds",
+                v.primitives,
+                v.distance,
+                plan.goal
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         Err(e) => {
             out!("invalid: {e}");
             Ok(ExitCode::from(1))
         }
-        Ok(state) => {
-            if goal_holds(&world, &state, goal).map_err(bad)? {
-                out!(
-                    "valid: {} primitives, {:.2} m driven, {goal} holds",
-                    plan.len(),
-                    state.distance
-                );
-                Ok(ExitCode::SUCCESS)
-            } else {
-                out!("invalid: the plan executes but {goal} does not hold at its end");
-                Ok(ExitCode::from(1))
-            }
-        }
     }
 }
 
-/// The nodes a plan visits: the robot's start, then the node of each `Goto`.
-fn plan_path(world: &world_model::world::CheckedWorld, plan: &Path) -> Result<Vec<usize>, String> {
-    use world_model::execution::Arg;
-    let (_, primitives) = read_primitives(plan)?;
-    let start = world.robot_node as usize;
+/// The nodes a plan visits: its start, then the node of each `Goto`.
+fn plan_path(
+    world: &world_model::world::CheckedWorld,
+    plan: &Path,
+) -> Result<Vec<usize>, Failure> {
+    let file = PlanFile::load(plan)?;
+    let goto = jah_domain::Roles::default().goto;
+    let start = match &file.from {
+        Some(f) => world.node(&f.node).ok_or_else(|| {
+            input(format!(
+                "{}: `from` node `{}` is not a node of the world",
+                plan.display(),
+                f.node
+            ))
+        })?,
+        None => world.robot_node as usize,
+    };
     let mut path = vec![start];
-    for (i, p) in primitives
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.action == "Goto")
-    {
-        let Some(Arg::Name(name)) = p.args.first() else {
-            return Err(format!(
-                "{}: primitive {i}: Goto without a node name",
+    for (i, p) in file.primitives.iter().enumerate().filter(|(_, p)| p.action == goto) {
+        let Some(hipawo_refine::plan_file::ArgFile::Name(name)) = p.args.first() else {
+            return Err(input(format!(
+                "{}: primitive {i}: {goto} without a node name",
                 plan.display()
-            ));
+            )));
         };
         let node = world.node(name).ok_or_else(|| {
-            format!(
-                "{}: primitive {i}: Goto to `{name}`, which is not a node of the world",
+            input(format!(
+                "{}: primitive {i}: {goto} to `{name}`, which is not a node of the world",
                 plan.display()
-            )
+            ))
         })?;
         path.push(node);
     }
     Ok(path)
 }
 
-fn render(args: &RenderArgs) -> Result<ExitCode, String> {
-    let world = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
+fn render(args: &RenderArgs) -> Result<ExitCode, Failure> {
+    let world = inputs::world(Some(&args.world), args.changes.as_deref())?;
     let path = match &args.plan {
         Some(p) => plan_path(&world, p)?,
         None => Vec::new(),
     };
     let grid = match (&args.map, &args.scene) {
-        (Some(m), _) => Some(world_abstraction::occupancy::load_map(m).map_err(|e| e.to_string())?),
-        (None, Some(sc)) => {
-            Some(world_abstraction::scene::load_scene(sc).map_err(|e| e.to_string())?)
-        }
+        (Some(m), _) => Some(world_abstraction::occupancy::load_map(m)?),
+        (None, Some(sc)) => Some(world_abstraction::scene::load_scene(sc)?),
         (None, None) => None,
     };
     let svg = world_abstraction::picture::world_file_svg_over(&world, &path, grid.as_ref());
@@ -492,21 +570,29 @@ fn render(args: &RenderArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn world_show(args: &ShowArgs) -> Result<ExitCode, String> {
+fn world_show(args: &ShowArgs) -> Result<ExitCode, Failure> {
     let WorldFormat::Json = args.format;
-    let w = world_model::world::load_world(&args.world).map_err(|e| e.to_string())?;
+    let w = inputs::world(Some(&args.world), args.changes.as_deref())?;
     out!(
         "{}",
-        serde_json::to_string_pretty(w.world()).map_err(|e| e.to_string())?
+        serde_json::to_string_pretty(w.world()).map_err(|e| input(e.to_string()))?
     );
     Ok(ExitCode::SUCCESS)
 }
 
-fn world_convert(args: &ConvertArgs) -> Result<ExitCode, String> {
+fn world_convert(args: &ConvertArgs) -> Result<ExitCode, Failure> {
     use world_model::world;
-    world::format_of(&args.out).map_err(|e| e.to_string())?;
-    let w = world::load_world(&args.world).map_err(|e| e.to_string())?;
-    world::save_world(w.world(), &args.out).map_err(|e| e.to_string())?;
+    world::format_of(&args.out)?;
+    let w = world::load_world(&args.world)?;
+    world::save_world(w.world(), &args.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn world_apply(args: &ApplyArgs) -> Result<ExitCode, Failure> {
+    use world_model::world;
+    world::format_of(&args.out)?;
+    let w = inputs::world(Some(&args.world), Some(&args.changes))?;
+    world::save_world(w.world(), &args.out)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -517,82 +603,27 @@ fn goal_text(goal: &[GoalLiteral]) -> String {
         .join(", ")
 }
 
-/// A primitive action as the plan JSON of contract §3 has it: `{"action": "Goto",
-/// "args": ["n5", 150]}` (integers as numbers, other arguments as text), written
-/// straight to the output.
-pub(crate) struct ActionJson<'a>(pub &'a Term);
-
-impl serde::Serialize for ActionJson<'_> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::{SerializeSeq, SerializeStruct};
-        struct Args<'a>(&'a [Term]);
-        impl serde::Serialize for Args<'_> {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                let mut seq = s.serialize_seq(Some(self.0.len()))?;
-                for a in self.0 {
-                    match a {
-                        Term::Int(i) => seq.serialize_element(i)?,
-                        Term::Sym(sym) => seq.serialize_element(sym.as_str())?,
-                        other => seq.serialize_element(&other.to_string())?,
-                    }
-                }
-                seq.end()
-            }
-        }
-        let t = self.0;
-        let mut m = s.serialize_struct("Action", 2)?;
-        match t.functor() {
-            Some((f, _)) => m.serialize_field("action", f.as_str())?,
-            None => m.serialize_field("action", &t.to_string())?,
-        }
-        m.serialize_field("args", &Args(t.args()))?;
-        m.end()
+fn tree_of_event(p: &Plan, e: usize) -> TreeFile {
+    TreeFile {
+        action: p.events[e].action.to_string(),
+        children: p.children(e).into_iter().map(|c| tree_of_event(p, c)).collect(),
+        level: 0,
+        subproblem: None,
     }
 }
 
-pub(crate) fn action_json(t: &Term) -> Value {
-    serde_json::to_value(ActionJson(t)).expect("an action serializes")
-}
-
-fn tree_json(p: &Plan, e: usize) -> Value {
-    let children: Vec<Value> = p.children(e).into_iter().map(|c| tree_json(p, c)).collect();
-    json!({"action": p.events[e].action.to_string(), "level": 0, "children": children})
-}
-
-fn stats_json(s: &Stats) -> Value {
-    json!({
-        "wall_ms": s.wall_ms,
-        "expansions": s.resolution_steps,
-        "abduced_events": s.abduced_events,
-        "refinements": s.refinements,
-        "deepening_rounds": s.deepening_rounds,
-        "backtracks": s.backtracks,
-        "loop_cuts": s.loop_cuts,
-    })
-}
-
-fn plan_json(outcome: &Outcome, stats: &Stats, goal: &str) -> Value {
+/// The plan file of a single-level plan (`hipawo aec`).
+fn aec_plan_file(outcome: &Outcome, stats: &Stats, goal: &str) -> PlanFile {
     let (primitives, children) = match outcome.plan() {
         Some(p) => (
-            p.primitives().iter().map(action_json).collect::<Vec<_>>(),
-            p.roots()
-                .into_iter()
-                .map(|r| tree_json(p, r))
-                .collect::<Vec<_>>(),
+            p.primitives().iter().map(Action::of).collect(),
+            p.roots().into_iter().map(|r| tree_of_event(p, r)).collect(),
         ),
         None => (Vec::new(), Vec::new()),
     };
-    let mut out = json!({
-        "status": outcome.status(),
-        "planner": "aec",
-        "goal": goal,
-        "primitives": primitives,
-        "tree": {"action": goal, "level": 1, "children": children},
-        "stats": stats_json(stats),
-    });
-    if let Some(p) = outcome.plan() {
-        // The partially ordered narrative: every event with its time points, and the
-        // orderings between time points (t0 is the start; t1, the end, follows all).
+    // The partially ordered narrative: every event with its time points, and the
+    // orderings between time points (t0 is the start; t1, the end, follows all).
+    let narrative = outcome.plan().map(|p| {
         let events: Vec<Value> = p
             .events
             .iter()
@@ -611,12 +642,43 @@ fn plan_json(outcome: &Outcome, stats: &Stats, goal: &str) -> Value {
             .iter()
             .map(|(a, b)| json!([format!("t{}", a.0), format!("t{}", b.0)]))
             .collect();
-        out["narrative"] = json!({"events": events, "orderings": orderings});
+        json!({"events": events, "orderings": orderings})
+    });
+    PlanFile {
+        budget: match outcome {
+            Outcome::BudgetExhausted(b) => Some(b.to_string()),
+            _ => None,
+        },
+        done: None,
+        domain: None,
+        events: Vec::new(),
+        from: None,
+        goal: goal.to_owned(),
+        goals: Vec::new(),
+        holds: Vec::new(),
+        narrative,
+        planner: "aec".into(),
+        primitives,
+        reason: None,
+        repaired: None,
+        stats: StatsFile {
+            abduced_events: Some(stats.abduced_events),
+            backtracks: Some(stats.backtracks),
+            deepening_rounds: Some(u64::from(stats.deepening_rounds)),
+            expansions: stats.resolution_steps,
+            loop_cuts: Some(stats.loop_cuts),
+            refinements: Some(stats.refinements),
+            wall_ms: stats.wall_ms,
+            ..StatsFile::default()
+        },
+        status: outcome.status().into(),
+        tree: Some(TreeFile {
+            action: goal.to_owned(),
+            children,
+            level: 1,
+            subproblem: None,
+        }),
     }
-    if let Outcome::BudgetExhausted(b) = outcome {
-        out["budget"] = json!(b.to_string());
-    }
-    out
 }
 
 fn print_text(outcome: &Outcome, stats: &Stats, goal: &str, name: &str) {

@@ -1,11 +1,10 @@
-//! `hipawo plan`: the contract's §1 and §3.
+//! `hipawo plan`: the contract's §1, §3 and §5 (planning from the current state).
 
-use crate::shipped;
+use crate::inputs::{self, Failure};
 use clap::ValueEnum;
-use hipawo_refine::{Limits, PlanReport, PlannerKind, Status, TreeNode, parse_goal, plan};
-use jah_domain::WorldModel;
-use jah_domain::hierarchy::{load_hierarchy, load_hierarchy_with};
-use std::path::{Path, PathBuf};
+use hipawo_refine::plan_file::{PlanFile, Start};
+use hipawo_refine::{Limits, PlanReport, PlannerKind, Status, parse_goal, plan_from, start_state};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -14,11 +13,16 @@ pub struct PlanArgs {
     /// The world file (.ron, .json or .hwb); default: the shipped world of the paper's Figure 6.
     #[arg(long)]
     pub world: Option<PathBuf>,
-    /// The goal, such as `Reported(cup)` or `At(n8)`.
+    /// A change set (JSON or RON) applied to the world as it is read.
     #[arg(long)]
-    pub goal: String,
-    /// A hierarchical domain folder (with hierarchy.ron), or the name of a shipped one
-    /// (fetch-report, navigation, deliver, fetch-report-floors); default: fetch-report.
+    pub changes: Option<PathBuf>,
+    /// The goal, such as `Reported(cup)`; several literals separated by commas
+    /// (`Delivered(cup, n9), Delivered(book, n3)`), or the option repeated: all must hold.
+    #[arg(long, required = true)]
+    pub goal: Vec<String>,
+    /// A hierarchical domain folder (with hierarchy.ron) or that file, or the name of a
+    /// shipped one (fetch-report, navigation, deliver, fetch-report-floors, tidy, doors,
+    /// inspect); default: fetch-report.
     #[arg(long)]
     pub domain: Option<String>,
     /// The planner.
@@ -27,15 +31,22 @@ pub struct PlanArgs {
     /// Use only the N lowest levels of the domain (2: the paper's L0/L1 experiments).
     #[arg(long)]
     pub levels: Option<usize>,
+    /// Plan from node NODE (heading HEADING degrees, REP 103; the world's heading if
+    /// omitted) instead of the world's start.
+    #[arg(long, value_name = "NODE[:HEADING]")]
+    pub from: Option<String>,
+    /// A task fluent that already holds, such as `Found(cup)`; repeatable.
+    #[arg(long)]
+    pub holds: Vec<String>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = crate::Format::Text)]
     pub format: crate::Format,
     /// Iterative-deepening bound of every AEC call.
     #[arg(long, default_value_t = 64)]
     pub max_depth: usize,
-    /// Wall-clock budget in milliseconds for the whole request.
-    #[arg(long)]
-    pub timeout_ms: Option<u64>,
+    /// Wall-clock budget in milliseconds for the whole request; 0 for none.
+    #[arg(long, default_value_t = 10_000)]
+    pub timeout_ms: u64,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -47,7 +58,7 @@ pub enum PlannerArg {
 }
 
 impl PlannerArg {
-    fn kind(self) -> PlannerKind {
+    pub fn kind(self) -> PlannerKind {
         match self {
             PlannerArg::Hipawo => PlannerKind::Hipawo,
             PlannerArg::Hp => PlannerKind::Hp,
@@ -57,51 +68,51 @@ impl PlannerArg {
     }
 }
 
-pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
-    let name = args.domain.as_deref().unwrap_or(shipped::DEFAULT_DOMAIN);
-    let path = Path::new(name);
-    let mut hierarchy = if path.exists() {
-        load_hierarchy(path).map_err(|e| e.to_string())?
-    } else if let Some(manifest) = shipped::domain(name) {
-        load_hierarchy_with(&manifest, &shipped::read).map_err(|e| e.to_string())?
-    } else {
-        return Err(format!(
-            "{name}: no such domain folder (shipped domains: fetch-report, navigation, deliver, fetch-report-floors)"
-        ));
-    };
-    if let Some(n) = args.levels {
-        hierarchy = hierarchy.lowest(n).ok_or_else(|| {
-            format!(
-                "--levels {n}: domain `{}` has {} levels",
-                hierarchy.name,
-                hierarchy.levels.len()
-            )
-        })?;
-    }
-    let world = match &args.world {
-        Some(p) => world_model::world::load_world(p).map_err(|e| e.to_string())?,
-        None => {
-            let text =
-                shipped::read(Path::new(shipped::DEFAULT_WORLD)).map_err(|e| e.to_string())?;
-            world_model::world::parse_world(
-                &text,
-                world_model::world::Format::Ron,
-                Path::new(shipped::DEFAULT_WORLD),
-            )
-            .map_err(|e| e.to_string())?
-        }
-    };
-    let model = WorldModel::new(world);
-    let goal = parse_goal(&args.goal, &model).map_err(|e| format!("--goal: {e}"))?;
+/// The time budget `--timeout-ms` gives.
+pub fn timeout(ms: u64) -> Option<Duration> {
+    (ms > 0).then(|| Duration::from_millis(ms))
+}
+
+pub fn run(args: &PlanArgs) -> Result<ExitCode, Failure> {
+    let domain_name = args
+        .domain
+        .clone()
+        .unwrap_or_else(|| crate::shipped::DEFAULT_DOMAIN.to_owned());
+    let hierarchy = inputs::domain(&domain_name, args.levels)?;
+    let world = inputs::world(args.world.as_deref(), args.changes.as_deref())?;
+    let (start, heading) = inputs::start(&world, args.from.as_deref())?;
+    let model = jah_domain::WorldModel::new(world).with_start(start, heading);
+    let goal = parse_goal(&args.goal.join(", "), &model)
+        .map_err(|e| Failure::Input(format!("--goal: {e}")))?;
+    let holds = inputs::holds(&args.holds)?;
+    let state = start_state(&hierarchy, &model, &holds)
+        .map_err(|e| Failure::Input(format!("--holds: {e}")))?;
     let limits = Limits {
         max_depth: args.max_depth,
-        timeout: args.timeout_ms.map(Duration::from_millis),
+        timeout: timeout(args.timeout_ms),
         max_steps: None,
     };
-    let report = plan(&hierarchy, &model, &goal, args.planner.kind(), &limits)
-        .map_err(|e| format!("--goal: {e}"))?;
+    let report = plan_from(
+        &hierarchy,
+        &model,
+        &goal,
+        args.planner.kind(),
+        &limits,
+        &state,
+    )
+    .map_err(|e| Failure::Input(format!("--goal: {e}")))?;
     match args.format {
-        crate::Format::Json => out!("{}", report_json(&report)?),
+        crate::Format::Json => {
+            let mut file = PlanFile::of_report(&report, &domain_name);
+            if args.from.is_some() {
+                file.from = Some(Start {
+                    node: model.levels[0].names[model.start as usize].to_owned(),
+                    heading: model.heading,
+                });
+            }
+            file.holds = args.holds.clone();
+            out!("{}", file.to_json());
+        }
         crate::Format::Text => out!("{}", report_text(&report, &hierarchy.name).trim_end()),
     }
     let code = if report.status == Status::Found {
@@ -114,78 +125,6 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, String> {
     // (4.5 M instructions, 1.5 % of the process, at 10,000 nodes).
     std::mem::forget((model, hierarchy, report));
     Ok(code)
-}
-
-/// A node of the plan tree, written straight to the output (its fields in the order
-/// of the names, as the JSON has always had them).
-struct TreeJson<'a>(&'a TreeNode);
-
-impl serde::Serialize for TreeJson<'_> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        struct Children<'a>(&'a [TreeNode]);
-        impl serde::Serialize for Children<'_> {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                s.collect_seq(self.0.iter().map(TreeJson))
-            }
-        }
-        let mut m = s.serialize_struct("Tree", 3)?;
-        // Written through `collect_str`: the term's text straight into the output.
-        struct Text<'a>(&'a ec_logic::Term);
-        impl serde::Serialize for Text<'_> {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                s.collect_str(self.0)
-            }
-        }
-        m.serialize_field("action", &Text(&self.0.action))?;
-        m.serialize_field("children", &Children(&self.0.children))?;
-        m.serialize_field("level", &self.0.level)?;
-        m.end()
-    }
-}
-
-/// The plan JSON of the contract (§3), with more statistics; fields in the order of
-/// their names.
-#[derive(serde::Serialize)]
-struct ReportJson<'a> {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    budget: Option<&'a str>,
-    goal: &'a str,
-    planner: &'a str,
-    primitives: Vec<crate::ActionJson<'a>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    reason: Option<&'a str>,
-    stats: StatsJson,
-    status: &'a str,
-    tree: Option<TreeJson<'a>>,
-}
-
-#[derive(serde::Serialize)]
-struct StatsJson {
-    expansions: u64,
-    facts: u64,
-    subproblems: u64,
-    wall_ms: f64,
-}
-
-/// The plan JSON of the contract (§3), with more statistics, as text.
-pub fn report_json(r: &PlanReport) -> Result<String, String> {
-    let report = ReportJson {
-        budget: r.stats.budget.as_deref(),
-        goal: &r.goal.text,
-        planner: r.planner.name(),
-        primitives: r.primitives.iter().map(crate::ActionJson).collect(),
-        reason: r.reason.as_deref(),
-        stats: StatsJson {
-            expansions: r.stats.expansions,
-            facts: r.stats.facts,
-            subproblems: r.stats.subproblems,
-            wall_ms: r.stats.wall_ms,
-        },
-        status: r.status.as_str(),
-        tree: r.tree.as_ref().map(TreeJson),
-    };
-    serde_json::to_string_pretty(&report).map_err(|e| e.to_string())
 }
 
 fn report_text(r: &PlanReport, domain: &str) -> String {

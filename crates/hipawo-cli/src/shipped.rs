@@ -34,6 +34,9 @@ pub const FILES: &[(&str, &str)] = shipped![
     "worlds/figure6.ron",
 ];
 
+/// The shipped domains' names.
+pub const DOMAINS: &[&str] = &["fetch-report", "navigation", "deliver", "fetch-report-floors"];
+
 /// The default domain and world.
 pub const DEFAULT_DOMAIN: &str = "fetch-report";
 /// The default world: the paper's Figure 6.

@@ -448,7 +448,7 @@ fn validate_replays_plans_by_the_contract() {
         ),
         (
             edit(6, serde_json::json!(["RecgObject", "plate"])),
-            "`plate` is not an object",
+            "`RecgObject(plate)` is not executable here: its precondition at <shipped>/fetch-report/nodes.ron:",
         ),
         (
             edit(0, serde_json::json!(["Turn", "n2", "up", 0])),
@@ -460,7 +460,7 @@ fn validate_replays_plans_by_the_contract() {
         ),
         (
             edit(0, serde_json::json!(["Fly", "n2"])),
-            "`Fly` is not an L0 primitive",
+            "`Fly(n2)` is not a primitive action of domain `fetch-report`'s L0 theory",
         ),
         (
             edit(1, serde_json::json!(["Goto", "n9", 150])),
@@ -477,13 +477,13 @@ fn validate_replays_plans_by_the_contract() {
     early.push(serde_json::json!(["Speak", "cup"]));
     let (code, text) = run(&serde_json::Value::Array(early), "Reported(cup)");
     assert_eq!(code, Some(1));
-    assert!(text.contains("not back at its start n1"), "{text}");
+    assert!(text.contains("primitive 7: `Speak(cup)` is not executable here"), "{text}");
     let (code, text) = run(
         &serde_json::Value::Array(good.as_array().unwrap()[..7].to_vec()),
         "Reported(cup)",
     );
     assert_eq!(code, Some(1));
-    assert!(text.contains("Reported(cup) does not hold"), "{text}");
+    assert!(text.contains("primitive 7: the plan executes but `Reported(cup)` does not hold at its end"), "{text}");
     // Malformed plan files: exit 2 with the position.
     std::fs::write(
         &plan,
@@ -503,7 +503,7 @@ fn validate_replays_plans_by_the_contract() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    std::fs::write(&plan, r#"{"primitives": [], "goal": "Happy(robot)"}"#).unwrap();
+    std::fs::write(&plan, r#"{"primitives": [], "goal": "Happy(cup)"}"#).unwrap();
     let out = hipawo(&[
         "validate",
         "--world",
@@ -512,6 +512,29 @@ fn validate_replays_plans_by_the_contract() {
         plan.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("`Happy` is not a goal validate knows"));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("`Happy/1` is not a fluent of domain `fetch-report`'s L0 theory"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A failed plan's file is reported as holding no plan: exit 1.
+    std::fs::write(
+        &plan,
+        r#"{"status": "no_plan", "reason": "no plan for `Reported(cup)`", "primitives": [], "goal": "Reported(cup)"}"#,
+    )
+    .unwrap();
+    let out = hipawo(&[
+        "validate",
+        "--world",
+        world.to_str().unwrap(),
+        "--plan",
+        plan.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("holds no plan (no_plan: no plan for"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -328,7 +328,7 @@ fn cases() -> Vec<Case> {
             "plan: argument neither name nor number",
             "{\"goal\": \"At(n2)\", \"primitives\": [{\"action\": \"Goto\", \"args\": [true, 100]}]}",
             2,
-            &["p.json", "primitive 0", "neither a name nor a number"],
+            &["p.json:1:66:", "invalid type: boolean `true`, expected an argument: a name or a number"],
         ),
         plan_case("plan: no goal", "{\"primitives\": []}", 2, &["p.json", "goal"]),
         plan_case(

@@ -31,10 +31,12 @@ pub mod goal;
 pub mod hddl;
 mod ordering;
 pub mod pddl;
+pub mod plan_file;
 pub mod procedure;
 mod refinement;
 pub mod state;
 pub mod tree;
+pub mod validation;
 
 pub use goal::{Goal, GoalError, parse_goal};
 pub use procedure::{
@@ -42,4 +44,6 @@ pub use procedure::{
     plan_from, start_state,
 };
 pub use state::TaskState;
+pub use plan_file::PlanFile;
 pub use tree::TreeNode;
+pub use validation::{Invalid, Validated, Worlds, validate};

@@ -7,7 +7,7 @@ use jah_domain::{Hierarchy, WorldModel, load_hierarchy};
 use petgraph::algo::dijkstra;
 use petgraph::graph::{NodeIndex, UnGraph};
 use std::path::Path;
-use world_model::execution::{Arg, Primitive, execute, goal_holds};
+use hipawo_refine::{PlanFile, Validated, Worlds, validate};
 use world_model::synthetic::{BuildingParams, building};
 use world_model::world::{CheckedWorld, check_world};
 
@@ -60,39 +60,30 @@ fn shortest_from_start(w: &CheckedWorld) -> Vec<f64> {
         .collect()
 }
 
-fn to_primitives(terms: &[ec_logic::Term]) -> Vec<Primitive> {
-    terms
-        .iter()
-        .map(|t| Primitive {
-            action: t.functor().unwrap().0.as_str().to_owned(),
-            args: t
-                .args()
-                .iter()
-                .map(|a| match a {
-                    ec_logic::Term::Int(i) => Arg::Number(*i as f64),
-                    other => Arg::Name(other.to_string()),
-                })
-                .collect(),
-        })
-        .collect()
+/// The plan of `r` checked as `hipawo validate` checks it; it must be valid.
+fn validated(h: &Hierarchy, model: &WorldModel, r: &hipawo_refine::PlanReport, seed: u64) -> Validated {
+    let file = PlanFile::of_report(r, &h.name);
+    let worlds = Worlds {
+        first: model,
+        then: Vec::new(),
+    };
+    validate(h, &worlds, &file)
+        .unwrap()
+        .unwrap_or_else(|e| panic!("seed {seed}: the plan is not valid: {e}"))
 }
 
 /// Checks that a found plan executes under `hipawo validate`'s rules and reaches
 /// `Reported(cup)`, and returns its distance over the shortest round trip (start → cup →
 /// start), which must lie in [1, 1.10].
 fn round_trip_ratio(
-    world: &CheckedWorld,
+    h: &Hierarchy,
+    model: &WorldModel,
     r: &hipawo_refine::PlanReport,
     to_cup: f64,
     seed: u64,
 ) -> f64 {
     assert_eq!(r.status, Status::Found, "seed {seed}: {:?}", r.reason);
-    let done = execute(world, &to_primitives(&r.primitives))
-        .unwrap_or_else(|e| panic!("seed {seed}: the plan does not execute: {e}"));
-    assert!(
-        goal_holds(world, &done, "Reported(cup)").unwrap(),
-        "seed {seed}"
-    );
+    let done = validated(h, model, r, seed);
     let best = 2.0 * to_cup;
     let ratio = if best == 0.0 {
         1.0
@@ -124,7 +115,7 @@ fn plans_are_valid_and_near_shortest() {
         sizes.push(model.node_count());
         let goal = parse_goal("Reported(cup)", &model).unwrap();
         let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
-        ratios.push(round_trip_ratio(&world, &r, d[cup], seed));
+        ratios.push(round_trip_ratio(&h, &model, &r, d[cup], seed));
     }
     ratios.sort_by(f64::total_cmp);
     let median = ratios[ratios.len() / 2];
@@ -173,8 +164,7 @@ proptest::proptest! {
         let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
         if reachable {
             proptest::prop_assert_eq!(r.status, Status::Found, "{:?}", r.reason);
-            let done = execute(&world, &to_primitives(&r.primitives)).unwrap();
-            proptest::prop_assert!(goal_holds(&world, &done, "Reported(cup)").unwrap());
+            validated(&h, &model, &r, seed);
         } else {
             proptest::prop_assert_eq!(r.status, Status::NoPlan, "{:?}", r.reason);
         }
@@ -221,7 +211,7 @@ fn buildings_of_floors_plan_valid_and_near_shortest_with_four_levels() {
                 .is_some_and(|t| t.level == 3 && t.children.iter().any(|c| c.level == 3)),
             "seed {seed}: no L3 step"
         );
-        ratios.push(round_trip_ratio(&world, &r, d[cup], seed));
+        ratios.push(round_trip_ratio(&floors, &model, &r, d[cup], seed));
     }
     ratios.sort_by(f64::total_cmp);
     eprintln!(

@@ -32,6 +32,25 @@ pub struct BuiltWorld {
     pub space_of_cell: Vec<u16>,
 }
 
+/// Why a world cannot be built.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum BuildError {
+    /// The map has no room for the robot.
+    Map(String),
+    /// The semantics file does not fit the map.
+    Semantics(String),
+}
+
+impl std::fmt::Display for BuildError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BuildError::Map(m) | BuildError::Semantics(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
 /// Builds the world model of a map. Fails when no place has room for the robot, or when
 /// the semantics do not fit the map (a region with no node, a name taken twice).
 pub fn build_world(
@@ -39,15 +58,15 @@ pub fn build_world(
     gvd_params: &GvdParams,
     seg_params: &SegmentationParams,
     semantics: Option<&Semantics>,
-) -> Result<BuiltWorld, String> {
+) -> Result<BuiltWorld, BuildError> {
     let field = DistanceField::of_free_space(grid);
     let raw = gvd::skeleton(&field, grid.resolution, gvd_params);
     let (graph, skeleton) = topology_of(grid, &field, &raw, gvd_params);
     if graph.node_count() == 0 {
-        return Err(format!(
+        return Err(BuildError::Map(format!(
             "no place in the map has room for a robot of radius {} m",
             gvd_params.robot_radius
-        ));
+        )));
     }
     let (labels, _) = segment_rooms(grid, &field, &skeleton, seg_params);
     // Rooms are the segments that hold a node, numbered in node order.
@@ -80,10 +99,10 @@ pub fn build_world(
             .iter()
             .max_by_key(|&(&room, &n)| (n, std::cmp::Reverse(room)))
         else {
-            return Err(format!(
+            return Err(BuildError::Semantics(format!(
                 "region `{}` contains no node: check its coordinates (metres, map frame)",
                 region.name
-            ));
+            )));
         };
         region_space[ri] = spaces.len();
         spaces.push(Space {
@@ -97,9 +116,9 @@ pub fn build_world(
         if node_region[i].is_none() && default_space[room] == usize::MAX {
             let name = format!("s{}", room + 1);
             if sem.regions.iter().any(|r| r.name == name) {
-                return Err(format!(
+                return Err(BuildError::Semantics(format!(
                     "region name `{name}` is the name of a room's default space: rename the region"
-                ));
+                )));
             }
             default_space[room] = spaces.len();
             spaces.push(Space {

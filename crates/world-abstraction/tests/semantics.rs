@@ -113,7 +113,10 @@ fn semantics_errors() {
         Some(&sem),
     )
     .unwrap_err();
-    assert!(err.contains("region `living` contains no node"), "{err}");
+    assert!(
+        matches!(&err, world_abstraction::build::BuildError::Semantics(m) if m.contains("region `living` contains no node")),
+        "{err}"
+    );
 }
 
 #[test]

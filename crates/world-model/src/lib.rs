@@ -5,8 +5,9 @@
 //! floors. [`world`] reads and checks the text forms (RON, JSON) and writes them;
 //! [`world_binary`] is the compact binary form for large worlds; [`execution`] is what
 //! the motion primitives `Turn` and `Goto` mean, as `hipawo validate` checks them;
-//! [`synthetic`] generates buildings of any size; [`error`] is the located file error
-//! every reader returns.
+//! [`changes`] are changes to a world while a robot acts in it (edges blocked, nodes
+//! closed, objects moved); [`synthetic`] generates buildings of any size; [`error`] is
+//! the located file error every reader returns.
 //!
 //! This crate is what a program that only reads or writes world files needs: it does not
 //! build worlds from maps (that is `world-abstraction`) and knows nothing of planning.
@@ -40,6 +41,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod changes;
 pub mod error;
 pub mod execution;
 pub mod synthetic;

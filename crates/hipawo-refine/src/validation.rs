@@ -1,0 +1,253 @@
+//! Whether a plan of any domain does what it says on a world: `hipawo validate`.
+//!
+//! The robot starts where the plan says (the world's start unless it gives `from`), with
+//! the world's initial task fluents and the plan's `holds`. Each primitive in turn:
+//!
+//! - a **motion primitive** (`Turn`, `Goto`: the domain's [`jah_domain::Roles`]) must be
+//!   executable by its geometry, as the contract's §4 defines it
+//!   ([`world_model::execution`]); what the domain's L0 theory adds to it (a locked door
+//!   cannot be driven through) must hold as well — checked with the robot's pose as the
+//!   geometry has it;
+//! - **any other primitive** must be executable by the domain's own L0 theory over the
+//!   whole world: the body of each of its `Initiates` axioms holds when it happens, and
+//!   its effects follow.
+//!
+//! At the end, every literal of the plan's goal must hold. A world change (a door shut)
+//! that became true after some primitive applies from there on: the primitives after it
+//! are checked against the world as changed.
+
+use crate::goal::parse_goal;
+use crate::plan_file::PlanFile;
+use crate::procedure::{RequestError, start_state};
+use crate::state::{TaskState, abstract_state};
+use ec_logic::narrative::{self, State};
+use ec_logic::{Sym, Term, Theory};
+use jah_domain::model::turn_between;
+use jah_domain::{Hierarchy, Scope, WorldLevel, WorldModel, read_world_statements};
+use world_model::execution::{self, MotionNames, Pose};
+
+/// A plan that executes and reaches its goal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Validated {
+    /// How many primitives it has.
+    pub primitives: usize,
+    /// Metres driven.
+    pub distance: f64,
+    /// The L0 fluents that hold at its end, sorted.
+    pub end: Vec<Term>,
+}
+
+/// Why a plan does not execute or does not reach its goal.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Invalid {
+    /// The primitive that fails (the plan's length for the goal).
+    pub step: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for Invalid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "primitive {}: {}", self.step, self.message)
+    }
+}
+
+/// The worlds a plan runs through: the world before any change, then each changed world
+/// from the primitive it applies after (ascending).
+pub struct Worlds<'a> {
+    /// The world the plan starts in (its `start` and `heading` where the plan starts).
+    pub first: &'a WorldModel,
+    /// `(k, world)`: from primitive `k` on (after the first `k`), `world`.
+    pub then: Vec<(usize, &'a WorldModel)>,
+}
+
+/// Validates `plan` (of domain `h`) in `worlds`. `Err` is a request the plan's fields do
+/// not make (a goal the world cannot state); `Ok(Err(_))` a plan that is not valid.
+pub fn validate(
+    h: &Hierarchy,
+    worlds: &Worlds<'_>,
+    plan: &PlanFile,
+) -> Result<Result<Validated, Invalid>, RequestError> {
+    let model = worlds.first;
+    let goal = parse_goal(&plan.goal, model).map_err(|e| RequestError::Goal(e.to_string()))?;
+    let l0 = &h.levels[0].theory;
+    for (lit, text) in goal.literals.iter().zip(&goal.literal_texts) {
+        let (name, arity) = lit.fluent.functor().expect("a goal literal is a fluent");
+        if l0.kind_of(name, arity) != Some(ec_logic::NameKind::Fluent) {
+            return Err(RequestError::Goal(format!(
+                "goal `{text}`: `{name}/{arity}` is not a fluent of domain `{}`'s L0 theory, whose final state is checked",
+                h.name
+            )));
+        }
+    }
+    let holds = plan
+        .holds
+        .iter()
+        .map(|f| {
+            ec_logic::ground::parse_ground_atom(f)
+                .map_err(|e| RequestError::State(format!("`{f}` in `holds`: {}", e.message)))
+        })
+        .collect::<Result<Vec<Term>, _>>()?;
+    let start = start_state(h, model, &holds)?;
+    let statements = read_world_statements(h, model).map_err(RequestError::World)?;
+    let h = h.with_facts(&statements.facts);
+    let roles = &h.roles;
+    let names = MotionNames {
+        turn: &roles.turn,
+        goto: &roles.goto,
+    };
+    let mut world = model;
+    let mut theory = whole_world_theory(&h, model, &start)?;
+    let mut state = State::new(abstract_state(&h, model, 0, &start));
+    let mut pose = Pose {
+        node: start.node as usize,
+        heading: model.heading,
+    };
+    let mut distance = 0.0;
+    let mut next_change = 0;
+    for (i, p) in plan.primitives.iter().enumerate() {
+        while next_change < worlds.then.len() && worlds.then[next_change].0 <= i {
+            world = worlds.then[next_change].1;
+            let here = TaskState {
+                node: pose.node as u32,
+                ..start.clone()
+            };
+            theory = whole_world_theory(&h, world, &here)?;
+            next_change += 1;
+        }
+        let invalid = |message: String| Ok(Err(Invalid { step: i, message }));
+        let Some(action) = p.term() else {
+            return invalid(format!("`{}`: an argument is not an integer or a name", p.action));
+        };
+        let primitive = p.primitive();
+        let checked = match execution::step(&world.world, pose, &primitive, names) {
+            Err(m) => return invalid(m),
+            Ok(Some((after, metres))) => {
+                let theory_action = motion_in_theory(&h, world, &mut state, &action, pose.node as u32);
+                distance += metres;
+                pose = after;
+                theory_action
+            }
+            Ok(None) => action.clone(),
+        };
+        match theory.action_kind(&checked) {
+            Some(ec_logic::ActionKind::Primitive) => {}
+            Some(ec_logic::ActionKind::Compound) => {
+                return invalid(format!("`{action}` is a compound action, not executable"));
+            }
+            None => {
+                return invalid(format!(
+                    "`{action}` is not a primitive action of domain `{}`'s L0 theory",
+                    h.name
+                ));
+            }
+        }
+        match narrative::effects(&theory, &state, &checked) {
+            Ok(Some(fx)) => state.apply(fx),
+            Ok(None) => {
+                return invalid(format!(
+                    "`{action}` is not executable here: {}",
+                    failed_precondition(&theory, &state, &checked)
+                ));
+            }
+            Err(m) => return invalid(m),
+        }
+    }
+    if let Some(g) = state.unsatisfied(&goal.literals) {
+        return Ok(Err(Invalid {
+            step: plan.primitives.len(),
+            message: format!(
+                "the plan executes but `{}{}` does not hold at its end",
+                if g.positive { "" } else { "not " },
+                crate::goal::written(&g.fluent)
+            ),
+        }));
+    }
+    Ok(Ok(Validated {
+        primitives: plan.primitives.len(),
+        distance,
+        end: state.sorted(),
+    }))
+}
+
+/// The domain's L0 theory with the facts of the whole world, the robot at `state`.
+fn whole_world_theory(
+    h: &Hierarchy,
+    model: &WorldModel,
+    state: &TaskState,
+) -> Result<Theory, RequestError> {
+    let scope = Scope {
+        level: WorldLevel::Nodes,
+        elements: (0..model.node_count() as u32).collect(),
+        node: state.node,
+        heading: state.heading,
+        leg: None,
+        targets: Vec::new(),
+        goal_nodes: Vec::new(),
+        goal_spaces: Vec::new(),
+        sources: Vec::new(),
+        task_nodes: Vec::new(),
+        deadline: None,
+        object: Sym::new(&h.roles.object),
+    };
+    jah_domain::update_domain_theory(&h.levels[0].theory, model, &scope)
+        .map(|(t, _)| t)
+        .ok_or_else(|| RequestError::State("the world's facts could not be made".into()))
+}
+
+/// The theory's form of motion primitive `action` (checked by its geometry) from node
+/// `from`: a turn toward N by the theory's own rotation, a move by the theory's distance;
+/// before a move the theory's heading is set to the bearing it faces (the geometry has
+/// checked it within 1°).
+fn motion_in_theory(
+    h: &Hierarchy,
+    model: &WorldModel,
+    state: &mut State,
+    action: &Term,
+    from: u32,
+) -> Term {
+    let roles = &h.roles;
+    let Some(to) = action
+        .args()
+        .first()
+        .and_then(Term::as_sym)
+        .and_then(|s| model.levels[0].find_sym(s))
+    else {
+        return action.clone();
+    };
+    let bearing = model.heading_toward(from, to);
+    let name = action.functor().map(|(f, _)| f.as_str()).unwrap_or_default();
+    let heading_now = state
+        .sorted()
+        .into_iter()
+        .find(|f| f.functor().is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1))
+        .and_then(|f| f.args()[0].as_int());
+    if name == roles.turn {
+        let (lr, r) = turn_between(heading_now.unwrap_or(bearing), bearing);
+        return Term::app(&roles.turn, [action.args()[0].clone(), Term::sym(lr), Term::Int(r)]);
+    }
+    // A move: the heading as the theory has it for facing `to`.
+    if heading_now.is_some_and(|h| h != bearing) {
+        let fluents = state.sorted().into_iter().map(|f| {
+            if f.functor().is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1) {
+                Term::app(&roles.heading, [Term::Int(bearing)])
+            } else {
+                f
+            }
+        });
+        *state = State::new(fluents.collect::<Vec<_>>());
+    }
+    let cm = model.edges[from as usize]
+        .iter()
+        .find(|e| e.0 == to)
+        .map_or(0, |e| (e.1 * 100.0).round() as i64);
+    Term::app(&roles.goto, [action.args()[0].clone(), Term::Int(cm)])
+}
+
+/// Which of `action`'s preconditions does not hold in `state`, in words.
+fn failed_precondition(theory: &Theory, state: &State, action: &Term) -> String {
+    match narrative::unmet_precondition(theory, state, action) {
+        Some(origin) => format!("its precondition at {} does not hold", origin.0),
+        None => "its preconditions do not hold".into(),
+    }
+}

@@ -89,17 +89,24 @@ pub fn start(world: &CheckedWorld, from: Option<&str>) -> Result<(u32, f64), Fai
     };
     let (node, heading) = match from.rsplit_once(':') {
         Some((n, h)) => {
-            let heading: f64 = h.trim().parse().ok().filter(|h: &f64| h.is_finite()).ok_or_else(|| {
-                Failure::Input(format!(
-                    "--from `{from}`: `{h}` is not a heading in degrees"
-                ))
-            })?;
+            let heading: f64 = h
+                .trim()
+                .parse()
+                .ok()
+                .filter(|h: &f64| h.is_finite())
+                .ok_or_else(|| {
+                    Failure::Input(format!(
+                        "--from `{from}`: `{h}` is not a heading in degrees"
+                    ))
+                })?;
             (n.trim(), heading)
         }
         None => (from.trim(), w.robot.heading),
     };
     let index = world.node(node).ok_or_else(|| {
-        Failure::Input(format!("--from `{from}`: `{node}` is not a node of the world"))
+        Failure::Input(format!(
+            "--from `{from}`: `{node}` is not a node of the world"
+        ))
     })?;
     Ok((index as u32, heading))
 }

@@ -307,15 +307,19 @@ fn aec(args: &AecArgs) -> Result<ExitCode, Failure> {
             .collect::<Result<_, _>>()?;
     }
     if !args.goal.is_empty() {
-        d.problem.goal =
-            args.goal
-                .iter()
-                .map(|g| {
-                    d.theory.parse_goal(g).map(|(lit, _)| lit).map_err(|e| {
-                        input(format!("--goal `{g}`: column {}: {}", e.offset + 1, e.message))
-                    })
+        d.problem.goal = args
+            .goal
+            .iter()
+            .map(|g| {
+                d.theory.parse_goal(g).map(|(lit, _)| lit).map_err(|e| {
+                    input(format!(
+                        "--goal `{g}`: column {}: {}",
+                        e.offset + 1,
+                        e.message
+                    ))
                 })
-                .collect::<Result<_, _>>()?;
+            })
+            .collect::<Result<_, _>>()?;
     }
     if d.problem.goal.is_empty() {
         return Err(input(format!(
@@ -363,9 +367,14 @@ fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, Failure> {
         .map_err(|e| input(format!("--goal: {e}")))?;
     let task = hipawo_refine::pddl::export(&model, &goal, args.action_costs)
         .map_err(|e| input(format!("--goal: {e}")))?;
-    let htn = hipawo_refine::hddl::export(&model, &goal).map_err(|e| input(format!("--goal: {e}")))?;
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| input(format!("{}: cannot make the folder: {e}", args.out.display())))?;
+    let htn =
+        hipawo_refine::hddl::export(&model, &goal).map_err(|e| input(format!("--goal: {e}")))?;
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        input(format!(
+            "{}: cannot make the folder: {e}",
+            args.out.display()
+        ))
+    })?;
     write_atomically(&args.out.join("domain.pddl"), task.domain.as_bytes())?;
     write_atomically(&args.out.join("problem.pddl"), task.problem.as_bytes())?;
     write_atomically(&args.out.join("domain.hddl"), htn.domain.as_bytes())?;
@@ -519,10 +528,7 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {
 }
 
 /// The nodes a plan visits: its start, then the node of each `Goto`.
-fn plan_path(
-    world: &world_model::world::CheckedWorld,
-    plan: &Path,
-) -> Result<Vec<usize>, Failure> {
+fn plan_path(world: &world_model::world::CheckedWorld, plan: &Path) -> Result<Vec<usize>, Failure> {
     let file = PlanFile::load(plan)?;
     let goto = jah_domain::Roles::default().goto;
     let start = match &file.from {
@@ -536,7 +542,12 @@ fn plan_path(
         None => world.robot_node as usize,
     };
     let mut path = vec![start];
-    for (i, p) in file.primitives.iter().enumerate().filter(|(_, p)| p.action == goto) {
+    for (i, p) in file
+        .primitives
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.action == goto)
+    {
         let Some(hipawo_refine::plan_file::ArgFile::Name(name)) = p.args.first() else {
             return Err(input(format!(
                 "{}: primitive {i}: {goto} without a node name",
@@ -606,7 +617,11 @@ fn goal_text(goal: &[GoalLiteral]) -> String {
 fn tree_of_event(p: &Plan, e: usize) -> TreeFile {
     TreeFile {
         action: p.events[e].action.to_string(),
-        children: p.children(e).into_iter().map(|c| tree_of_event(p, c)).collect(),
+        children: p
+            .children(e)
+            .into_iter()
+            .map(|c| tree_of_event(p, c))
+            .collect(),
         level: 0,
         subproblem: None,
     }

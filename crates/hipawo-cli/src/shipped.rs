@@ -35,7 +35,12 @@ pub const FILES: &[(&str, &str)] = shipped![
 ];
 
 /// The shipped domains' names.
-pub const DOMAINS: &[&str] = &["fetch-report", "navigation", "deliver", "fetch-report-floors"];
+pub const DOMAINS: &[&str] = &[
+    "fetch-report",
+    "navigation",
+    "deliver",
+    "fetch-report-floors",
+];
 
 /// The default domain and world.
 pub const DEFAULT_DOMAIN: &str = "fetch-report";

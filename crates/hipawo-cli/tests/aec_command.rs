@@ -477,13 +477,21 @@ fn validate_replays_plans_by_the_contract() {
     early.push(serde_json::json!(["Speak", "cup"]));
     let (code, text) = run(&serde_json::Value::Array(early), "Reported(cup)");
     assert_eq!(code, Some(1));
-    assert!(text.contains("primitive 7: `Speak(cup)` is not executable here"), "{text}");
+    assert!(
+        text.contains("primitive 7: `Speak(cup)` is not executable here"),
+        "{text}"
+    );
     let (code, text) = run(
         &serde_json::Value::Array(good.as_array().unwrap()[..7].to_vec()),
         "Reported(cup)",
     );
     assert_eq!(code, Some(1));
-    assert!(text.contains("primitive 7: the plan executes but `Reported(cup)` does not hold at its end"), "{text}");
+    assert!(
+        text.contains(
+            "primitive 7: the plan executes but `Reported(cup)` does not hold at its end"
+        ),
+        "{text}"
+    );
     // Malformed plan files: exit 2 with the position.
     std::fs::write(
         &plan,
@@ -513,7 +521,8 @@ fn validate_replays_plans_by_the_contract() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("`Happy/1` is not a fluent of domain `fetch-report`'s L0 theory"),
+        String::from_utf8_lossy(&out.stderr)
+            .contains("`Happy/1` is not a fluent of domain `fetch-report`'s L0 theory"),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );

@@ -74,7 +74,7 @@ fn default_plan_needs_no_files() {
     // The tree is printed indented, the L0 primitives numbered.
     assert!(text.contains("FindObjandReport(cup)"), "{text}");
     assert!(text.contains("\n      TravelSpaces(s3)"), "{text}");
-    assert!(text.contains("10. Speak(cup)"), "{text}");
+    assert!(text.contains("7. Speak(cup)"), "{text}");
 }
 
 #[test]
@@ -86,9 +86,16 @@ fn json_has_the_contract_fields() {
     assert_eq!(v["planner"], "hipawo");
     assert_eq!(v["goal"], "Reported(cup)");
     let prims = v["primitives"].as_array().unwrap();
-    assert_eq!(prims[0]["action"], "Turn");
-    assert_eq!(prims[0]["args"], serde_json::json!(["n5", "left", 0]));
-    assert_eq!(prims[1]["args"], serde_json::json!(["n5", 150]));
+    // The robot faces n5 at the start: no turn before the first move.
+    assert_eq!(prims[0]["action"], "Goto");
+    assert_eq!(prims[0]["args"], serde_json::json!(["n5", 150]));
+    assert_eq!(prims[3]["args"], serde_json::json!(["n5", "left", 180]));
+    assert!(
+        prims
+            .iter()
+            .all(|p| p["action"] != "Turn" || p["args"][2] != 0),
+        "no turn of 0 degrees: {v}"
+    );
     assert_eq!(prims.last().unwrap()["action"], "Speak");
     assert_eq!(v["tree"]["action"], "FindObjandReport(cup)");
     assert_eq!(v["tree"]["level"], 2);

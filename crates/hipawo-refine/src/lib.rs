@@ -39,11 +39,11 @@ pub mod tree;
 pub mod validation;
 
 pub use goal::{Goal, GoalError, parse_goal};
+pub use plan_file::PlanFile;
 pub use procedure::{
     DEFAULT_TIMEOUT, Limits, PlanReport, PlannerKind, RequestError, RunStats, Status, plan,
     plan_from, start_state,
 };
 pub use state::TaskState;
-pub use plan_file::PlanFile;
 pub use tree::TreeNode;
 pub use validation::{Invalid, Validated, Worlds, validate};

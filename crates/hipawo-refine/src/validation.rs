@@ -117,13 +117,17 @@ pub fn validate(
         }
         let invalid = |message: String| Ok(Err(Invalid { step: i, message }));
         let Some(action) = p.term() else {
-            return invalid(format!("`{}`: an argument is not an integer or a name", p.action));
+            return invalid(format!(
+                "`{}`: an argument is not an integer or a name",
+                p.action
+            ));
         };
         let primitive = p.primitive();
         let checked = match execution::step(&world.world, pose, &primitive, names) {
             Err(m) => return invalid(m),
             Ok(Some((after, metres))) => {
-                let theory_action = motion_in_theory(&h, world, &mut state, &action, pose.node as u32);
+                let theory_action =
+                    motion_in_theory(&h, world, &mut state, &action, pose.node as u32);
                 distance += metres;
                 pose = after;
                 theory_action
@@ -216,20 +220,31 @@ fn motion_in_theory(
         return action.clone();
     };
     let bearing = model.heading_toward(from, to);
-    let name = action.functor().map(|(f, _)| f.as_str()).unwrap_or_default();
+    let name = action
+        .functor()
+        .map(|(f, _)| f.as_str())
+        .unwrap_or_default();
     let heading_now = state
         .sorted()
         .into_iter()
-        .find(|f| f.functor().is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1))
+        .find(|f| {
+            f.functor()
+                .is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1)
+        })
         .and_then(|f| f.args()[0].as_int());
     if name == roles.turn {
         let (lr, r) = turn_between(heading_now.unwrap_or(bearing), bearing);
-        return Term::app(&roles.turn, [action.args()[0].clone(), Term::sym(lr), Term::Int(r)]);
+        return Term::app(
+            &roles.turn,
+            [action.args()[0].clone(), Term::sym(lr), Term::Int(r)],
+        );
     }
     // A move: the heading as the theory has it for facing `to`.
     if heading_now.is_some_and(|h| h != bearing) {
         let fluents = state.sorted().into_iter().map(|f| {
-            if f.functor().is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1) {
+            if f.functor()
+                .is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1)
+            {
                 Term::app(&roles.heading, [Term::Int(bearing)])
             } else {
                 f

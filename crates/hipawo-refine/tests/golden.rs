@@ -8,7 +8,8 @@
 //!   FindObject(cup), GotoSpace(s3, s2), Report(cup)]; the robot visits n4, n5, n7, n5, n4.
 //!
 //! The trees keep every decomposition the planner made; a recursive decomposition is
-//! shown flat (the steps of `GotoEntryNode` as one list under it).
+//! shown flat (the steps of `GotoEntryNode` as one list under it). They are golden files
+//! under `tests/snapshots/`; `INSTA_UPDATE=always cargo test` rewrites them.
 
 use hipawo_refine::{Limits, PlanReport, PlannerKind, Status, parse_goal, plan};
 use jah_domain::{WorldModel, load_hierarchy};
@@ -58,66 +59,6 @@ fn visited(r: &PlanReport, start: &str) -> Vec<String> {
     v
 }
 
-const FIGURE_4: &str = r#"Navigate(n8)  [L2]
-  TravelRooms(r2)  [L2]
-    GotoRoom(r1, r2)  [L2]
-      TravelSpaces(s2)  [L1]
-        GotoSpace(s1, s2)  [L1]
-          GoNearestNode(n1)  [L0]
-          GotoEntryNode(s1, n6, s2)  [L0]
-            GoToNode(n1, n2)  [L0]
-              Turn(n2, left, 18)  [L0]
-              Goto(n2, 158)  [L0]
-            GoToNode(n2, n4)  [L0]
-              Turn(n4, right, 36)  [L0]
-              Goto(n4, 158)  [L0]
-            GoToNode(n4, n6)  [L0]
-              Turn(n6, left, 18)  [L0]
-              Goto(n6, 150)  [L0]
-  GotoGoalSpace(n8)  [L2]
-    TravelSpaces(s3)  [L1]
-      GotoSpace(s2, s3)  [L1]
-        GoNearestNode(n6)  [L0]
-        GotoEntryNode(s2, n8, s3)  [L0]
-          GoToNode(n6, n7)  [L0]
-            Turn(n7, left, 45)  [L0]
-            Goto(n7, 141)  [L0]
-          GoToNode(n7, n8)  [L0]
-            Turn(n8, left, 0)  [L0]
-            Goto(n8, 141)  [L0]
-    GotoGoalNode(n8)  [L1]
-      TravelTo(n8)  [L0]
-"#;
-
-const FIGURE_6: &str = r#"FindObjandReport(cup)  [L1]
-  TravelSpaces(s3)  [L1]
-    GotoSpace(s2, s3)  [L1]
-      GoNearestNode(n4)  [L0]
-      GotoEntryNode(s2, n7, s3)  [L0]
-        GoToNode(n4, n5)  [L0]
-          Turn(n5, left, 0)  [L0]
-          Goto(n5, 150)  [L0]
-        GoToNode(n5, n7)  [L0]
-          Turn(n7, left, 0)  [L0]
-          Goto(n7, 150)  [L0]
-  FindObject(cup)  [L1]
-    TravelTo(n7)  [L0]
-    RecgObject(cup)  [L0]
-  TravelSpaces(s2)  [L1]
-    GotoSpace(s3, s2)  [L1]
-      GoNearestNode(n7)  [L0]
-      GotoEntryNode(s3, n5, s2)  [L0]
-        GoToNode(n7, n5)  [L0]
-          Turn(n5, left, 180)  [L0]
-          Goto(n5, 150)  [L0]
-  Report(cup)  [L1]
-    TravelTo(n4)  [L0]
-      GoToNode(n5, n4)  [L0]
-        Turn(n4, left, 0)  [L0]
-        Goto(n4, 150)  [L0]
-    Speak(cup)  [L0]
-"#;
-
 #[test]
 fn figure_4_walk_through() {
     let r = run("navigation", None, "figure4.ron", "At(n8)");
@@ -132,7 +73,7 @@ fn figure_4_walk_through() {
         ["GotoSpace(s1, s2)", "GotoSpace(s2, s3)", "GotoGoalNode(n8)"]
     );
     assert_eq!(visited(&r, "n1"), ["n1", "n2", "n4", "n6", "n7", "n8"]);
-    assert_eq!(tree.text(), FIGURE_4);
+    insta::assert_snapshot!("figure_4_tree", tree.text());
 }
 
 #[test]
@@ -153,7 +94,7 @@ fn figure_6_plan() {
         ]
     );
     assert_eq!(visited(&r, "n4"), ["n4", "n5", "n7", "n5", "n4"]);
-    assert_eq!(tree.text(), FIGURE_6);
+    insta::assert_snapshot!("figure_6_tree", tree.text());
 }
 
 #[test]

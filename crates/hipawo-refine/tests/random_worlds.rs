@@ -3,11 +3,11 @@
 //! the object is reachable.
 
 use hipawo_refine::{Limits, PlannerKind, Status, parse_goal, plan};
+use hipawo_refine::{PlanFile, Validated, Worlds, validate};
 use jah_domain::{Hierarchy, WorldModel, load_hierarchy};
 use petgraph::algo::dijkstra;
 use petgraph::graph::{NodeIndex, UnGraph};
 use std::path::Path;
-use hipawo_refine::{PlanFile, Validated, Worlds, validate};
 use world_model::synthetic::{BuildingParams, building};
 use world_model::world::{CheckedWorld, check_world};
 
@@ -61,7 +61,12 @@ fn shortest_from_start(w: &CheckedWorld) -> Vec<f64> {
 }
 
 /// The plan of `r` checked as `hipawo validate` checks it; it must be valid.
-fn validated(h: &Hierarchy, model: &WorldModel, r: &hipawo_refine::PlanReport, seed: u64) -> Validated {
+fn validated(
+    h: &Hierarchy,
+    model: &WorldModel,
+    r: &hipawo_refine::PlanReport,
+    seed: u64,
+) -> Validated {
     let file = PlanFile::of_report(r, &h.name);
     let worlds = Worlds {
         first: model,

@@ -50,7 +50,12 @@ impl ChangeSet {
     /// `world` with the changes made. Every name must be the world's: an edge's two
     /// nodes, a closed node, a moved object and its node; `text` and `path` (the change
     /// set's) locate the errors.
-    pub fn apply_to(&self, world: &CheckedWorld, text: &str, path: &Path) -> Result<CheckedWorld, FileError> {
+    pub fn apply_to(
+        &self,
+        world: &CheckedWorld,
+        text: &str,
+        path: &Path,
+    ) -> Result<CheckedWorld, FileError> {
         let at = |section: &str, name: &str, message: String| {
             let (line, column) = locate_quoted(text, Some(section), name, 0);
             FileError {
@@ -61,9 +66,9 @@ impl ChangeSet {
             }
         };
         let node = |section: &str, n: &str| {
-            world.node(n).ok_or_else(|| {
-                at(section, n, format!("`{n}` is not a node of the world"))
-            })
+            world
+                .node(n)
+                .ok_or_else(|| at(section, n, format!("`{n}` is not a node of the world")))
         };
         let key = |a: usize, b: usize| (a.min(b), a.max(b));
         let mut blocked = std::collections::BTreeSet::new();
@@ -117,7 +122,9 @@ impl ChangeSet {
             let (ia, ib) = (world.node(a), world.node(b));
             match (ia, ib) {
                 (Some(ia), Some(ib)) => {
-                    !blocked.contains(&key(ia, ib)) && !closed.contains(&ia) && !closed.contains(&ib)
+                    !blocked.contains(&key(ia, ib))
+                        && !closed.contains(&ia)
+                        && !closed.contains(&ib)
                 }
                 _ => true,
             }

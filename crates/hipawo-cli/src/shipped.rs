@@ -30,6 +30,18 @@ pub const FILES: &[(&str, &str)] = shipped![
     "fetch-report-floors/hierarchy.ron",
     "fetch-report-floors/floors.ron",
     "fetch-report-floors/rooms.ron",
+    "tidy/hierarchy.ron",
+    "tidy/rooms.ron",
+    "tidy/spaces.ron",
+    "tidy/nodes.ron",
+    "inspect/hierarchy.ron",
+    "inspect/rooms.ron",
+    "inspect/spaces.ron",
+    "inspect/nodes.ron",
+    "doors/hierarchy.ron",
+    "doors/rooms.ron",
+    "doors/spaces.ron",
+    "doors/nodes.ron",
     "worlds/figure4.ron",
     "worlds/figure6.ron",
 ];
@@ -40,6 +52,9 @@ pub const DOMAINS: &[&str] = &[
     "navigation",
     "deliver",
     "fetch-report-floors",
+    "tidy",
+    "inspect",
+    "doors",
 ];
 
 /// The default domain and world.

@@ -587,9 +587,11 @@ impl<'a> Run<'a> {
 
 /// What a planner abduces at the level of the goal, in the order tried: HiPAWO and CA
 /// compound actions first (every primitive then comes from a decomposition), and when
-/// those give no plan, any action (a detour the decompositions do not write out); if no
-/// compound action establishes a goal literal (`Found(cup)` in fetch-report, whose root
-/// is `FindObjandReport`), any action at once. HP and flat abduce primitives only.
+/// those give no plan, primitive actions (a detour the decompositions do not write out,
+/// found by regression from the goal; a plan of primitives is a plan whatever compound
+/// actions it could have been grouped into); if no compound action establishes a goal
+/// literal (`Found(cup)` in fetch-report, whose root is `FindObjandReport`), any action
+/// at once. HP and flat abduce primitives only.
 pub(crate) fn abduction_modes(theory: &Theory, goal: &Goal, planner: PlannerKind) -> Vec<Abduce> {
     let compound_root = goal.literals.iter().all(|lit| {
         theory.initiators_of(&lit.fluent).iter().any(|&ax| {
@@ -598,7 +600,7 @@ pub(crate) fn abduction_modes(theory: &Theory, goal: &Goal, planner: PlannerKind
     });
     match planner {
         PlannerKind::Hipawo | PlannerKind::Ca if compound_root => {
-            vec![Abduce::Compounds, Abduce::Any]
+            vec![Abduce::Compounds, Abduce::Primitives]
         }
         PlannerKind::Hipawo | PlannerKind::Ca => vec![Abduce::Any],
         PlannerKind::Hp | PlannerKind::Flat => vec![Abduce::Primitives],

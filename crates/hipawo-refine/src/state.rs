@@ -3,9 +3,9 @@
 //! The refinement keeps the robot's L0 state — its node, its heading, and the task
 //! fluents that hold (`Found(cup)`, `Holding(box)`, `Locked(study)`) — and threads it from
 //! one sub-plan to the next. A level's initial state is that state abstracted, for the
-//! fluents the level declares: the robot's node becomes its space, room or floor; an
-//! object's place, where the domain makes it a fluent, becomes that element too; every
-//! other task fluent holds as it does at L0.
+//! fluents the level declares: the robot's node becomes its space, room or floor; every
+//! task fluent holds as it does at L0 (an object's place, where a domain moves objects,
+//! is the node it lies at, at every level).
 
 use ec_logic::{NameKind, Sym, Term, Theory};
 use jah_domain::{Hierarchy, Roles, WorldLevel, WorldModel};
@@ -123,30 +123,11 @@ pub fn abstract_state(
         ));
     }
     for f in &state.fluents {
-        let Some((n, a)) = f.functor() else { continue };
-        if t.kind_of(n, a) != Some(NameKind::Fluent) {
-            continue;
+        if f.functor()
+            .is_some_and(|(n, a)| t.kind_of(n, a) == Some(NameKind::Fluent))
+        {
+            s.push(f.clone());
         }
-        if n.as_str() == roles.object && a == 2 && world != WorldLevel::Nodes {
-            // An object's place, a node at L0: the element it is in here.
-            if let Some(p) = f.args()[1]
-                .as_sym()
-                .and_then(|s| model.levels[0].find_sym(s))
-            {
-                let e = model.element_of(world.index(), p);
-                s.push(Term::App(
-                    n,
-                    [
-                        f.args()[0].clone(),
-                        model.levels[world.index()].terms[e as usize].clone(),
-                    ]
-                    .into_iter()
-                    .collect(),
-                ));
-                continue;
-            }
-        }
-        s.push(f.clone());
     }
     s
 }

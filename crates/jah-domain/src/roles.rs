@@ -14,7 +14,7 @@
 //!     floor: "AtFloor",
 //!     turn: "Turn",          // motion primitives: Turn(N, LR, R), Goto(N, D)
 //!     goto: "Goto",
-//!     object: "ObjectAt",    // ObjectAt(O, E): object O in (or at) element E
+//!     object: "ObjectAt",    // where objects are: a static ObjectAt(O, E), or a fluent
 //! )
 //! ```
 //!
@@ -46,10 +46,10 @@ pub struct Roles {
     pub turn: String,
     /// The primitive that drives the robot to an adjacent node: `Goto(N, D)`.
     pub goto: String,
-    /// The predicate that says where an object is, `ObjectAt(O, E)`: a static of the world
-    /// model where objects stay put, or a fluent where a domain moves them (its initial
-    /// value then comes from the world's objects, and the L0 value is abstracted to each
-    /// level's element).
+    /// The predicate that says where an object is: a static `ObjectAt(O, E)` of the world
+    /// model (E the element of each level the object's node is in) where objects stay
+    /// put, or a fluent `ObjectAt(O, N)` where a domain moves them (N a node at every
+    /// level; its initial value is the world's objects' nodes).
     pub object: String,
 }
 

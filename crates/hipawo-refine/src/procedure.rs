@@ -462,7 +462,7 @@ impl<'a> Run<'a> {
         }
     }
 
-    fn config(&self, abduce: Abduce, what: &str) -> Result<Config, Fail> {
+    fn config(&self, abduce: Abduce, max_depth: usize, what: &str) -> Result<Config, Fail> {
         let timeout = match self.deadline {
             Some(d) => {
                 let now = Instant::now();
@@ -479,7 +479,7 @@ impl<'a> Run<'a> {
             None => None,
         };
         Ok(Config {
-            max_depth: self.limits.max_depth,
+            max_depth: max_depth.min(self.limits.max_depth),
             timeout,
             max_steps,
             abduce,
@@ -509,18 +509,19 @@ impl<'a> Run<'a> {
         )
     }
 
-    /// One AEC call, refusing the plans in `tried`. `what` names the (sub-)problem, for
-    /// messages: the call's number is added.
+    /// One AEC call, refusing the plans in `tried`, abducing `abduce` and at most
+    /// `max_depth` events (at most the request's bound). `what` names the (sub-)problem,
+    /// for messages: the call's number is added.
     pub fn solve(
         &mut self,
         theory: &Theory,
         problem: &Problem,
-        abduce: Abduce,
+        (abduce, max_depth): (Abduce, usize),
         what: &str,
         tried: &FxHashSet<Vec<Term>>,
     ) -> Result<Plan, Fail> {
         let what = format!("{what} (sub-problem {})", self.stats.subproblems);
-        let config = self.config(abduce, &what)?;
+        let config = self.config(abduce, max_depth, &what)?;
         let (outcome, stats) = Planner::new(theory, config).plan_with(problem, &mut |p| {
             tried.is_empty() || !tried.contains(&p.primitives())
         });

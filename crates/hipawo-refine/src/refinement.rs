@@ -113,11 +113,35 @@ impl Run<'_> {
         } else {
             Vec::new()
         };
-        for order in &orders {
+        if !orders.is_empty() {
+            // A proof that the literals together cannot be reached, before any order is
+            // tried.
+            let all: Vec<usize> = (0..literals).collect();
+            let search = self.level_search(level, &all, start, true)?;
+            if search.level > 0
+                && let Some(f) = self.unreachable(&search)
+            {
+                return Err(f);
+            }
+        }
+        for (i, order) in orders.iter().enumerate() {
             self.sites = order.iter().flat_map(|&l| goal.sites[l].clone()).collect();
-            match self.one_after_another(order, start, level, refine) {
+            // Each order gets a share of the time left, so that planning the literals
+            // together keeps one too.
+            let deadline = self.deadline;
+            if let Some(d) = deadline {
+                let left = d.saturating_duration_since(std::time::Instant::now());
+                let share = left / (orders.len() - i + 1) as u32;
+                self.deadline = Some(std::time::Instant::now() + share);
+            }
+            let tried = self.one_after_another(order, start, level, refine);
+            self.deadline = deadline;
+            match tried {
                 Ok(s) => return Ok(s),
-                Err(f) if f.stop => return Err(f),
+                Err(f) if f.stop && f.budget.as_deref() != Some("time") => return Err(f),
+                Err(f) if f.stop && deadline.is_none_or(|d| std::time::Instant::now() >= d) => {
+                    return Err(f);
+                }
                 Err(_) => {}
             }
         }
@@ -302,7 +326,14 @@ impl Run<'_> {
             {
                 return Err(f);
             }
-            match self.solve(&s.theory, &s.problem, mode, &s.what, &s.tried) {
+            // Compound actions alone: one abduced per goal literal (a compound action
+            // that could establish its own guard would otherwise go on forever).
+            let depth = if mode == Abduce::Compounds {
+                s.problem.goal.len()
+            } else {
+                usize::MAX
+            };
+            match self.solve(&s.theory, &s.problem, (mode, depth), &s.what, &s.tried) {
                 Ok(plan) => {
                     s.tried.insert(plan.primitives());
                     return Ok(Some(plan));
@@ -463,7 +494,8 @@ impl Run<'_> {
         let mut last: Option<Fail> = None;
         loop {
             let id = self.stats.subproblems as u32;
-            let plan = match self.solve(&sub_theory, &problem, abduce, &what, &tried) {
+            let plan = match self.solve(&sub_theory, &problem, (abduce, usize::MAX), &what, &tried)
+            {
                 Ok(p) => p,
                 Err(mut f) => {
                     if let Some(l) = last.filter(|_| !f.stop) {

@@ -32,8 +32,10 @@ use ec_logic::{GoalLiteral, NameKind, Problem, Term, Theory};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 /// Work allowed to relaxed reachability before it gives up (candidate fluents and static
-/// proof steps).
+/// proof steps): when a search has failed, and up front for a goal of several literals
+/// (before any order of them is tried; kept small, as a plan is the likelier answer).
 const REACHABILITY_WORK: u64 = 2_000_000;
+const REACHABILITY_WORK_UP_FRONT: u64 = 100_000;
 
 /// The search of one level for a goal, asked for one plan after another.
 struct LevelSearch {
@@ -119,7 +121,7 @@ impl Run<'_> {
             let all: Vec<usize> = (0..literals).collect();
             let search = self.level_search(level, &all, start, true)?;
             if search.level > 0
-                && let Some(f) = self.unreachable(&search)
+                && let Some(f) = self.unreachable(&search, REACHABILITY_WORK_UP_FRONT)
             {
                 return Err(f);
             }
@@ -322,7 +324,7 @@ impl Run<'_> {
                 && mode != Abduce::Compounds
                 && s.tried.is_empty()
                 && (s.level > 0 || s.mode > 0)
-                && let Some(f) = self.unreachable(s)
+                && let Some(f) = self.unreachable(s, REACHABILITY_WORK)
             {
                 return Err(f);
             }
@@ -349,10 +351,11 @@ impl Run<'_> {
         Ok(None)
     }
 
-    /// A proof that `s`'s goal is unreachable, when relaxed reachability has one.
-    fn unreachable(&mut self, s: &LevelSearch) -> Option<Fail> {
+    /// A proof that `s`'s goal is unreachable, when relaxed reachability finds one within
+    /// `work`.
+    fn unreachable(&mut self, s: &LevelSearch, work: u64) -> Option<Fail> {
         let effort = Effort {
-            work: REACHABILITY_WORK,
+            work,
             deadline: self.deadline,
         };
         match relaxed_reachability(&s.theory, &s.problem.initially, &s.problem.goal, effort) {

@@ -112,3 +112,57 @@ fn expansions_are_deterministic() {
     assert_eq!(a.stats.expansions, b.stats.expansions);
     assert_eq!(a.primitives, b.primitives);
 }
+
+/// The plans of the new domains on the shipped house, as golden trees: several goals in
+/// the order the planner chose (tidy, inspect) and the detour through two locked rooms
+/// (doors).
+#[test]
+fn plans_of_the_task_domains() {
+    for (name, domain, world, goal) in [
+        (
+            "tidy_tree",
+            "tidy",
+            "house.ron",
+            "ObjectAt(cup, h1), ObjectAt(book, k1)",
+        ),
+        (
+            "inspect_tree",
+            "inspect",
+            "house.ron",
+            "Inspected(cup), Inspected(book), Inspected(plate)",
+        ),
+        ("doors_tree", "doors", "locked-house.ron", "Reported(cup)"),
+    ] {
+        let r = run(domain, None, world, goal);
+        insta::assert_snapshot!(name, r.tree.as_ref().unwrap().text());
+    }
+}
+
+/// The tree's leaves are the primitives, in execution order, whatever the plan's shape.
+#[test]
+fn tree_leaves_are_the_primitives_in_order() {
+    fn leaves(t: &hipawo_refine::TreeNode, out: &mut Vec<String>) {
+        if t.primitive {
+            out.push(t.action.to_string());
+        }
+        for c in &t.children {
+            leaves(c, out);
+        }
+    }
+    for (domain, world, goal) in [
+        ("fetch-report", "figure6.ron", "Reported(cup)"),
+        ("doors", "locked-house.ron", "Reported(cup)"),
+        (
+            "inspect",
+            "house.ron",
+            "Inspected(cup), Inspected(book), Inspected(plate)",
+        ),
+        ("tidy", "house.ron", "ObjectAt(cup, h1), ObjectAt(book, k1)"),
+    ] {
+        let r = run(domain, None, world, goal);
+        let mut got = Vec::new();
+        leaves(r.tree.as_ref().unwrap(), &mut got);
+        let want: Vec<String> = r.primitives.iter().map(|p| p.to_string()).collect();
+        assert_eq!(got, want, "{domain}");
+    }
+}

@@ -332,3 +332,41 @@ pub fn normalise(p: &Path) -> PathBuf {
     }
     out.iter().collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MANIFEST: &str = r#"(levels: [(world: nodes, theories: ["nodes.ron"])])"#;
+
+    fn load(theory: &str) -> Result<Hierarchy, FileError> {
+        let files = [
+            ("d/hierarchy.ron", MANIFEST.to_owned()),
+            ("d/nodes.ron", theory.to_owned()),
+        ];
+        load_hierarchy_with(Path::new("d/hierarchy.ron"), &|p: &Path| {
+            files
+                .iter()
+                .find(|(f, _)| Path::new(f) == p)
+                .map(|(_, t)| t.clone())
+                .ok_or_else(|| FileError::whole(p, "no such file"))
+        })
+    }
+
+    #[test]
+    fn a_level_files_initial_fluents_hold_and_its_goal_is_refused() {
+        let h = load(r#"(fluents: ["Lit(lamp)"], initially: ["Lit(lamp)"])"#).unwrap();
+        let lit = ec_logic::Term::app("Lit", [ec_logic::Term::sym("lamp")]);
+        assert_eq!(h.levels[0].theory.initially, [lit]);
+        let e = load("(fluents: [\"Lit(lamp)\"],\n goal: [\"Lit(lamp)\"])").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 9), "{e}");
+        assert!(e.message.contains("the goal is the request's"), "{e}");
+        assert!(e.to_string().starts_with("d/nodes.ron:2:9: "), "{e}");
+    }
+
+    #[test]
+    fn a_domain_is_a_folder_or_its_manifest() {
+        let e = load_hierarchy(Path::new("Cargo.toml")).unwrap_err();
+        assert!(e.message.contains("a domain is a folder"), "{e}");
+    }
+}

@@ -1,0 +1,302 @@
+//! `hipawo plan` and `hipawo validate` on tasks beyond the paper's: several goals, fluents
+//! that already hold, a start elsewhere, impossible tasks, world statements the domain
+//! cannot take, change sets.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn hipawo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hipawo"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn repo(rel: &str) -> String {
+    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel);
+    p.to_string_lossy().into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hipawo-tasks-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "not JSON ({e}): {}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+fn text(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr)
+}
+
+/// Plans with `args` (JSON), then validates the plan on `world` (with `extra` options).
+fn plan_and_validate(world: &str, args: &[&str], extra: &[&str]) -> Value {
+    let mut all = vec!["plan", "--world", world, "--format", "json"];
+    all.extend_from_slice(args);
+    let out = hipawo(&all);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    let v = json(&out);
+    let file = temp_dir("validate").join(format!("{}.json", args.join("_").len()));
+    std::fs::write(&file, &out.stdout).unwrap();
+    let mut check = vec![
+        "validate",
+        "--world",
+        world,
+        "--plan",
+        file.to_str().unwrap(),
+    ];
+    check.extend_from_slice(extra);
+    let out = hipawo(&check);
+    assert_eq!(out.status.code(), Some(0), "{args:?}: {}", text(&out));
+    v
+}
+
+#[test]
+fn several_goals_repeated_or_separated_by_commas() {
+    let world = repo("domains/worlds/house.ron");
+    for goal_args in [
+        vec!["--goal", "Inspected(cup)", "--goal", "Inspected(book)"],
+        vec!["--goal", "Inspected(cup), Inspected(book)"],
+    ] {
+        let mut args = vec!["--domain", "inspect"];
+        args.extend(goal_args);
+        let v = plan_and_validate(&world, &args, &[]);
+        assert_eq!(v["goal"], "Inspected(cup), Inspected(book)");
+        assert_eq!(
+            v["goals"],
+            serde_json::json!(["Inspected(cup)", "Inspected(book)"])
+        );
+        assert_eq!(v["domain"], "inspect");
+    }
+}
+
+#[test]
+fn fluents_that_hold_and_a_start_elsewhere() {
+    let world = repo("domains/worlds/figure6.ron");
+    // The cup was found already: only the way back and the report are left.
+    let v = plan_and_validate(
+        &world,
+        &[
+            "--goal",
+            "Reported(cup)",
+            "--holds",
+            "Found(cup)",
+            "--from",
+            "n7:180",
+        ],
+        &[],
+    );
+    assert_eq!(v["holds"], serde_json::json!(["Found(cup)"]));
+    assert_eq!(
+        v["from"],
+        serde_json::json!({"node": "n7", "heading": 180.0})
+    );
+    let actions: Vec<&str> = v["primitives"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["action"].as_str().unwrap())
+        .collect();
+    assert!(!actions.contains(&"RecgObject"), "{actions:?}");
+    assert_eq!(actions.last(), Some(&"Speak"));
+    // Facing n5 from n7 (heading 180): the first move needs no turn.
+    assert_eq!(v["primitives"][0]["action"], "Goto");
+    // A bad --from, a bad --holds: exit 2.
+    for (option, value, message) in [
+        ("--from", "n99", "`n99` is not a node of the world"),
+        ("--from", "n7:east", "`east` is not a heading"),
+        ("--holds", "Found(cup", "closing `)`"),
+        ("--holds", "Flying(cup)", "declares a fluent `Flying/1`"),
+    ] {
+        let out = hipawo(&[
+            "plan",
+            "--world",
+            &world,
+            "--goal",
+            "Reported(cup)",
+            option,
+            value,
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{option} {value}");
+        assert!(
+            text(&out).contains(message),
+            "{option} {value}: {}",
+            text(&out)
+        );
+    }
+}
+
+#[test]
+fn impossible_tasks_end_with_exit_1_and_no_plan() {
+    let dir = temp_dir("impossible");
+    // The key to the study lies in the study.
+    let locked = std::fs::read_to_string(repo("domains/worlds/locked-house.ron"))
+        .unwrap()
+        .replace(
+            "(name: \"key2\", node: \"t2\")",
+            "(name: \"key2\", node: \"s1\")",
+        );
+    let world = dir.join("behind.ron");
+    std::fs::write(&world, locked).unwrap();
+    let out = hipawo(&[
+        "plan",
+        "--world",
+        world.to_str().unwrap(),
+        "--domain",
+        "doors",
+        "--goal",
+        "Reported(cup)",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+    let v = json(&out);
+    assert_eq!(v["status"], "no_plan");
+    assert_eq!(v["primitives"], serde_json::json!([]));
+    // One object wanted at two places: the budget ends it.
+    let out = hipawo(&[
+        "plan",
+        "--world",
+        &repo("domains/worlds/house.ron"),
+        "--domain",
+        "tidy",
+        "--goal",
+        "ObjectAt(cup, h1), ObjectAt(cup, k1)",
+        "--timeout-ms",
+        "500",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+    let v = json(&out);
+    assert_eq!(v["status"], "budget_exhausted");
+    assert_eq!(v["budget"], "time");
+    assert!(v["reason"].as_str().unwrap().contains("at level L"), "{v}");
+}
+
+#[test]
+fn world_statements_the_domain_cannot_take_are_refused() {
+    // Locked rooms for a domain without locks: its plan would walk through them.
+    let out = hipawo(&[
+        "plan",
+        "--world",
+        &repo("domains/worlds/locked-house.ron"),
+        "--goal",
+        "Reported(cup)",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let t = text(&out);
+    assert!(t.contains("locked-house.ron:51:17: `Locked(store)`"), "{t}");
+    assert!(
+        t.contains("no level of domain `fetch-report` declares a fluent `Locked/1`"),
+        "{t}"
+    );
+}
+
+#[test]
+fn change_sets_apply_to_the_world_as_it_is_read() {
+    let dir = temp_dir("changes");
+    let changes = dir.join("c.json");
+    // The hall is cut between its two spaces; the cup moved to the kitchen.
+    std::fs::write(
+        &changes,
+        r#"{"blocked_edges": [["h3", "h4"]], "moved_objects": {"book": "k3"}}"#,
+    )
+    .unwrap();
+    let world = repo("domains/worlds/house.ron");
+    let changed = dir.join("w2.json");
+    let out = hipawo(&[
+        "world",
+        "apply",
+        "--world",
+        &world,
+        "--changes",
+        changes.to_str().unwrap(),
+        "--out",
+        changed.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    let w: Value = serde_json::from_str(&std::fs::read_to_string(&changed).unwrap()).unwrap();
+    let edges = w["edges"].as_array().unwrap();
+    assert!(!edges.contains(&serde_json::json!(["h3", "h4"])));
+    assert!(
+        w["objects"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!({"name": "book", "node": "k3"}))
+    );
+    // The same through --changes: the book found in the kitchen, validated on the
+    // changed world.
+    let v = plan_and_validate(
+        &world,
+        &[
+            "--domain",
+            "inspect",
+            "--goal",
+            "Inspected(book)",
+            "--changes",
+            changes.to_str().unwrap(),
+        ],
+        &["--changes", changes.to_str().unwrap()],
+    );
+    let gotos: Vec<&str> = v["primitives"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["action"] == "Goto")
+        .map(|p| p["args"][0].as_str().unwrap())
+        .collect();
+    assert_eq!(gotos.last(), Some(&"k3"));
+    // Names the world does not have: exit 2 at the change set's line and column.
+    std::fs::write(&changes, "{\"blocked_edges\": [[\"h3\", \"h9\"]]}").unwrap();
+    let out = hipawo(&[
+        "world",
+        "show",
+        "--world",
+        &world,
+        "--changes",
+        changes.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out).contains("c.json:1:27: `h9` is not a node of the world"),
+        "{}",
+        text(&out)
+    );
+}
+
+#[test]
+fn a_domain_is_a_folder_or_its_manifest() {
+    let out = hipawo(&[
+        "plan",
+        "--goal",
+        "Reported(cup)",
+        "--domain",
+        &repo("domains/fetch-report/rooms.ron"),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out).contains("a domain is a folder holding `hierarchy.ron`"),
+        "{}",
+        text(&out)
+    );
+    let out = hipawo(&[
+        "plan",
+        "--goal",
+        "Reported(cup)",
+        "--domain",
+        &repo("domains/fetch-report/hierarchy.ron"),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+}

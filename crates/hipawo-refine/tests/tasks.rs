@@ -298,3 +298,42 @@ fn validation_refuses_broken_plans_of_any_domain() {
         assert!(e.message.contains(extra), "{d}: {e}");
     }
 }
+
+/// Every shipped domain's plans validate, whichever planner made them.
+#[test]
+fn every_shipped_domain_and_planner_gives_plans_that_validate() {
+    let floors = {
+        let p = world_model::synthetic::BuildingParams {
+            rooms: (2, 2),
+            room_nodes: (3, 3),
+            floors: 2,
+            seed: 5,
+            ..Default::default()
+        };
+        check_world(world_model::synthetic::building(&p), "floors").unwrap()
+    };
+    let cases: [(&str, CheckedWorld, &str); 7] = [
+        ("navigation", world("figure4.ron"), "At(n8)"),
+        ("fetch-report", world("figure6.ron"), "Reported(cup)"),
+        ("deliver", world("figure6.ron"), "Delivered(book, n9)"),
+        ("fetch-report-floors", floors, "Reported(cup)"),
+        ("tidy", world("house.ron"), "ObjectAt(plate, h2)"),
+        ("inspect", world("house.ron"), "Inspected(vase), Inspected(plate)"),
+        ("doors", one_lock(), "Reported(cup)"),
+    ];
+    let mut found = 0;
+    for (d, w, goal) in cases {
+        let h = domain(d, None);
+        for planner in [PlannerKind::Hipawo, PlannerKind::Hp, PlannerKind::Ca, PlannerKind::Flat] {
+            let (r, model) = run(&h, &w, goal, planner, Duration::from_secs(2));
+            if matches!(planner, PlannerKind::Hipawo | PlannerKind::Hp) {
+                assert_eq!(r.status, Status::Found, "{d} {planner:?}: {:?}", r.reason);
+            }
+            if r.status == Status::Found {
+                found += 1;
+                check(&h, &model, &r).unwrap_or_else(|e| panic!("{d} {planner:?}: {e}"));
+            }
+        }
+    }
+    assert!(found >= 20, "{found} plans");
+}

@@ -43,8 +43,8 @@
 
 pub mod plan;
 pub mod reachability;
-pub mod residue;
-pub mod search;
+mod residue;
+mod search;
 
 pub use plan::{Budget, Outcome, Plan, PlanEvent, Stats};
 pub use reachability::{Effort, Reachability, relaxed_reachability};

@@ -383,6 +383,7 @@ impl Residue {
     }
 
     /// Number of time points, `START` and `END` included.
+    #[cfg(test)]
     pub fn time_count(&self) -> usize {
         self.head.len()
     }

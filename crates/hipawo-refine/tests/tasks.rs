@@ -318,13 +318,22 @@ fn every_shipped_domain_and_planner_gives_plans_that_validate() {
         ("deliver", world("figure6.ron"), "Delivered(book, n9)"),
         ("fetch-report-floors", floors, "Reported(cup)"),
         ("tidy", world("house.ron"), "ObjectAt(plate, h2)"),
-        ("inspect", world("house.ron"), "Inspected(vase), Inspected(plate)"),
+        (
+            "inspect",
+            world("house.ron"),
+            "Inspected(vase), Inspected(plate)",
+        ),
         ("doors", one_lock(), "Reported(cup)"),
     ];
     let mut found = 0;
     for (d, w, goal) in cases {
         let h = domain(d, None);
-        for planner in [PlannerKind::Hipawo, PlannerKind::Hp, PlannerKind::Ca, PlannerKind::Flat] {
+        for planner in [
+            PlannerKind::Hipawo,
+            PlannerKind::Hp,
+            PlannerKind::Ca,
+            PlannerKind::Flat,
+        ] {
             let (r, model) = run(&h, &w, goal, planner, Duration::from_secs(2));
             if matches!(planner, PlannerKind::Hipawo | PlannerKind::Hp) {
                 assert_eq!(r.status, Status::Found, "{d} {planner:?}: {:?}", r.reason);

@@ -1,0 +1,229 @@
+//! The alternatives of a goal: for a `HoldsAt` goal the events that may establish it
+//! (reused, initial, abduced), for a static atom its solutions, for a compound event its
+//! definitions, for a threat the orderings that resolve it.
+
+use super::*;
+
+/// What the alternatives of one `HoldsAt` goal are listed for.
+struct HoldsQuery<'q> {
+    fluent: &'q Term,
+    positive: bool,
+    /// The goal's time point, if it has one yet.
+    time: Option<TimePoint>,
+    functor: Functor,
+    /// The fluent's number among the ground terms, when it is ground under the bindings.
+    ground: Option<u32>,
+}
+
+impl<'a> Search<'a> {
+    pub(super) fn alternatives(&mut self, goal: &Goal) -> Alts<'a> {
+        match goal {
+            Goal::HoldsAt {
+                fluent,
+                time,
+                positive,
+            } => self.holds_alternatives(fluent, *time, *positive),
+            Goal::Static(static_goal @ StaticGoal::Atom(atom, true)) => {
+                self.static_solutions(static_goal, atom)
+            }
+            Goal::Refine(e) => Alts::Axioms(
+                self.theory
+                    .decompositions_of(&self.residue.events[*e as usize].action),
+            ),
+            Goal::Resolve(e, l) => {
+                if !self.threat(*e, *l).is_threat() {
+                    Alts::One
+                } else {
+                    // An ordering that would make a cycle is not listed.
+                    let at = self.residue.events[*e as usize].end;
+                    let link = &self.residue.links[*l as usize];
+                    Alts::Orders {
+                        demote: self.residue.can_order(at, link.from),
+                        promote: self.residue.can_order(link.to, at),
+                    }
+                }
+            }
+            _ => Alts::One,
+        }
+    }
+
+    /// A `HoldsAt` goal's alternatives, in order: the events already in the plan that may
+    /// establish it (most recent first), the initial state, new events.
+    fn holds_alternatives(&mut self, fluent: &Term, time: TimeArg, positive: bool) -> Alts<'a> {
+        // The goal is not in `self` (see `round`): only a bound variable's value, which
+        // lives in the bindings, is copied out.
+        let bound;
+        let fluent = match fluent {
+            Term::Var(_) => {
+                bound = self.bindings.deref(fluent).clone();
+                &bound
+            }
+            f => f,
+        };
+        let first = self.holds_alts.len();
+        let mut alts = std::mem::take(&mut self.holds_alts);
+        let goal_time = self.time_now(time);
+        let axioms = if goal_time == Some(TimePoint::START) {
+            Rc::from(Vec::new())
+        } else {
+            self.establishers(fluent, positive)
+        };
+        let q = HoldsQuery {
+            fluent,
+            positive,
+            time: goal_time,
+            functor: fluent.functor(),
+            ground: self.term_ids.id(fluent, &self.bindings),
+        };
+        self.reusable_events(&q, &axioms, &mut alts);
+        self.initial_alternative(&q, &mut alts);
+        self.new_events(&axioms, &mut alts);
+        self.holds_alts = alts;
+        Alts::Holds {
+            start: first as u32,
+            len: (self.holds_alts.len() - first) as u32,
+        }
+    }
+
+    /// The events of the plan that may establish `q`'s fluent by one of `axioms`, most
+    /// recent first: it is the likeliest not to be clipped before the goal's time. Reuse
+    /// adds no event, so the order among these alternatives does not change a plan's
+    /// length.
+    fn reusable_events(&mut self, q: &HoldsQuery, axioms: &[usize], alts: &mut Vec<HoldsAlt>) {
+        // The action each establishing axiom is about.
+        let by_action: smallvec::SmallVec<[(usize, Functor); 4]> = axioms
+            .iter()
+            .map(|&ax| (ax, self.theory.effects[ax].action.functor()))
+            .collect();
+        self.work += self.residue.events.len() as u64;
+        for e in (0..self.residue.events.len() as EventId).rev() {
+            let ev = &self.residue.events[e as usize];
+            if let Some(id) = q.ground
+                && !ev.may_touch(q.positive, id)
+            {
+                // A ground event whose effects do not include the fluent.
+                continue;
+            }
+            if let Some(t) = q.time {
+                // An event ordered after the goal's time cannot be ordered before it (the
+                // alternative would fail at its ordering, binding nothing).
+                if t == ev.end || t == ev.start || self.residue.precedes(t, ev.end) {
+                    continue;
+                }
+            }
+            // A ground event's effects are known: skip it unless one may match.
+            if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open) {
+                let (list, ids) = if q.positive {
+                    (&fx.initiates, &fx.initiates_ids)
+                } else {
+                    (&fx.terminates, &fx.terminates_ids)
+                };
+                let may_match = match q.ground {
+                    Some(id) => ids.contains(&id),
+                    None => list.iter().any(|f| f.functor() == q.functor),
+                };
+                if !may_match {
+                    continue;
+                }
+            }
+            let action = self.bindings.deref(&ev.action).functor();
+            for &(ax, about) in &by_action {
+                if about == action {
+                    alts.push(HoldsAlt::Reuse(e, ax));
+                }
+            }
+        }
+    }
+
+    /// The initial state's alternatives: each initial fluent that may be `q`'s fluent;
+    /// for `not F`, the closed world's (no initial fluent unifies).
+    fn initial_alternative(&mut self, q: &HoldsQuery, alts: &mut Vec<HoldsAlt>) {
+        if q.positive {
+            for (i, f) in self.initially.iter().enumerate() {
+                // A ground fluent is only itself (initial fluents are ground as a rule; one
+                // that is not is tried by unification).
+                let may_be = if q.ground.is_some() && f.is_ground() {
+                    self.bindings.is_resolved_form(f, q.fluent)
+                } else {
+                    f.functor() == q.functor || matches!(q.fluent, Term::Var(_))
+                };
+                if may_be {
+                    alts.push(HoldsAlt::Initially(i));
+                }
+            }
+        } else {
+            let m = self.bindings.mark();
+            let any = self.initially.iter().any(|f| {
+                let u = self.bindings.unify(q.fluent, f);
+                self.bindings.undo(m);
+                u
+            });
+            if !any {
+                alts.push(HoldsAlt::Initially(usize::MAX));
+            }
+        }
+    }
+
+    /// A new event for each of `axioms` whose action the configuration lets the search
+    /// abduce. At the depth bound no event can be abduced: the round is cut there (it is
+    /// to be tried again deeper), and the alternatives are not listed.
+    fn new_events(&mut self, axioms: &[usize], alts: &mut Vec<HoldsAlt>) {
+        let wanted = match self.config.abduce {
+            Abduce::Any => None,
+            Abduce::Primitives => Some(ActionKind::Primitive),
+            Abduce::Compounds => Some(ActionKind::Compound),
+        };
+        let at_bound = self.residue.abduced() >= self.bound;
+        for &ax in axioms {
+            let action = &self.theory.effects[ax].action;
+            if wanted.is_none_or(|k| self.theory.action_kind(action) == Some(k)) {
+                if at_bound {
+                    self.hit_depth = true;
+                } else {
+                    alts.push(HoldsAlt::New(ax));
+                }
+            }
+        }
+    }
+
+    /// A static atom's solutions: its open variables, then their values for each
+    /// solution (the proof follows the atom's bindings).
+    fn static_solutions(&mut self, static_goal: &StaticGoal, atom: &Term) -> Alts<'a> {
+        let start = self.solutions.len();
+        let mut out = std::mem::take(&mut self.solutions);
+        self.bindings.for_each_unbound(atom, &mut |v| {
+            let t = Term::Var(v);
+            if !out[start..].contains(&t) {
+                out.push(t);
+            }
+        });
+        let vars = out.len() - start;
+        let mut count = 0u32;
+        let mut steps = 0;
+        let r = self.theory.statics.solve(
+            std::slice::from_ref(static_goal),
+            &mut self.bindings,
+            StaticLimits::default(),
+            &mut steps,
+            &mut |b| {
+                for k in start..start + vars {
+                    let value = b.resolve(&out[k]);
+                    out.push(value);
+                }
+                count += 1;
+                Flow::Continue
+            },
+        );
+        self.solutions = out;
+        self.stats.resolution_steps += steps;
+        self.work += steps;
+        if r.is_err() {
+            count = 0;
+        }
+        Alts::Solutions {
+            start: start as u32,
+            vars: vars as u32,
+            count,
+        }
+    }
+}

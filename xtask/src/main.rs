@@ -121,7 +121,7 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
         ("ipa_freiburg79", "Freiburg79_scan_furnitures.png"),
     ] {
         let dir = maps.join(name);
-        let truth = seg::load_label_image(&dir.join("gt_labels.png"))?;
+        let truth = world_abstraction::labels::load_label_image(&dir.join("gt_labels.png"))?;
         let plain = load_map(&dir.join("map.yaml")).map_err(|e| e.to_string())?;
         let mut furn = load_image(&dir.join(furnished), Mode::Trinary, false, 0.0197, 0.0197)
             .map_err(|e| e.to_string())?;
@@ -140,7 +140,7 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
                 &skeleton,
                 &seg::SegmentationParams::default(),
             );
-            let s = seg::score(&labels, &truth);
+            let s = world_abstraction::scoring::score(&labels, &truth);
             if per_room {
                 // To stderr: each room's recall, and the share of the rooms' pixels that
                 // are free (a furnished map's furniture counts against every segmentation's

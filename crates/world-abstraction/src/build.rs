@@ -10,8 +10,9 @@
 
 use crate::distance::DistanceField;
 use crate::gvd::{self, CellSet, GvdParams};
+use crate::labels::Labels;
 use crate::occupancy::OccupancyGrid;
-use crate::segmentation::{Labels, SegmentationParams, segment_rooms};
+use crate::segmentation::{SegmentationParams, segment_rooms};
 use crate::semantics::Semantics;
 use crate::topology::{NodeGraph, topology_of};
 use std::collections::BTreeMap;

@@ -7,7 +7,7 @@
 //! robot radius as clearance; [`topology`] the L0 node graph (junctions, dead ends, nodes
 //! along long edges; edges with length, bearing and clearance); [`segmentation`] rooms by
 //! Voronoi critical points, regions of alike width ([`thickness`]) and openings in walls
-//! ([`wall_ends`]); [`semantics`] spaces and objects from a named-regions file;
+//! ([`wall_ends`]), into [`labels`], scored against a ground truth by [`scoring`]; [`semantics`] spaces and objects from a named-regions file;
 //! [`build`] the world model with entry nodes, as a `world_model::world::World`;
 //! [`picture`] SVG and PNG pictures. The world file and its forms are the
 //! `world-model` crate's.
@@ -44,9 +44,11 @@
 pub mod build;
 pub mod distance;
 pub mod gvd;
+pub mod labels;
 pub mod occupancy;
 pub mod picture;
 pub mod scene;
+pub mod scoring;
 pub mod segmentation;
 pub mod semantics;
 pub mod thickness;

@@ -30,7 +30,7 @@ pub fn map_png(grid: &OccupancyGrid) -> Vec<u8> {
 /// A room segmentation as a colour PNG: each region its own colour (the same label gives
 /// the same colour on every run), occupied cells black, unknown grey, free cells outside
 /// every region white; image row 0 at the top.
-pub fn labels_png(grid: &OccupancyGrid, labels: &crate::segmentation::Labels) -> Vec<u8> {
+pub fn labels_png(grid: &OccupancyGrid, labels: &crate::labels::Labels) -> Vec<u8> {
     let (w, h) = (grid.width(), grid.height());
     let mut img = image::RgbImage::new(w as u32, h as u32);
     for y in 0..h {

@@ -1,4 +1,5 @@
-//! Room segmentation by Voronoi critical points, and its scoring against a ground truth.
+//! Room segmentation by Voronoi critical points (its scoring against a ground truth is
+//! [`crate::scoring`]).
 //!
 //! A *critical point* is a GVD cell whose clearance is the least of all GVD cells within
 //! [`SegmentationParams::window`] along the skeleton, no more than half a door
@@ -20,11 +21,11 @@
 
 use crate::distance::DistanceField;
 use crate::gvd::{CellSet, NEIGHBOURS8};
+use crate::labels::Labels;
 use crate::occupancy::{OccupancyGrid, neighbours4};
 use crate::thickness;
 use crate::wall_ends;
 use rustc_hash::FxHashMap;
-use std::collections::HashMap;
 
 /// Parameters of the segmentation.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -77,97 +78,6 @@ impl Default for SegmentationParams {
             side_corridors: true,
         }
     }
-}
-
-/// A labelling of the grid's cells: 0 outside every region, 1.. a region.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Labels {
-    width: usize,
-    height: usize,
-    labels: Vec<u32>,
-    count: u32,
-}
-
-impl Labels {
-    /// Width of the grid.
-    pub fn width(&self) -> usize {
-        self.width
-    }
-
-    /// Height of the grid.
-    pub fn height(&self) -> usize {
-        self.height
-    }
-
-    /// The label of cell `(x, y)` (row 0 at the bottom).
-    pub fn get(&self, x: usize, y: usize) -> u32 {
-        self.labels[y * self.width + x]
-    }
-
-    /// Number of regions; labels run from 1 to this.
-    pub fn count(&self) -> u32 {
-        self.count
-    }
-
-    /// From a raw row-major array (row 0 at the bottom); labels are renumbered 1.. in
-    /// order of first appearance.
-    ///
-    /// # Panics
-    ///
-    /// If `raw` does not hold `width × height` labels.
-    pub fn from_raw(width: usize, height: usize, raw: &[u32]) -> Labels {
-        Labels::from_vec(width, height, raw.to_vec())
-    }
-
-    /// As [`Labels::from_raw`], renumbering the array in place.
-    ///
-    /// # Panics
-    ///
-    /// If `labels` does not hold `width × height` labels.
-    pub fn from_vec(width: usize, height: usize, mut labels: Vec<u32>) -> Labels {
-        assert_eq!(labels.len(), width * height, "a label for each cell");
-        // A table from raw label to new one when the raw labels are small (they count
-        // regions), a hash map otherwise.
-        let top = labels.iter().copied().max().unwrap_or(0) as usize;
-        let mut count = 0u32;
-        if top <= 4 * labels.len() + 1024 {
-            let mut table = vec![0u32; top + 1];
-            for l in labels.iter_mut().filter(|l| **l != 0) {
-                let t = &mut table[*l as usize];
-                if *t == 0 {
-                    count += 1;
-                    *t = count;
-                }
-                *l = *t;
-            }
-        } else {
-            let mut map = HashMap::new();
-            for l in labels.iter_mut().filter(|l| **l != 0) {
-                let next = map.len() as u32 + 1;
-                *l = *map.entry(*l).or_insert(next);
-            }
-            count = map.len() as u32;
-        }
-        Labels {
-            width,
-            height,
-            count,
-            labels,
-        }
-    }
-}
-
-/// Reads a label image (8- or 16-bit grey, 0 = no room; row 0 at the top, as images are).
-pub fn load_label_image(path: &std::path::Path) -> Result<Labels, String> {
-    let img = image::open(path)
-        .map_err(|e| format!("{}: {e}", path.display()))?
-        .into_luma16();
-    let (w, h) = (img.width() as usize, img.height() as usize);
-    let mut raw = vec![0u32; w * h];
-    for (x, y, p) in img.enumerate_pixels() {
-        raw[(h - 1 - y as usize) * w + x as usize] = u32::from(p.0[0]);
-    }
-    Ok(Labels::from_vec(w, h, raw))
 }
 
 /// A critical point and its line.
@@ -679,86 +589,6 @@ fn merge_regions(label: &mut [u32], count: u32, field: &DistanceField, min_cells
         if *l != 0 {
             *l = resolve(*l);
         }
-    }
-}
-
-/// Precision and recall of a segmentation against ground-truth rooms.
-#[derive(Copy, Clone, Debug, PartialEq)]
-pub struct Score {
-    /// Mean over segments of |segment ∩ its room| / |segment|.
-    pub precision_per_segment: f64,
-    /// Mean over rooms of |room ∩ its segment| / |room|.
-    pub recall_per_room: f64,
-    /// The same ratios pooled over pixels.
-    pub precision_pooled: f64,
-    /// Recall pooled over pixels.
-    pub recall_pooled: f64,
-    /// Segments scored.
-    pub segments: usize,
-    /// Ground-truth rooms.
-    pub rooms: usize,
-}
-
-/// Segments of at most this many pixels are not scored (ipa's evaluation drops them).
-pub const MIN_SCORED_SEGMENT: usize = 100;
-
-/// Scores `segments` against `truth` as ipa_room_segmentation's evaluation
-/// (`EvaluationSegmentation::computePrecisionRecall`) does: segments of at most
-/// [`MIN_SCORED_SEGMENT`] pixels are dropped; each segment is matched to the
-/// ground-truth room it overlaps most (its precision: the share of all its pixels, in a
-/// room or not, that lie in that room), each room to the segment that overlaps it most
-/// (its recall: the share of all its pixels in that segment, so pixels no segment covers
-/// count against it).
-pub fn score(segments: &Labels, truth: &Labels) -> Score {
-    let mut overlap: HashMap<(u32, u32), usize> = HashMap::new();
-    let mut seg_area: HashMap<u32, usize> = HashMap::new();
-    let mut room_area: HashMap<u32, usize> = HashMap::new();
-    for (&s, &t) in segments.labels.iter().zip(&truth.labels) {
-        if t != 0 {
-            // Every pixel of a room counts for recall, covered by a segment or not.
-            *room_area.entry(t).or_default() += 1;
-        }
-        if s == 0 {
-            continue;
-        }
-        // Every pixel of a segment counts for its precision, in a room or not.
-        *seg_area.entry(s).or_default() += 1;
-        if t != 0 {
-            *overlap.entry((s, t)).or_default() += 1;
-        }
-    }
-    seg_area.retain(|_, &mut a| a > MIN_SCORED_SEGMENT);
-    overlap.retain(|(s, _), _| seg_area.contains_key(s));
-    let mut best_for_seg: HashMap<u32, usize> = HashMap::new();
-    let mut best_for_room: HashMap<u32, usize> = HashMap::new();
-    for (&(s, t), &n) in &overlap {
-        let e = best_for_seg.entry(s).or_default();
-        *e = (*e).max(n);
-        let e = best_for_room.entry(t).or_default();
-        *e = (*e).max(n);
-    }
-    let mean = |v: Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let precision_per_segment = mean(
-        seg_area
-            .iter()
-            .map(|(s, &a)| best_for_seg.get(s).copied().unwrap_or(0) as f64 / a as f64)
-            .collect(),
-    );
-    let recall_per_room = mean(
-        room_area
-            .iter()
-            .map(|(t, &a)| best_for_room.get(t).copied().unwrap_or(0) as f64 / a as f64)
-            .collect(),
-    );
-    let total: usize = seg_area.values().sum();
-    let room_total: usize = room_area.values().sum();
-    Score {
-        precision_per_segment,
-        recall_per_room,
-        precision_pooled: best_for_seg.values().sum::<usize>() as f64 / total.max(1) as f64,
-        recall_pooled: best_for_room.values().sum::<usize>() as f64 / room_total.max(1) as f64,
-        segments: seg_area.len(),
-        rooms: room_area.len(),
     }
 }
 

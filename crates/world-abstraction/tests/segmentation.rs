@@ -2,8 +2,10 @@
 
 use world_abstraction::distance::DistanceField;
 use world_abstraction::gvd::{self, GvdParams};
+use world_abstraction::labels::Labels;
 use world_abstraction::occupancy::OccupancyGrid;
-use world_abstraction::segmentation::{Labels, SegmentationParams, score, segment_rooms};
+use world_abstraction::scoring::score;
+use world_abstraction::segmentation::{SegmentationParams, segment_rooms};
 use world_abstraction::topology::pruned_skeleton;
 
 /// Two 4 m × 4 m rooms side by side, a 0.2 m wall between them with a door `door` cells

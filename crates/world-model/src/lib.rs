@@ -2,7 +2,8 @@
 //!
 //! The world model a planner plans over, as the world file holds it: rooms, spaces and
 //! navigation nodes with their edges, objects at nodes, the robot's start, and optional
-//! floors. [`world`] reads and checks the text forms (RON, JSON) and writes them;
+//! floors. [`world`] reads the text forms (RON, JSON) and writes them, [`checking`]
+//! checks what is read;
 //! [`world_binary`] is the compact binary form for large worlds; [`execution`] is what
 //! the motion primitives `Turn` and `Goto` mean, as `hipawo validate` checks them;
 //! [`changes`] are changes to a world while a robot acts in it (edges blocked, nodes
@@ -42,6 +43,7 @@
 #![forbid(unsafe_code)]
 
 pub mod changes;
+pub mod checking;
 pub mod error;
 pub mod execution;
 pub mod synthetic;

@@ -2,12 +2,14 @@
 //! objects and the robot, as RON or JSON, or in the binary form of
 //! [`world_binary`](crate::world_binary) (chosen by the file's extension).
 //!
-//! Loading checks what the contract requires: every name unique in its list, every
-//! reference resolved, finite coordinates. Errors name the file, and the line and column
-//! (of the syntax error, or of the offending name).
+//! Loading checks what the world file requires ([`crate::checking`]): every name unique
+//! in its list, every reference resolved, finite coordinates. Errors name the file, and
+//! the line and column (of the syntax error, or of the offending name).
 
+use crate::checking::{NameIndex, check};
+pub use crate::checking::{check_atom, check_world};
+use crate::error::FileError;
 use crate::error::parse_ron;
-use crate::error::{FileError, locate_quoted};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -140,15 +142,15 @@ impl Format {
 #[derive(Clone, Debug)]
 pub struct CheckedWorld {
     /// The world as read: for a binary file, its references' names are empty.
-    read: World,
+    pub(crate) read: World,
     /// Whether `read` lacks the references' names.
-    unnamed: bool,
+    pub(crate) unnamed: bool,
     /// For an unnamed world: the edges by node index, and the world with every name,
     /// once asked for.
-    edge_nodes: Vec<(u32, u32)>,
-    named: std::sync::OnceLock<World>,
-    node_index: NameIndex,
-    space_index: NameIndex,
+    pub(crate) edge_nodes: Vec<(u32, u32)>,
+    pub(crate) named: std::sync::OnceLock<World>,
+    pub(crate) node_index: NameIndex,
+    pub(crate) space_index: NameIndex,
     /// Neighbours of each node (by index), in edge order.
     pub adjacency: Vec<Vec<usize>>,
     /// Each node's space, by index into `world.spaces`.
@@ -252,45 +254,6 @@ impl CheckedWorld {
     }
 }
 
-/// Positions in a list of names by name, holding no copy of the names: the list is given
-/// to each look-up.
-#[derive(Clone, Debug, Default)]
-struct NameIndex(hashbrown::HashTable<u32>);
-
-fn name_hash(name: &str) -> u64 {
-    use std::hash::BuildHasher;
-    rustc_hash::FxBuildHasher.hash_one(name)
-}
-
-impl NameIndex {
-    /// The index of the `count` names `name(0)`, `name(1)`, …; `Err(i)` if `name(i)` is
-    /// the first that came before.
-    fn new<'a>(count: usize, name: impl Fn(usize) -> &'a str) -> Result<NameIndex, usize> {
-        let mut table = hashbrown::HashTable::with_capacity(count);
-        for i in 0..count {
-            let n = name(i);
-            match table.entry(
-                name_hash(n),
-                |&j| name(j as usize) == n,
-                |&j| name_hash(name(j as usize)),
-            ) {
-                hashbrown::hash_table::Entry::Occupied(_) => return Err(i),
-                hashbrown::hash_table::Entry::Vacant(slot) => {
-                    slot.insert(i as u32);
-                }
-            }
-        }
-        Ok(NameIndex(table))
-    }
-
-    /// The position of `n` in the list `name` gives.
-    fn get<'a>(&self, n: &str, name: impl Fn(usize) -> &'a str) -> Option<usize> {
-        self.0
-            .find(name_hash(n), |&j| name(j as usize) == n)
-            .map(|&j| j as usize)
-    }
-}
-
 /// A world's references as indices, when its file gives them so (a version-2 binary
 /// file; [`crate::world_binary`]): every index is in range, and the [`World`] beside them
 /// leaves the references' names empty (`space.room`, `node.space`, `edges`,
@@ -328,7 +291,7 @@ pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWor
             },
         })?,
     };
-    check(world, text, path)
+    check(world, text, path, None)
 }
 
 /// Reads a world from its binary form; `path` is used in messages (which have no line
@@ -336,7 +299,7 @@ pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWor
 pub fn decode_world(bytes: &[u8], path: &Path) -> Result<CheckedWorld, WorldError> {
     let (world, references) =
         crate::world_binary::decode_indexed(bytes).map_err(|m| FileError::whole(path, m))?;
-    check_resolved(world, "", path, references)
+    check(world, "", path, references)
 }
 
 /// Reads a world file (`.ron`, `.json` or `.hwb`).
@@ -376,336 +339,4 @@ pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
         let _ = std::fs::remove_file(&tmp);
         whole(format!("cannot write: {e}"))
     })
-}
-
-/// Checks a world made in memory (by a generator, say); `name` is used in messages.
-pub fn check_world(world: World, name: &str) -> Result<CheckedWorld, WorldError> {
-    check(world, "", Path::new(name))
-}
-
-fn check(world: World, text: &str, path: &Path) -> Result<CheckedWorld, WorldError> {
-    check_resolved(world, text, path, None)
-}
-
-/// [`check`], with the references given by index when the file gives them so.
-fn check_resolved(
-    world: World,
-    text: &str,
-    path: &Path,
-    references: Option<References>,
-) -> Result<CheckedWorld, WorldError> {
-    let error_at = |section: &str, name: &str, message: String| {
-        let (line, column) = locate_quoted(text, Some(section), name, 0);
-        WorldError {
-            file: path.to_owned(),
-            line,
-            column,
-            message,
-        }
-    };
-    // Every list's names are unique (the error points at a name's second occurrence);
-    // the rooms', spaces' and nodes' indexes are kept.
-    fn unique<'a>(
-        count: usize,
-        name: &dyn Fn(usize) -> &'a str,
-        what: &str,
-        (text, section, path): (&str, &str, &Path),
-    ) -> Result<NameIndex, WorldError> {
-        NameIndex::new(count, name).map_err(|i| {
-            let n = name(i);
-            let (line, column) = locate_quoted(text, Some(section), n, 1);
-            WorldError {
-                file: path.to_owned(),
-                line,
-                column,
-                message: format!("{what} `{n}` is defined twice"),
-            }
-        })
-    }
-    let rooms = unique(
-        world.rooms.len(),
-        &|i| &world.rooms[i],
-        "room",
-        (text, "rooms", path),
-    )?;
-    let space_index = unique(
-        world.spaces.len(),
-        &|i| &world.spaces[i].name,
-        "space",
-        (text, "spaces", path),
-    )?;
-    let node_index = unique(
-        world.nodes.len(),
-        &|i| &world.nodes[i].name,
-        "node",
-        (text, "nodes", path),
-    )?;
-    unique(
-        world.objects.len(),
-        &|i| &world.objects[i].name,
-        "object",
-        (text, "objects", path),
-    )?;
-    unique(
-        world.floors.len(),
-        &|i| &world.floors[i].name,
-        "floor",
-        (text, "floors", path),
-    )?;
-    let room = |n: &str| rooms.get(n, |i| &world.rooms[i]).map(|i| i as u32);
-    let node = |n: &str| {
-        node_index
-            .get(n, |i| &world.nodes[i].name)
-            .map(|i| i as u32)
-    };
-    // A binary file's references are indices (in range), the text forms' names.
-    let unnamed = references.is_some();
-    let given = references.unwrap_or_default();
-
-    let space_room = if unnamed {
-        given.space_room
-    } else {
-        let mut out = Vec::with_capacity(world.spaces.len());
-        for s in &world.spaces {
-            out.push(room(&s.room).ok_or_else(|| {
-                error_at(
-                    "spaces",
-                    &s.room,
-                    format!(
-                        "space `{}` is in room `{}`, which is not in `rooms`",
-                        s.name, s.room
-                    ),
-                )
-            })?);
-        }
-        out
-    };
-
-    // Each floor's rooms exist, and every room is on exactly one floor.
-    let mut floor_rooms = Vec::with_capacity(world.floors.len());
-    let mut floor_of = vec![u32::MAX; world.rooms.len()];
-    for (fi, f) in world.floors.iter().enumerate() {
-        let list = if unnamed {
-            given.floor_rooms[fi].clone()
-        } else {
-            let mut list = Vec::with_capacity(f.rooms.len());
-            for r in &f.rooms {
-                list.push(room(r).ok_or_else(|| {
-                    error_at(
-                        "floors",
-                        r,
-                        format!("floor `{}` has room `{r}`, which is not in `rooms`", f.name),
-                    )
-                })?);
-            }
-            list
-        };
-        for &ri in &list {
-            let other = std::mem::replace(&mut floor_of[ri as usize], fi as u32);
-            if other != u32::MAX {
-                return Err(error_at(
-                    "floors",
-                    &f.name,
-                    format!(
-                        "room `{}` is on floor `{}` and on floor `{}`",
-                        world.rooms[ri as usize], world.floors[other as usize].name, f.name
-                    ),
-                ));
-            }
-        }
-        floor_rooms.push(list);
-    }
-    if !world.floors.is_empty()
-        && let Some(r) = floor_of.iter().position(|&f| f == u32::MAX)
-    {
-        let r = &world.rooms[r];
-        return Err(error_at(
-            "rooms",
-            r,
-            format!("room `{r}` is on no floor (with `floors`, every room is on one)"),
-        ));
-    }
-
-    let mut node_space = Vec::with_capacity(if unnamed { 0 } else { world.nodes.len() });
-    for n in &world.nodes {
-        if !unnamed {
-            let s = space_index.get(&n.space, |i| &world.spaces[i].name);
-            node_space.push(s.ok_or_else(|| {
-                error_at(
-                    "nodes",
-                    &n.space,
-                    format!(
-                        "node `{}` is in space `{}`, which is not in `spaces`",
-                        n.name, n.space
-                    ),
-                )
-            })? as u32);
-        }
-        if !(n.x.is_finite() && n.y.is_finite()) {
-            return Err(error_at(
-                "nodes",
-                &n.name,
-                format!(
-                    "node `{}` has a coordinate that is not a finite number",
-                    n.name
-                ),
-            ));
-        }
-    }
-    if unnamed {
-        node_space = given.node_space;
-    }
-
-    // The edges by index: those of a binary file, or those the names give.
-    let self_loop = |i: u32| {
-        let a = &world.nodes[i as usize].name;
-        error_at(
-            "edges",
-            a,
-            format!("edge ({a}, {a}) joins a node to itself"),
-        )
-    };
-    let edge_nodes = if unnamed {
-        given.edges
-    } else {
-        let mut out = Vec::with_capacity(world.edges.len());
-        for (a, b) in &world.edges {
-            let missing = |n: &String| {
-                error_at(
-                    "edges",
-                    n,
-                    format!("edge ({a}, {b}) names node `{n}`, which is not in `nodes`"),
-                )
-            };
-            let (ia, ib) = (
-                node(a).ok_or_else(|| missing(a))?,
-                node(b).ok_or_else(|| missing(b))?,
-            );
-            if ia == ib {
-                return Err(self_loop(ia));
-            }
-            out.push((ia, ib));
-        }
-        out
-    };
-    let mut adjacency = vec![Vec::new(); world.nodes.len()];
-    for &(ia, ib) in &edge_nodes {
-        if ia == ib {
-            return Err(self_loop(ia));
-        }
-        let (ia, ib) = (ia as usize, ib as usize);
-        if !adjacency[ia].contains(&ib) {
-            adjacency[ia].push(ib);
-            adjacency[ib].push(ia);
-        }
-    }
-
-    let object_node = if unnamed {
-        given.object_node
-    } else {
-        let mut out = Vec::with_capacity(world.objects.len());
-        for o in &world.objects {
-            out.push(node(&o.node).ok_or_else(|| {
-                error_at(
-                    "objects",
-                    &o.node,
-                    format!(
-                        "object `{}` is at node `{}`, which is not in `nodes`",
-                        o.name, o.node
-                    ),
-                )
-            })?);
-        }
-        out
-    };
-    let robot_node = if unnamed {
-        given.robot_node
-    } else {
-        node(&world.robot.node).ok_or_else(|| {
-            error_at(
-                "robot",
-                &world.robot.node,
-                format!(
-                    "the robot starts at node `{}`, which is not in `nodes`",
-                    world.robot.node
-                ),
-            )
-        })?
-    };
-    if !world.robot.heading.is_finite() {
-        return Err(error_at(
-            "robot",
-            "heading",
-            "the robot's heading is not a finite number".into(),
-        ));
-    }
-    let (mut initially_at, mut facts_at) = (Vec::new(), Vec::new());
-    for (section, list, at) in [
-        ("initially", &world.initially, &mut initially_at),
-        ("facts", &world.facts, &mut facts_at),
-    ] {
-        for (i, a) in list.iter().enumerate() {
-            let nth = list[..i].iter().filter(|b| *b == a).count();
-            let pos = locate_quoted(text, Some(section), a, nth);
-            if let Err(why) = check_atom(a) {
-                return Err(WorldError {
-                    file: path.to_owned(),
-                    line: pos.0,
-                    column: pos.1,
-                    message: format!("`{a}` in `{section}`: {why}"),
-                });
-            }
-            at.push(pos);
-        }
-    }
-    Ok(CheckedWorld {
-        read: world,
-        unnamed,
-        edge_nodes: if unnamed { edge_nodes } else { Vec::new() },
-        named: Default::default(),
-        node_index,
-        space_index,
-        adjacency,
-        node_space,
-        space_room,
-        floor_rooms,
-        object_node,
-        robot_node,
-        origin: path.to_owned(),
-        initially_at,
-        facts_at,
-    })
-}
-
-/// Whether `text` has the shape of a ground atom, as the world's `initially` and `facts`
-/// hold them: `Name` or `Name(a, b, …)`, its arguments names, integers or such atoms (a
-/// domain reads it fully when it plans).
-pub fn check_atom(text: &str) -> Result<(), String> {
-    let t = text.trim();
-    let name_end = t
-        .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-        .unwrap_or(t.len());
-    if name_end == 0 || !t.starts_with(|c: char| c.is_alphabetic()) {
-        return Err("expected an atom such as `Locked(study)`".into());
-    }
-    let rest = t[name_end..].trim_start();
-    if rest.is_empty() {
-        return Ok(());
-    }
-    let Some(inner) = rest.strip_prefix('(').and_then(|r| r.strip_suffix(')')) else {
-        return Err("expected `Name(argument, ...)` with its arguments in parentheses".into());
-    };
-    let mut depth = 0usize;
-    for c in inner.chars() {
-        match c {
-            '(' => depth += 1,
-            ')' if depth == 0 => return Err("a `)` without its `(`".into()),
-            ')' => depth -= 1,
-            _ => {}
-        }
-    }
-    if depth != 0 {
-        return Err("a `(` without its `)`".into());
-    }
-    Ok(())
 }

@@ -70,165 +70,189 @@ pub fn build_world(
         )));
     }
     let (labels, _) = segment_rooms(grid, &field, &skeleton, seg_params);
-    // Rooms are the segments that hold a node, numbered in node order.
-    let mut room_of_label: BTreeMap<u32, usize> = BTreeMap::new();
-    let mut node_room = Vec::with_capacity(graph.node_count());
-    for n in graph.node_weights() {
-        let label = labels.get(n.cell.0, n.cell.1);
-        let next = room_of_label.len();
-        node_room.push(*room_of_label.entry(label).or_insert(next));
-    }
     let empty = Semantics::default();
     let sem = semantics.unwrap_or(&empty);
-    let positions: Vec<(f64, f64)> = graph.node_weights().map(|n| (n.x, n.y)).collect();
-    // Region of each node: the first region containing it.
-    let node_region: Vec<Option<usize>> = positions
-        .iter()
-        .map(|&(x, y)| sem.regions.iter().position(|r| r.contains(x, y)))
-        .collect();
-    // Each region's room: the one holding most of its nodes (ties: the lower).
-    let mut spaces: Vec<Space> = Vec::new();
-    let mut region_space = vec![usize::MAX; sem.regions.len()];
-    for (ri, region) in sem.regions.iter().enumerate() {
-        let mut count: BTreeMap<usize, usize> = BTreeMap::new();
-        for (i, r) in node_region.iter().enumerate() {
-            if *r == Some(ri) {
-                *count.entry(node_room[i]).or_default() += 1;
+    let places = Places::assign(&graph, &labels, sem)?;
+    let space_of_cell = places.space_of_cells(grid, &labels, sem);
+    Ok(BuiltWorld {
+        world: places.world(&graph, sem),
+        graph,
+        skeleton,
+        rooms: labels,
+        space_of_cell,
+    })
+}
+
+/// Where every node is: its room, its semantics region, its space.
+struct Places {
+    /// Each node's position.
+    positions: Vec<(f64, f64)>,
+    /// Rooms are the segments that hold a node, numbered in node order.
+    room_of_label: BTreeMap<u32, usize>,
+    node_room: Vec<usize>,
+    /// Each node's region: the first region containing it.
+    node_region: Vec<Option<usize>>,
+    spaces: Vec<Space>,
+    /// Each region's space, and each room's default space (`usize::MAX`: none).
+    region_space: Vec<usize>,
+    default_space: Vec<usize>,
+    node_space: Vec<usize>,
+}
+
+impl Places {
+    fn assign(graph: &NodeGraph, labels: &Labels, sem: &Semantics) -> Result<Places, BuildError> {
+        let mut room_of_label: BTreeMap<u32, usize> = BTreeMap::new();
+        let mut node_room = Vec::with_capacity(graph.node_count());
+        for n in graph.node_weights() {
+            let label = labels.get(n.cell.0, n.cell.1);
+            let next = room_of_label.len();
+            node_room.push(*room_of_label.entry(label).or_insert(next));
+        }
+        let positions: Vec<(f64, f64)> = graph.node_weights().map(|n| (n.x, n.y)).collect();
+        let node_region: Vec<Option<usize>> = positions
+            .iter()
+            .map(|&(x, y)| sem.regions.iter().position(|r| r.contains(x, y)))
+            .collect();
+        let mut places = Places {
+            positions,
+            default_space: vec![usize::MAX; room_of_label.len()],
+            room_of_label,
+            node_room,
+            node_region,
+            spaces: Vec::new(),
+            region_space: vec![usize::MAX; sem.regions.len()],
+            node_space: Vec::new(),
+        };
+        places.region_spaces(sem)?;
+        places.default_spaces(sem)?;
+        places.node_space = (0..places.node_room.len())
+            .map(|i| {
+                places.node_region[i].map_or(places.default_space[places.node_room[i]], |r| {
+                    places.region_space[r]
+                })
+            })
+            .collect();
+        let positions = &places.positions;
+        let nearest = |x: f64, y: f64| {
+            nearest_of(positions, 0..positions.len(), x, y).expect("at least one node")
+        };
+        let renumber = split_by_marks(
+            graph,
+            sem,
+            &places.node_room,
+            &places.node_region,
+            &nearest,
+            &mut places.spaces,
+            &mut places.node_space,
+        );
+        for s in places
+            .region_space
+            .iter_mut()
+            .chain(places.default_space.iter_mut())
+        {
+            if *s != usize::MAX {
+                *s = renumber.get(*s).copied().unwrap_or(usize::MAX);
             }
         }
-        let Some((&room, _)) = count
-            .iter()
-            .max_by_key(|&(&room, &n)| (n, std::cmp::Reverse(room)))
-        else {
-            return Err(BuildError::Semantics(format!(
-                "region `{}` contains no node: check its coordinates (metres, map frame)",
-                region.name
-            )));
-        };
-        region_space[ri] = spaces.len();
-        spaces.push(Space {
-            name: region.name.clone(),
-            room: format!("r{}", room + 1),
-        });
+        Ok(places)
     }
-    // A default space for each room that keeps nodes outside every region.
-    let mut default_space = vec![usize::MAX; room_of_label.len()];
-    for (i, &room) in node_room.iter().enumerate() {
-        if node_region[i].is_none() && default_space[room] == usize::MAX {
-            let name = format!("s{}", room + 1);
-            if sem.regions.iter().any(|r| r.name == name) {
-                return Err(BuildError::Semantics(format!(
-                    "region name `{name}` is the name of a room's default space: rename the region"
-                )));
+
+    /// The node nearest to `(x, y)`.
+    fn nearest(&self, x: f64, y: f64) -> usize {
+        nearest_of(&self.positions, 0..self.positions.len(), x, y).expect("at least one node")
+    }
+
+    /// A space for each region, in the room holding most of its nodes (ties: the lower).
+    fn region_spaces(&mut self, sem: &Semantics) -> Result<(), BuildError> {
+        for (ri, region) in sem.regions.iter().enumerate() {
+            let mut count: BTreeMap<usize, usize> = BTreeMap::new();
+            for (i, r) in self.node_region.iter().enumerate() {
+                if *r == Some(ri) {
+                    *count.entry(self.node_room[i]).or_default() += 1;
+                }
             }
-            default_space[room] = spaces.len();
-            spaces.push(Space {
-                name,
+            let Some((&room, _)) = count
+                .iter()
+                .max_by_key(|&(&room, &n)| (n, std::cmp::Reverse(room)))
+            else {
+                return Err(BuildError::Semantics(format!(
+                    "region `{}` contains no node: check its coordinates (metres, map frame)",
+                    region.name
+                )));
+            };
+            self.region_space[ri] = self.spaces.len();
+            self.spaces.push(Space {
+                name: region.name.clone(),
                 room: format!("r{}", room + 1),
             });
         }
+        Ok(())
     }
-    let nearest = |x: f64, y: f64| {
-        nearest_of(&positions, 0..positions.len(), x, y).expect("at least one node")
-    };
-    let mut node_space: Vec<usize> = (0..node_room.len())
-        .map(|i| node_region[i].map_or(default_space[node_room[i]], |r| region_space[r]))
-        .collect();
-    let renumber = split_by_marks(
-        &graph,
-        sem,
-        &node_room,
-        &node_region,
-        &nearest,
-        &mut spaces,
-        &mut node_space,
-    );
-    for s in region_space.iter_mut().chain(default_space.iter_mut()) {
-        if *s != usize::MAX {
-            *s = renumber.get(*s).copied().unwrap_or(usize::MAX);
-        }
-    }
-    let mut rooms: Vec<String> = spaces.iter().map(|s| s.room.clone()).collect();
-    rooms.sort_by_key(|r| r[1..].parse::<usize>().unwrap_or(0));
-    rooms.dedup();
-    let nodes: Vec<Node> = graph
-        .node_weights()
-        .enumerate()
-        .map(|(i, n)| Node {
-            name: format!("n{}", i + 1),
-            space: spaces[node_space[i]].name.clone(),
-            x: round_mm(n.x),
-            y: round_mm(n.y),
-            clearance: Some(round_mm(n.clearance)),
-        })
-        .collect();
-    let edges: Vec<(String, String)> = graph
-        .edge_indices()
-        .map(|e| {
-            let (a, b) = graph.edge_endpoints(e).expect("edge");
-            (format!("n{}", a.index() + 1), format!("n{}", b.index() + 1))
-        })
-        .collect();
-    let objects: Vec<Object> = sem
-        .objects
-        .iter()
-        .map(|o| Object {
-            name: o.name.clone(),
-            node: format!("n{}", nearest(o.x, o.y) + 1),
-        })
-        .collect();
-    let robot = match &sem.robot {
-        Some(start) => Robot {
-            node: format!("n{}", nearest(start.x, start.y) + 1),
-            heading: start.heading,
-        },
-        None => Robot {
-            node: default_start(&nodes, &edges),
-            heading: 0.0,
-        },
-    };
-    // Space of every cell, for `--labels`: its region if inside one, else its room's
-    // default space, or in a room split by marked objects the space of the nearest of
-    // the room's nodes (0 where there is none).
-    let mut split_rooms = vec![false; room_of_label.len()];
-    let mut room_nodes: Vec<Vec<usize>> = vec![Vec::new(); room_of_label.len()];
-    for (i, &room) in node_room.iter().enumerate() {
-        if node_region[i].is_none() {
-            room_nodes[room].push(i);
-            if node_space[i] != default_space[room] {
-                split_rooms[room] = true;
+
+    /// A default space for each room that keeps nodes outside every region.
+    fn default_spaces(&mut self, sem: &Semantics) -> Result<(), BuildError> {
+        for (i, &room) in self.node_room.iter().enumerate() {
+            if self.node_region[i].is_none() && self.default_space[room] == usize::MAX {
+                let name = format!("s{}", room + 1);
+                if sem.regions.iter().any(|r| r.name == name) {
+                    return Err(BuildError::Semantics(format!(
+                        "region name `{name}` is the name of a room's default space: rename the region"
+                    )));
+                }
+                self.default_space[room] = self.spaces.len();
+                self.spaces.push(Space {
+                    name,
+                    room: format!("r{}", room + 1),
+                });
             }
         }
+        Ok(())
     }
-    let mut space_of_cell = vec![0u16; grid.width() * grid.height()];
-    for y in 0..grid.height() {
-        for x in 0..grid.width() {
-            let label = labels.get(x, y);
-            if label == 0 {
-                continue;
-            }
-            let (wx, wy) = grid.cell_to_world(x as f64, y as f64);
-            let space = match sem.regions.iter().position(|r| r.contains(wx, wy)) {
-                Some(r) if region_space[r] != usize::MAX => Some(region_space[r]),
-                _ => room_of_label.get(&label).and_then(|&room| {
-                    if split_rooms[room] {
-                        // The space of the room's nearest node outside every region.
-                        nearest_of(&positions, room_nodes[room].iter().copied(), wx, wy)
-                            .map(|n| node_space[n])
-                    } else {
-                        Some(default_space[room]).filter(|&s| s != usize::MAX)
-                    }
-                }),
-            };
-            if let Some(s) = space {
-                space_of_cell[y * grid.width() + x] = u16::try_from(s + 1).unwrap_or(u16::MAX);
-            }
-        }
-    }
-    Ok(BuiltWorld {
-        world: World {
+
+    /// The world file's content.
+    fn world(&self, graph: &NodeGraph, sem: &Semantics) -> World {
+        let mut rooms: Vec<String> = self.spaces.iter().map(|s| s.room.clone()).collect();
+        rooms.sort_by_key(|r| r[1..].parse::<usize>().unwrap_or(0));
+        rooms.dedup();
+        let nodes: Vec<Node> = graph
+            .node_weights()
+            .enumerate()
+            .map(|(i, n)| Node {
+                name: format!("n{}", i + 1),
+                space: self.spaces[self.node_space[i]].name.clone(),
+                x: round_mm(n.x),
+                y: round_mm(n.y),
+                clearance: Some(round_mm(n.clearance)),
+            })
+            .collect();
+        let edges: Vec<(String, String)> = graph
+            .edge_indices()
+            .map(|e| {
+                let (a, b) = graph.edge_endpoints(e).expect("edge");
+                (format!("n{}", a.index() + 1), format!("n{}", b.index() + 1))
+            })
+            .collect();
+        let objects: Vec<Object> = sem
+            .objects
+            .iter()
+            .map(|o| Object {
+                name: o.name.clone(),
+                node: format!("n{}", self.nearest(o.x, o.y) + 1),
+            })
+            .collect();
+        let robot = match &sem.robot {
+            Some(start) => Robot {
+                node: format!("n{}", self.nearest(start.x, start.y) + 1),
+                heading: start.heading,
+            },
+            None => Robot {
+                node: default_start(&nodes, &edges),
+                heading: 0.0,
+            },
+        };
+        World {
             rooms,
-            spaces,
+            spaces: self.spaces.clone(),
             nodes,
             edges,
             objects,
@@ -236,12 +260,51 @@ pub fn build_world(
             floors: Vec::new(),
             initially: sem.initially.clone(),
             facts: sem.facts.clone(),
-        },
-        graph,
-        skeleton,
-        rooms: labels,
-        space_of_cell,
-    })
+        }
+    }
+
+    /// Space of every cell, for `--labels`: its region if inside one, else its room's
+    /// default space, or in a room split by marked objects the space of the nearest of
+    /// the room's nodes (0 where there is none).
+    fn space_of_cells(&self, grid: &OccupancyGrid, labels: &Labels, sem: &Semantics) -> Vec<u16> {
+        let rooms = self.room_of_label.len();
+        let mut split_rooms = vec![false; rooms];
+        let mut room_nodes: Vec<Vec<usize>> = vec![Vec::new(); rooms];
+        for (i, &room) in self.node_room.iter().enumerate() {
+            if self.node_region[i].is_none() {
+                room_nodes[room].push(i);
+                if self.node_space[i] != self.default_space[room] {
+                    split_rooms[room] = true;
+                }
+            }
+        }
+        let mut space_of_cell = vec![0u16; grid.width() * grid.height()];
+        for y in 0..grid.height() {
+            for x in 0..grid.width() {
+                let label = labels.get(x, y);
+                if label == 0 {
+                    continue;
+                }
+                let (wx, wy) = grid.cell_to_world(x as f64, y as f64);
+                let space = match sem.regions.iter().position(|r| r.contains(wx, wy)) {
+                    Some(r) if self.region_space[r] != usize::MAX => Some(self.region_space[r]),
+                    _ => self.room_of_label.get(&label).and_then(|&room| {
+                        if split_rooms[room] {
+                            // The space of the room's nearest node outside every region.
+                            nearest_of(&self.positions, room_nodes[room].iter().copied(), wx, wy)
+                                .map(|n| self.node_space[n])
+                        } else {
+                            Some(self.default_space[room]).filter(|&s| s != usize::MAX)
+                        }
+                    }),
+                };
+                if let Some(s) = space {
+                    space_of_cell[y * grid.width() + x] = u16::try_from(s + 1).unwrap_or(u16::MAX);
+                }
+            }
+        }
+        space_of_cell
+    }
 }
 
 /// Where the robot starts when nothing says: the node with the most clearance in the

@@ -1,8 +1,8 @@
 //! Generated buildings: rooms on a grid, each a jittered lattice of navigation nodes split
-//! into spaces, joined by doors; optionally several floors of them, joined by stairs. For tests, benchmarks and experiments at any size; the
-//! same parameters and seed give the same world on every machine (the generator has its
-//! own fixed pseudo-random sequence, SplitMix64, rather than a library's, whose streams
-//! may change between versions).
+//! into spaces, joined by doors; optionally several floors of them, joined by stairs. For
+//! tests, benchmarks and experiments at any size; the same parameters and seed give the
+//! same world on every machine (the generator has its own fixed pseudo-random sequence,
+//! SplitMix64, rather than a library's, whose streams may change between versions).
 
 use crate::world::{Floor, Node, Object, Robot, Space, World};
 
@@ -81,86 +81,172 @@ impl Rng {
 /// Generates a building.
 pub fn building(p: &BuildingParams) -> World {
     let mut rng = Rng(p.seed ^ 0x5EED_0FB0_11D1);
-    let (rx, ry) = (p.rooms.0.max(1), p.rooms.1.max(1));
     let (nx, ny) = (p.room_nodes.0.max(1), p.room_nodes.1.max(1));
     let gap = 1.0; // metres between rooms (a wall and a door)
-    let room_w = nx as f64 * p.spacing + gap;
-    let room_h = ny as f64 * p.spacing + gap;
-    let jitter = p.jitter.clamp(0.0, 0.3) * p.spacing;
-    let mut rooms = Vec::new();
-    let mut spaces = Vec::new();
-    let mut nodes = Vec::new();
-    let mut edges = Vec::new();
-    let per_floor = rx * ry;
-    let id = |room: usize, i: usize, j: usize| room * nx * ny + j * nx + i;
+    let plan = Plan {
+        p,
+        rooms: (p.rooms.0.max(1), p.rooms.1.max(1)),
+        nodes: (nx, ny),
+        room_size: (nx as f64 * p.spacing + gap, ny as f64 * p.spacing + gap),
+        jitter: p.jitter.clamp(0.0, 0.3) * p.spacing,
+    };
+    let mut parts = Parts::default();
     let mut floors = Vec::new();
+    let per_floor = plan.rooms.0 * plan.rooms.1;
     for floor in 0..p.floors.max(1) {
         let base = floor * per_floor;
-        for local in 0..rx * ry {
-            let r = base + local;
-            let (cx, cy) = (local % rx, local / rx);
-            let room = format!("r{}", r + 1);
-            // Cut the lattice into blocks: 2 spaces split along the longer side, 3 or 4 in
-            // both directions.
-            let k = p.spaces_per_room.clamp(1, 4);
-            let cut_x = if k >= 2 { nx / 2 } else { nx };
-            let cut_y = if k >= 3 { ny / 2 } else { ny };
-            let space_of = |i: usize, j: usize| -> usize {
-                let a = usize::from(i >= cut_x && k >= 2);
-                let b = usize::from(j >= cut_y && k >= 3);
-                match (k, a, b) {
-                    (3, 1, _) => 1,
-                    (3, 0, b) => 2 * b,
-                    _ => a + 2 * b,
-                }
-            };
-            let mut used = [false; 4];
-            for j in 0..ny {
-                for i in 0..nx {
-                    used[space_of(i, j).min(3)] = true;
-                }
-            }
-            for (s, &u) in used.iter().enumerate() {
-                if u {
-                    spaces.push(Space {
-                        name: format!("r{}s{}", r + 1, s + 1),
-                        room: room.clone(),
-                    });
-                }
-            }
-            for j in 0..ny {
-                for i in 0..nx {
-                    let x = cx as f64 * room_w
-                        + i as f64 * p.spacing
-                        + (rng.unit() * 2.0 - 1.0) * jitter;
-                    let y = cy as f64 * room_h
-                        + j as f64 * p.spacing
-                        + (rng.unit() * 2.0 - 1.0) * jitter;
-                    nodes.push(Node {
-                        name: format!("n{}", nodes.len() + 1),
-                        space: format!("r{}s{}", r + 1, space_of(i, j) + 1),
-                        x: (x * 1000.0).round() / 1000.0,
-                        y: (y * 1000.0).round() / 1000.0,
-                        clearance: None,
-                    });
-                    if i + 1 < nx {
-                        edges.push((id(r, i, j), id(r, i + 1, j)));
-                    }
-                    if j + 1 < ny {
-                        edges.push((id(r, i, j), id(r, i, j + 1)));
-                    }
-                    if i + 1 < nx && j + 1 < ny && rng.unit() < p.diagonals {
-                        if rng.unit() < 0.5 {
-                            edges.push((id(r, i, j), id(r, i + 1, j + 1)));
-                        } else {
-                            edges.push((id(r, i + 1, j), id(r, i, j + 1)));
-                        }
-                    }
-                }
-            }
-            rooms.push(room);
+        for local in 0..per_floor {
+            plan.room(&mut rng, base, local, &mut parts);
         }
-        // Doors: a random spanning tree of the room grid, then extra doors.
+        plan.doors(&mut rng, base, &mut parts.edges);
+        if p.floors > 1 {
+            floors.push(Floor {
+                name: format!("f{}", floor + 1),
+                rooms: parts.rooms[base..].to_vec(),
+            });
+        }
+        if floor > 0 {
+            plan.staircase(&mut rng, base, &mut parts.edges);
+        }
+    }
+    let Parts {
+        rooms,
+        spaces,
+        nodes,
+        edges,
+    } = parts;
+    let n = nodes.len();
+    let mut objects = Vec::new();
+    for o in 0..p.objects {
+        objects.push(Object {
+            name: if o == 0 {
+                "cup".into()
+            } else {
+                format!("obj{o}")
+            },
+            node: nodes[rng.below(n)].name.clone(),
+        });
+    }
+    let robot = Robot {
+        node: nodes[rng.below(n)].name.clone(),
+        heading: ((rng.unit() * 360.0 - 180.0) * 10.0).round() / 10.0,
+    };
+    World {
+        rooms,
+        spaces,
+        edges: edges
+            .into_iter()
+            .map(|(a, b)| (nodes[a].name.clone(), nodes[b].name.clone()))
+            .collect(),
+        nodes,
+        objects,
+        robot,
+        floors,
+        initially: Vec::new(),
+        facts: Vec::new(),
+    }
+}
+
+/// The ground plan of every floor: the grid of rooms and each room's lattice.
+struct Plan<'a> {
+    p: &'a BuildingParams,
+    rooms: (usize, usize),
+    nodes: (usize, usize),
+    room_size: (f64, f64),
+    jitter: f64,
+}
+
+/// The world's lists as they are made; edges by node index.
+#[derive(Default)]
+struct Parts {
+    rooms: Vec<String>,
+    spaces: Vec<Space>,
+    nodes: Vec<Node>,
+    edges: Vec<(usize, usize)>,
+}
+
+impl Plan<'_> {
+    /// Index of lattice node `(i, j)` of room `room` (numbered over all floors).
+    fn id(&self, room: usize, i: usize, j: usize) -> usize {
+        let (nx, ny) = self.nodes;
+        room * nx * ny + j * nx + i
+    }
+
+    /// The space (0..4) of lattice node `(i, j)`: the lattice cut into blocks, 2 spaces
+    /// split along x, 3 or 4 in both directions.
+    fn space_of(&self, i: usize, j: usize) -> usize {
+        let (nx, ny) = self.nodes;
+        let k = self.p.spaces_per_room.clamp(1, 4);
+        let cut_x = if k >= 2 { nx / 2 } else { nx };
+        let cut_y = if k >= 3 { ny / 2 } else { ny };
+        let a = usize::from(i >= cut_x && k >= 2);
+        let b = usize::from(j >= cut_y && k >= 3);
+        match (k, a, b) {
+            (3, 1, _) => 1,
+            (3, 0, b) => 2 * b,
+            _ => a + 2 * b,
+        }
+    }
+
+    /// Room `local` of the floor whose first room is `base`: its spaces, its lattice of
+    /// nodes and their edges, some cells with a diagonal.
+    fn room(&self, rng: &mut Rng, base: usize, local: usize, out: &mut Parts) {
+        let (p, (nx, ny)) = (self.p, self.nodes);
+        let r = base + local;
+        let (cx, cy) = (local % self.rooms.0, local / self.rooms.0);
+        let room = format!("r{}", r + 1);
+        let mut used = [false; 4];
+        for j in 0..ny {
+            for i in 0..nx {
+                used[self.space_of(i, j).min(3)] = true;
+            }
+        }
+        for (s, &u) in used.iter().enumerate() {
+            if u {
+                out.spaces.push(Space {
+                    name: format!("r{}s{}", r + 1, s + 1),
+                    room: room.clone(),
+                });
+            }
+        }
+        for j in 0..ny {
+            for i in 0..nx {
+                let x = cx as f64 * self.room_size.0
+                    + i as f64 * p.spacing
+                    + (rng.unit() * 2.0 - 1.0) * self.jitter;
+                let y = cy as f64 * self.room_size.1
+                    + j as f64 * p.spacing
+                    + (rng.unit() * 2.0 - 1.0) * self.jitter;
+                out.nodes.push(Node {
+                    name: format!("n{}", out.nodes.len() + 1),
+                    space: format!("r{}s{}", r + 1, self.space_of(i, j) + 1),
+                    x: (x * 1000.0).round() / 1000.0,
+                    y: (y * 1000.0).round() / 1000.0,
+                    clearance: None,
+                });
+                let id = |i, j| self.id(r, i, j);
+                if i + 1 < nx {
+                    out.edges.push((id(i, j), id(i + 1, j)));
+                }
+                if j + 1 < ny {
+                    out.edges.push((id(i, j), id(i, j + 1)));
+                }
+                if i + 1 < nx && j + 1 < ny && rng.unit() < p.diagonals {
+                    if rng.unit() < 0.5 {
+                        out.edges.push((id(i, j), id(i + 1, j + 1)));
+                    } else {
+                        out.edges.push((id(i + 1, j), id(i, j + 1)));
+                    }
+                }
+            }
+        }
+        out.rooms.push(room);
+    }
+
+    /// The doors of the floor whose first room is `base`: a random spanning tree of the
+    /// room grid, then extra doors; none to an isolated room.
+    fn doors(&self, rng: &mut Rng, base: usize, edges: &mut Vec<(usize, usize)>) {
+        let (p, (rx, ry), (nx, ny)) = (self.p, self.rooms, self.nodes);
         let mut walls = Vec::new();
         for r in 0..rx * ry {
             let (cx, cy) = (r % rx, r / rx);
@@ -196,64 +282,34 @@ pub fn building(p: &BuildingParams) -> World {
             parent[ra] = rb;
             if horizontal {
                 let j = rng.below(ny);
-                edges.push((id(base + a, nx - 1, j), id(base + b, 0, j)));
+                edges.push((self.id(base + a, nx - 1, j), self.id(base + b, 0, j)));
             } else {
                 let i = rng.below(nx);
-                edges.push((id(base + a, i, ny - 1), id(base + b, i, 0)));
+                edges.push((self.id(base + a, i, ny - 1), self.id(base + b, i, 0)));
             }
         }
-        if p.floors > 1 {
-            floors.push(Floor {
-                name: format!("f{}", floor + 1),
-                rooms: rooms[base..].to_vec(),
-            });
-        }
-        // A staircase from the floor below.
-        if floor > 0 {
-            let room = rng.below(per_floor);
-            let (i, j) = (rng.below(nx), rng.below(ny));
-            let (i2, j2) = if i + 1 < nx {
-                (i + 1, j)
-            } else if i > 0 {
-                (i - 1, j)
-            } else if j + 1 < ny {
-                (i, j + 1)
-            } else if j > 0 {
-                (i, j - 1)
-            } else {
-                (i, j)
-            };
-            edges.push((id(base - per_floor + room, i, j), id(base + room, i2, j2)));
-        }
     }
-    let n = nodes.len();
-    let mut objects = Vec::new();
-    for o in 0..p.objects {
-        objects.push(Object {
-            name: if o == 0 {
-                "cup".into()
-            } else {
-                format!("obj{o}")
-            },
-            node: nodes[rng.below(n)].name.clone(),
-        });
-    }
-    let robot = Robot {
-        node: nodes[rng.below(n)].name.clone(),
-        heading: ((rng.unit() * 360.0 - 180.0) * 10.0).round() / 10.0,
-    };
-    World {
-        rooms,
-        spaces,
-        edges: edges
-            .into_iter()
-            .map(|(a, b)| (nodes[a].name.clone(), nodes[b].name.clone()))
-            .collect(),
-        nodes,
-        objects,
-        robot,
-        floors,
-        initially: Vec::new(),
-        facts: Vec::new(),
+
+    /// A staircase to the floor whose first room is `base` from the floor below.
+    fn staircase(&self, rng: &mut Rng, base: usize, edges: &mut Vec<(usize, usize)>) {
+        let (nx, ny) = self.nodes;
+        let per_floor = self.rooms.0 * self.rooms.1;
+        let room = rng.below(per_floor);
+        let (i, j) = (rng.below(nx), rng.below(ny));
+        let (i2, j2) = if i + 1 < nx {
+            (i + 1, j)
+        } else if i > 0 {
+            (i - 1, j)
+        } else if j + 1 < ny {
+            (i, j + 1)
+        } else if j > 0 {
+            (i, j - 1)
+        } else {
+            (i, j)
+        };
+        edges.push((
+            self.id(base - per_floor + room, i, j),
+            self.id(base + room, i2, j2),
+        ));
     }
 }

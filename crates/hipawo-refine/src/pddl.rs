@@ -61,46 +61,79 @@ pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<Pdd
     let nodes = pddl_names(&model.levels[0].names, "n", &mut taken);
     let object_names: Vec<String> = model.object_list.iter().map(|(n, _)| n.clone()).collect();
     let objects = pddl_names(&object_names, "o", &mut taken);
-    let node_of = |n: &str| model.levels[0].find(n).map(|i| nodes[i as usize].clone());
-    let object_of = |o: &str| {
-        object_names
-            .iter()
-            .position(|x| x == o)
-            .map(|i| objects[i].clone())
+    let names = Names {
+        nodes,
+        objects,
+        object_names,
     };
-    let mut literals = Vec::new();
-    for (lit, text) in goal.literals.iter().zip(&goal.literal_texts) {
-        let (name, arity) = lit.fluent.functor().ok_or("the goal is not a fluent")?;
-        let args: Vec<String> = lit.fluent.args().iter().map(crate::goal::written).collect();
-        let unknown = |what: &str| format!("goal `{text}`: unknown {what}");
-        literals.push(match (lit.positive, name.as_str(), arity) {
-            (true, "Reported", 1) => format!(
-                "(reported {})",
-                object_of(&args[0]).ok_or_else(|| unknown("object"))?
-            ),
-            (true, "Found", 1) => format!(
-                "(found {})",
-                object_of(&args[0]).ok_or_else(|| unknown("object"))?
-            ),
-            (true, "At", 1) => {
-                format!("(at {})", node_of(&args[0]).ok_or_else(|| unknown("node"))?)
-            }
-            (true, "Delivered", 2) => format!(
-                "(delivered {} {})",
-                object_of(&args[0]).ok_or_else(|| unknown("object"))?,
-                node_of(&args[1]).ok_or_else(|| unknown("node"))?
-            ),
-            _ => {
-                return Err(format!(
-                    "goal `{text}`: PDDL export knows Reported(O), Found(O), At(N), Delivered(O, N)"
-                ));
-            }
-        });
+    let goal_pddl = names.goal(model, goal)?;
+    Ok(PddlTask {
+        domain: domain_text(action_costs),
+        problem: problem_text(model, goal, &names, &goal_pddl, action_costs),
+    })
+}
+
+/// The PDDL names of the world's nodes and objects.
+struct Names {
+    nodes: Vec<String>,
+    objects: Vec<String>,
+    /// The objects' names in the world.
+    object_names: Vec<String>,
+}
+
+impl Names {
+    /// The goal as a PDDL formula.
+    fn goal(&self, model: &WorldModel, goal: &Goal) -> Result<String, String> {
+        let node_of = |n: &str| {
+            model.levels[0]
+                .find(n)
+                .map(|i| self.nodes[i as usize].clone())
+        };
+        let object_of = |o: &str| {
+            self.object_names
+                .iter()
+                .position(|x| x == o)
+                .map(|i| self.objects[i].clone())
+        };
+        let mut literals = Vec::new();
+        for (lit, text) in goal.literals.iter().zip(&goal.literal_texts) {
+            let (name, arity) = lit.fluent.functor().ok_or("the goal is not a fluent")?;
+            let args: Vec<String> = lit.fluent.args().iter().map(crate::goal::written).collect();
+            let unknown = |what: &str| format!("goal `{text}`: unknown {what}");
+            literals.push(match (lit.positive, name.as_str(), arity) {
+                (true, "Reported", 1) => format!(
+                    "(reported {})",
+                    object_of(&args[0]).ok_or_else(|| unknown("object"))?
+                ),
+                (true, "Found", 1) => format!(
+                    "(found {})",
+                    object_of(&args[0]).ok_or_else(|| unknown("object"))?
+                ),
+                (true, "At", 1) => {
+                    format!("(at {})", node_of(&args[0]).ok_or_else(|| unknown("node"))?)
+                }
+                (true, "Delivered", 2) => format!(
+                    "(delivered {} {})",
+                    object_of(&args[0]).ok_or_else(|| unknown("object"))?,
+                    node_of(&args[1]).ok_or_else(|| unknown("node"))?
+                ),
+                _ => {
+                    return Err(format!(
+                        "goal `{text}`: PDDL export knows Reported(O), Found(O), At(N), Delivered(O, N)"
+                    ));
+                }
+            });
+        }
+        Ok(match literals.as_slice() {
+            [one] => one.clone(),
+            many => format!("(and {})", many.join(" ")),
+        })
     }
-    let goal_pddl = match literals.as_slice() {
-        [one] => one.clone(),
-        many => format!("(and {})", many.join(" ")),
-    };
+}
+
+/// The domain: moves along edges (turns folded in), recognising, reporting, grasping and
+/// releasing.
+fn domain_text(action_costs: bool) -> String {
     let requirements = if action_costs {
         ":strips :typing :action-costs"
     } else {
@@ -155,6 +188,19 @@ pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<Pdd
         "  (:action release :parameters (?o - item ?n - node)\n    :precondition (and (at ?n) (holding ?o))\n    :effect (and (delivered ?o ?n) (item-at ?o ?n) (hand-empty) (not (holding ?o)){unit})))"
     );
 
+    d
+}
+
+/// The problem: the nodes and objects, the robot's start and home, the edges (with their
+/// lengths, in centimetres, under action costs), the objects' places and the goal.
+fn problem_text(
+    model: &WorldModel,
+    goal: &Goal,
+    names: &Names,
+    goal_pddl: &str,
+    action_costs: bool,
+) -> String {
+    let (nodes, objects) = (&names.nodes, &names.objects);
     let mut p = String::new();
     let _ = writeln!(
         p,
@@ -171,7 +217,7 @@ pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<Pdd
         let _ = write!(p, " {n}");
     }
     p.push_str(" - node");
-    for o in &objects {
+    for o in objects {
         let _ = write!(p, "\n    {o}");
     }
     if !objects.is_empty() {
@@ -209,8 +255,5 @@ pub fn export(model: &WorldModel, goal: &Goal, action_costs: bool) -> Result<Pdd
         let _ = writeln!(p, "  (:metric minimize (total-cost))");
     }
     p.push_str(")\n");
-    Ok(PddlTask {
-        domain: d,
-        problem: p,
-    })
+    p
 }

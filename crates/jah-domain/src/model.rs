@@ -137,123 +137,11 @@ impl WorldModel {
     /// The model of a checked world.
     pub fn new(world: CheckedWorld) -> WorldModel {
         let w = world.elements();
-        let n = w.nodes.len();
         let xy: Vec<(f64, f64)> = w.nodes.iter().map(|v| (v.x, v.y)).collect();
-        let mut edges = Lists::with_capacity(n, world.adjacency.iter().map(Vec::len).sum());
-        let mut list: Vec<u32> = Vec::new();
-        for (i, adj) in world.adjacency.iter().enumerate() {
-            list.clear();
-            list.extend(adj.iter().map(|&j| j as u32).filter(|&j| j as usize != i));
-            list.sort_unstable();
-            list.dedup();
-            edges.push(list.iter().map(|&j| {
-                let (a, b) = (xy[i], xy[j as usize]);
-                (j, ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt())
-            }));
-        }
+        let edges = weighted_edges(&world.adjacency, &xy);
         let mut splits = Vec::new();
-        Sym::reserve(n + w.spaces.len() + w.rooms.len() + w.floors.len() + 1);
-
-        // L0: every node is its own element.
-        let node_syms = Sym::new_all(w.nodes.iter().map(|v| v.name.as_str()));
-        let nodes = Elements {
-            names: node_syms.iter().map(|s| s.as_str()).collect(),
-            terms: node_syms.into_iter().map(Term::Sym).collect(),
-            of_node: (0..n as u32).collect(),
-            parent: Vec::new(),
-            members: Lists::singletons(n),
-            neighbours: {
-                let mut nb = Lists::with_capacity(n, edges.iter().map(<[_]>::len).sum());
-                for l in edges.iter() {
-                    nb.push(l.iter().map(|e| e.0));
-                }
-                nb
-            },
-            ..Elements::default()
-        };
-
-        // L1: the spaces, split into connected pieces.
-        let space_of: Vec<usize> = world.node_space.iter().map(|&s| s as usize).collect();
-        let space_names: Vec<String> = w.spaces.iter().map(|s| s.name.clone()).collect();
-        let (spaces, space_origin) =
-            pieces(n, &space_of, &space_names, &nodes.neighbours, &mut splits);
-
-        // L2: rooms, over space pieces, split likewise.
-        let room_names: Vec<String> = w.rooms.clone();
-        let room_of_piece: Vec<usize> = space_origin
-            .iter()
-            .map(|&s| world.space_room[s] as usize)
-            .collect();
-        let piece_neighbours = neighbours_of(&spaces.of_node, spaces.len(), &nodes.neighbours);
-        let (rooms_over_pieces, room_origin) = pieces(
-            spaces.len(),
-            &room_of_piece,
-            &room_names,
-            &piece_neighbours,
-            &mut splits,
-        );
-
-        let mut spaces = spaces;
-        spaces.neighbours = piece_neighbours;
-        spaces.parent = rooms_over_pieces.of_node.clone();
-        let mut nodes = nodes;
-        nodes.parent = spaces.of_node.clone();
-        let room_of_node: Vec<u32> = spaces
-            .of_node
-            .iter()
-            .map(|&p| spaces.parent[p as usize])
-            .collect();
-        let mut rooms = level_over(
-            rooms_over_pieces,
-            room_of_node.clone(),
-            &spaces.parent,
-            &spaces.neighbours,
-        );
-
-        // L3: floors, over room pieces, split likewise; one floor, `building`, when the
-        // file names none.
-        let (floor_names, floor_of_room): (Vec<String>, Vec<usize>) = if w.floors.is_empty() {
-            (vec!["building".to_owned()], vec![0; room_names.len()])
-        } else {
-            let mut of = vec![0; room_names.len()];
-            for (f, rooms) in world.floor_rooms.iter().enumerate() {
-                for &r in rooms {
-                    of[r as usize] = f;
-                }
-            }
-            (w.floors.iter().map(|f| f.name.clone()).collect(), of)
-        };
-        let mut unreported = Vec::new();
-        let floor_of_piece: Vec<usize> = room_origin.iter().map(|&r| floor_of_room[r]).collect();
-        let (floors_over_pieces, _) = pieces(
-            rooms.names.len(),
-            &floor_of_piece,
-            &floor_names,
-            &rooms.neighbours,
-            // A building that is not connected is not worth a word when it has no
-            // floors: the default floor's pieces go unreported.
-            if w.floors.is_empty() {
-                &mut unreported
-            } else {
-                &mut splits
-            },
-        );
-        rooms.parent = floors_over_pieces.of_node.clone();
-        let floor_of_node: Vec<u32> = room_of_node
-            .iter()
-            .map(|&r| rooms.parent[r as usize])
-            .collect();
-        let mut floors = level_over(
-            floors_over_pieces,
-            floor_of_node,
-            &rooms.parent,
-            &rooms.neighbours,
-        );
-
-        spaces.children = Lists::grouped(&nodes.parent, spaces.names.len());
-        rooms.children = Lists::grouped(&spaces.parent, rooms.names.len());
-        floors.children = Lists::grouped(&rooms.parent, floors.names.len());
-        let mut levels = [nodes, spaces, rooms, floors];
+        Sym::reserve(w.nodes.len() + w.spaces.len() + w.rooms.len() + w.floors.len() + 1);
+        let mut levels = levels(&world, &edges, &mut splits);
         for l in &mut levels {
             l.index = l
                 .terms
@@ -427,6 +315,134 @@ fn neighbours_of(of: &[u32], count: usize, below: &Lists<u32>) -> Lists<u32> {
     pairs.sort_unstable();
     pairs.dedup();
     Lists::from_pairs(count, &pairs)
+}
+
+/// Each node's neighbours with the edges' lengths, in node order (no loops, each
+/// neighbour once).
+fn weighted_edges(adjacency: &[Vec<usize>], xy: &[(f64, f64)]) -> Lists<(u32, f64)> {
+    let mut edges = Lists::with_capacity(adjacency.len(), adjacency.iter().map(Vec::len).sum());
+    let mut list: Vec<u32> = Vec::new();
+    for (i, adj) in adjacency.iter().enumerate() {
+        list.clear();
+        list.extend(adj.iter().map(|&j| j as u32).filter(|&j| j as usize != i));
+        list.sort_unstable();
+        list.dedup();
+        edges.push(list.iter().map(|&j| {
+            let (a, b) = (xy[i], xy[j as usize]);
+            (j, ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt())
+        }));
+    }
+    edges
+}
+
+/// The four levels: L0 every node its own element; L1 the spaces, L2 the rooms and L3
+/// the floors, each split into connected pieces (recorded in `splits`).
+fn levels(
+    world: &CheckedWorld,
+    edges: &Lists<(u32, f64)>,
+    splits: &mut Vec<String>,
+) -> [Elements; 4] {
+    let w = world.elements();
+    let n = w.nodes.len();
+    let node_syms = Sym::new_all(w.nodes.iter().map(|v| v.name.as_str()));
+    let mut nodes = Elements {
+        names: node_syms.iter().map(|s| s.as_str()).collect(),
+        terms: node_syms.into_iter().map(Term::Sym).collect(),
+        of_node: (0..n as u32).collect(),
+        parent: Vec::new(),
+        members: Lists::singletons(n),
+        neighbours: {
+            let mut nb = Lists::with_capacity(n, edges.iter().map(<[_]>::len).sum());
+            for l in edges.iter() {
+                nb.push(l.iter().map(|e| e.0));
+            }
+            nb
+        },
+        ..Elements::default()
+    };
+
+    // L1: the spaces, split into connected pieces.
+    let space_of: Vec<usize> = world.node_space.iter().map(|&s| s as usize).collect();
+    let space_names: Vec<String> = w.spaces.iter().map(|s| s.name.clone()).collect();
+    let (mut spaces, space_origin) = pieces(n, &space_of, &space_names, &nodes.neighbours, splits);
+
+    // L2: rooms, over space pieces, split likewise.
+    let room_of_piece: Vec<usize> = space_origin
+        .iter()
+        .map(|&s| world.space_room[s] as usize)
+        .collect();
+    let piece_neighbours = neighbours_of(&spaces.of_node, spaces.len(), &nodes.neighbours);
+    let (rooms_over_pieces, room_origin) = pieces(
+        spaces.len(),
+        &room_of_piece,
+        &w.rooms,
+        &piece_neighbours,
+        splits,
+    );
+    spaces.neighbours = piece_neighbours;
+    spaces.parent = rooms_over_pieces.of_node.clone();
+    nodes.parent = spaces.of_node.clone();
+    let room_of_node: Vec<u32> = spaces
+        .of_node
+        .iter()
+        .map(|&p| spaces.parent[p as usize])
+        .collect();
+    let mut rooms = level_over(
+        rooms_over_pieces,
+        room_of_node.clone(),
+        &spaces.parent,
+        &spaces.neighbours,
+    );
+
+    // L3: floors, over room pieces, split likewise.
+    let (floor_names, floor_of_room) = floors_of_rooms(world);
+    let mut unreported = Vec::new();
+    let floor_of_piece: Vec<usize> = room_origin.iter().map(|&r| floor_of_room[r]).collect();
+    let (floors_over_pieces, _) = pieces(
+        rooms.names.len(),
+        &floor_of_piece,
+        &floor_names,
+        &rooms.neighbours,
+        // A building that is not connected is not worth a word when it has no
+        // floors: the default floor's pieces go unreported.
+        if w.floors.is_empty() {
+            &mut unreported
+        } else {
+            splits
+        },
+    );
+    rooms.parent = floors_over_pieces.of_node.clone();
+    let floor_of_node: Vec<u32> = room_of_node
+        .iter()
+        .map(|&r| rooms.parent[r as usize])
+        .collect();
+    let mut floors = level_over(
+        floors_over_pieces,
+        floor_of_node,
+        &rooms.parent,
+        &rooms.neighbours,
+    );
+
+    spaces.children = Lists::grouped(&nodes.parent, spaces.names.len());
+    rooms.children = Lists::grouped(&spaces.parent, rooms.names.len());
+    floors.children = Lists::grouped(&rooms.parent, floors.names.len());
+    [nodes, spaces, rooms, floors]
+}
+
+/// The floors' names and each room's floor; one floor, `building`, when the file names
+/// none.
+fn floors_of_rooms(world: &CheckedWorld) -> (Vec<String>, Vec<usize>) {
+    let w = world.elements();
+    if w.floors.is_empty() {
+        return (vec!["building".to_owned()], vec![0; w.rooms.len()]);
+    }
+    let mut of = vec![0; w.rooms.len()];
+    for (f, rooms) in world.floor_rooms.iter().enumerate() {
+        for &r in rooms {
+            of[r as usize] = f;
+        }
+    }
+    (w.floors.iter().map(|f| f.name.clone()).collect(), of)
 }
 
 #[cfg(test)]

@@ -51,127 +51,27 @@ pub struct WallEnd {
 /// most one-sided kept).
 pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
     let (w, h) = (walls.width() as i64, walls.height() as i64);
-    let obstacle = |x: i64, y: i64| obstacle(walls, x, y);
     let r = (WINDOW / walls.resolution).round().max(2.0) as i64;
     let min_wall = MIN_WALL / walls.resolution;
-    // The disc's half-width on each row, and its cells.
-    let spans: Vec<i64> = (-r..=r)
-        .map(|dy: i64| ((r * r - dy * dy) as f64).sqrt() as i64)
-        .collect();
-    let disc_cells: i64 = spans.iter().map(|s| 2 * s + 1).sum();
-    // free_before[y][x]: the free cells of row y left of x; free_x_before: their x sum.
-    // Only the disc's 2r + 1 rows around the row being scanned are kept (row y in slot
-    // y mod 2r + 1), each computed as the scan reaches r rows before it.
-    let slots = (2 * r + 1) as usize;
-    let stride = w as usize + 1;
-    let mut free_before = vec![0u32; slots * stride];
-    let mut free_x_before = vec![0u64; slots * stride];
-    let prefix_row = |y: usize, free_before: &mut [u32], free_x_before: &mut [u64]| {
-        let at = (y % slots) * stride;
-        for x in 0..w as usize {
-            let free = walls.is_free(x, y);
-            free_before[at + x + 1] = free_before[at + x] + u32::from(free);
-            free_x_before[at + x + 1] = free_x_before[at + x] + if free { x as u64 } else { 0 };
-        }
-    };
-    for y in 0..(r as usize).min(h as usize) {
-        prefix_row(y, &mut free_before, &mut free_x_before);
-    }
+    let mut disc = Disc::new(walls, r);
     let mut candidates: Vec<(f64, WallEnd)> = Vec::new();
     for y in 0..h {
-        if y + r < h {
-            prefix_row((y + r) as usize, &mut free_before, &mut free_x_before);
-        }
+        disc.reach_row(y);
         for x in 0..w {
-            if !obstacle(x, y)
-                || ![(x - 1, y), (x + 1, y), (x, y - 1), (x, y + 1)]
+            let border = obstacle(walls, x, y)
+                && [(x - 1, y), (x + 1, y), (x, y - 1), (x, y + 1)]
                     .iter()
-                    .any(|&(a, b)| !obstacle(a, b))
-            {
+                    .any(|&(a, b)| !obstacle(walls, a, b));
+            if !border {
                 continue;
             }
-            // First the disc's free share and its obstacles' mean offset, from the rows'
-            // running counts and x sums of free cells (cells outside the map are
-            // obstacles); the second moments only where both pass.
-            let (mut free, mut n, mut sx, mut sy) = (0i64, 0i64, 0i64, 0i64);
-            for (dy, &span) in (-r..=r).zip(&spans) {
-                let yy = y + dy;
-                let (lo, hi) = (x - span, x + span + 1);
-                // Sum of dx over the row's cells, all of them obstacles until shown free.
-                let mut row_free = 0i64;
-                let mut row_free_dx = 0i64;
-                if (0..h).contains(&yy) {
-                    let at = (yy as usize % slots) * stride;
-                    let (clo, chi) = (lo.max(0), hi.min(w));
-                    if clo < chi {
-                        row_free = i64::from(
-                            free_before[at + chi as usize] - free_before[at + clo as usize],
-                        );
-                        row_free_dx = (free_x_before[at + chi as usize]
-                            - free_x_before[at + clo as usize])
-                            as i64
-                            - x * row_free;
-                    }
-                }
-                let row_obstacles = 2 * span + 1 - row_free;
-                free += row_free;
-                n += row_obstacles;
-                // The row's dx sum is 0 (symmetric span), so its obstacles' is minus its
-                // free cells'.
-                sx -= row_free_dx;
-                sy += dy * row_obstacles;
-            }
-            if (free as f64 / disc_cells as f64) < MIN_FREE_SHARE || n == 0 {
+            let Some((offset, (mx, my), n)) = disc.obstacles_aside(x, y) else {
                 continue;
-            }
-            let nf = n as f64;
-            let (mx, my) = (sx as f64 / nf, sy as f64 / nf);
-            let offset = mx.hypot(my);
-            if offset < MIN_OFFSET * r as f64 {
+            };
+            let Some((ux, uy)) = disc.wall_direction(x, y, (mx, my), n) else {
                 continue;
-            }
-            let (mut sxx, mut sxy, mut syy) = (0i64, 0i64, 0i64);
-            for (dy, &span) in (-r..=r).zip(&spans) {
-                for dx in -span..=span {
-                    if obstacle(x + dx, y + dy) {
-                        sxx += dx * dx;
-                        sxy += dx * dy;
-                        syy += dy * dy;
-                    }
-                }
-            }
-            let (cxx, cxy, cyy) = (
-                sxx as f64 / nf - mx * mx,
-                sxy as f64 / nf - mx * my,
-                syy as f64 / nf - my * my,
-            );
-            let half_trace = (cxx + cyy) / 2.0;
-            let spread = (half_trace * half_trace - (cxx * cyy - cxy * cxy))
-                .max(0.0)
-                .sqrt();
-            if half_trace + spread < MIN_ANISOTROPY * (half_trace - spread).max(1e-9) {
-                continue;
-            }
-            let theta = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
-            let (mut ux, mut uy) = (theta.cos(), theta.sin());
-            if ux * mx + uy * my > 0.0 {
-                (ux, uy) = (-ux, -uy);
-            }
-            // The wall runs on straight behind the end (a cell off the line allowed).
-            let mut behind = 0.0;
-            while behind < min_wall {
-                let (bx, by) = (
-                    x as f64 - ux * (behind + 1.0),
-                    y as f64 - uy * (behind + 1.0),
-                );
-                let on = [0.0, 1.0, -1.0]
-                    .iter()
-                    .any(|&o| obstacle((bx - uy * o).round() as i64, (by + ux * o).round() as i64));
-                if !on {
-                    break;
-                }
-                behind += 1.0;
-            }
+            };
+            let behind = wall_behind(walls, (x, y), (ux, uy), min_wall);
             candidates.push((
                 offset,
                 WallEnd {
@@ -182,6 +82,174 @@ pub fn wall_ends(walls: &OccupancyGrid) -> Vec<WallEnd> {
             ));
         }
     }
+    thin_out(candidates, r)
+}
+
+/// The disc of radius `r` cells a wall end is judged in, and the running counts of free
+/// cells of the rows it covers.
+struct Disc<'a> {
+    walls: &'a OccupancyGrid,
+    r: i64,
+    /// The disc's half-width on each row, and its cells.
+    spans: Vec<i64>,
+    cells: i64,
+    /// free_before[y][x]: the free cells of row y left of x; free_x_before: their x sum.
+    /// Only the disc's 2r + 1 rows around the row being scanned are kept (row y in slot
+    /// y mod 2r + 1), each computed as the scan reaches r rows before it.
+    slots: usize,
+    stride: usize,
+    free_before: Vec<u32>,
+    free_x_before: Vec<u64>,
+}
+
+impl<'a> Disc<'a> {
+    fn new(walls: &'a OccupancyGrid, r: i64) -> Disc<'a> {
+        let spans: Vec<i64> = (-r..=r)
+            .map(|dy: i64| ((r * r - dy * dy) as f64).sqrt() as i64)
+            .collect();
+        let slots = (2 * r + 1) as usize;
+        let stride = walls.width() + 1;
+        let mut disc = Disc {
+            walls,
+            r,
+            cells: spans.iter().map(|s| 2 * s + 1).sum(),
+            spans,
+            slots,
+            stride,
+            free_before: vec![0u32; slots * stride],
+            free_x_before: vec![0u64; slots * stride],
+        };
+        for y in 0..(r as usize).min(walls.height()) {
+            disc.prefix_row(y);
+        }
+        disc
+    }
+
+    fn prefix_row(&mut self, y: usize) {
+        let at = (y % self.slots) * self.stride;
+        for x in 0..self.walls.width() {
+            let free = self.walls.is_free(x, y);
+            self.free_before[at + x + 1] = self.free_before[at + x] + u32::from(free);
+            self.free_x_before[at + x + 1] =
+                self.free_x_before[at + x] + if free { x as u64 } else { 0 };
+        }
+    }
+
+    /// Ready to scan row `y`: the row `r` ahead of it counted.
+    fn reach_row(&mut self, y: i64) {
+        if y + self.r < self.walls.height() as i64 {
+            self.prefix_row((y + self.r) as usize);
+        }
+    }
+
+    /// The disc's free share and its obstacles' mean offset, from the rows' running
+    /// counts and x sums of free cells (cells outside the map are obstacles): the
+    /// offset's length, the offset and the obstacles' count, when the disc is free
+    /// enough and its obstacles lie enough to one side.
+    fn obstacles_aside(&self, x: i64, y: i64) -> Option<(f64, (f64, f64), i64)> {
+        let (w, h) = (self.walls.width() as i64, self.walls.height() as i64);
+        let (mut free, mut n, mut sx, mut sy) = (0i64, 0i64, 0i64, 0i64);
+        for (dy, &span) in (-self.r..=self.r).zip(&self.spans) {
+            let yy = y + dy;
+            let (lo, hi) = (x - span, x + span + 1);
+            // Sum of dx over the row's cells, all of them obstacles until shown free.
+            let mut row_free = 0i64;
+            let mut row_free_dx = 0i64;
+            if (0..h).contains(&yy) {
+                let at = (yy as usize % self.slots) * self.stride;
+                let (clo, chi) = (lo.max(0), hi.min(w));
+                if clo < chi {
+                    let (clo, chi) = (at + clo as usize, at + chi as usize);
+                    row_free = i64::from(self.free_before[chi] - self.free_before[clo]);
+                    row_free_dx =
+                        (self.free_x_before[chi] - self.free_x_before[clo]) as i64 - x * row_free;
+                }
+            }
+            let row_obstacles = 2 * span + 1 - row_free;
+            free += row_free;
+            n += row_obstacles;
+            // The row's dx sum is 0 (symmetric span), so its obstacles' is minus its
+            // free cells'.
+            sx -= row_free_dx;
+            sy += dy * row_obstacles;
+        }
+        if (free as f64 / self.cells as f64) < MIN_FREE_SHARE || n == 0 {
+            return None;
+        }
+        let nf = n as f64;
+        let (mx, my) = (sx as f64 / nf, sy as f64 / nf);
+        let offset = mx.hypot(my);
+        (offset >= MIN_OFFSET * self.r as f64).then_some((offset, (mx, my), n))
+    }
+
+    /// The direction of the wall out of its end, from the second moments of the disc's
+    /// `n` obstacles about their mean `(mx, my)` (pointing away from the obstacles'
+    /// side), when they are long enough against their width to be a wall.
+    fn wall_direction(&self, x: i64, y: i64, (mx, my): (f64, f64), n: i64) -> Option<(f64, f64)> {
+        let (mut sxx, mut sxy, mut syy) = (0i64, 0i64, 0i64);
+        for (dy, &span) in (-self.r..=self.r).zip(&self.spans) {
+            for dx in -span..=span {
+                if obstacle(self.walls, x + dx, y + dy) {
+                    sxx += dx * dx;
+                    sxy += dx * dy;
+                    syy += dy * dy;
+                }
+            }
+        }
+        let nf = n as f64;
+        let (cxx, cxy, cyy) = (
+            sxx as f64 / nf - mx * mx,
+            sxy as f64 / nf - mx * my,
+            syy as f64 / nf - my * my,
+        );
+        let half_trace = (cxx + cyy) / 2.0;
+        let spread = (half_trace * half_trace - (cxx * cyy - cxy * cxy))
+            .max(0.0)
+            .sqrt();
+        if half_trace + spread < MIN_ANISOTROPY * (half_trace - spread).max(1e-9) {
+            return None;
+        }
+        let theta = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
+        let (ux, uy) = (theta.cos(), theta.sin());
+        Some(if ux * mx + uy * my > 0.0 {
+            (-ux, -uy)
+        } else {
+            (ux, uy)
+        })
+    }
+}
+
+/// How far, in cells up to `min_wall`, the wall runs on straight behind the end at
+/// `(x, y)` pointing `(ux, uy)` (a cell off the line allowed).
+fn wall_behind(
+    walls: &OccupancyGrid,
+    (x, y): (i64, i64),
+    (ux, uy): (f64, f64),
+    min_wall: f64,
+) -> f64 {
+    let mut behind = 0.0;
+    while behind < min_wall {
+        let (bx, by) = (
+            x as f64 - ux * (behind + 1.0),
+            y as f64 - uy * (behind + 1.0),
+        );
+        let on = [0.0, 1.0, -1.0].iter().any(|&o| {
+            obstacle(
+                walls,
+                (bx - uy * o).round() as i64,
+                (by + ux * o).round() as i64,
+            )
+        });
+        if !on {
+            break;
+        }
+        behind += 1.0;
+    }
+    behind
+}
+
+/// The candidates kept, most offset first, none within `r` cells of one kept before.
+fn thin_out(mut candidates: Vec<(f64, WallEnd)>, r: i64) -> Vec<WallEnd> {
     candidates.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cell.cmp(&b.1.cell)));
     let mut kept: Vec<WallEnd> = Vec::new();
     let mut near = Buckets::new(r);

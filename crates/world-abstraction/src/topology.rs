@@ -183,80 +183,33 @@ struct SkeletonGraph {
 
 impl SkeletonGraph {
     fn trace(skel: &CellSet, field: &DistanceField) -> SkeletonGraph {
-        let (w, h) = (skel.width(), skel.height());
-        let idx = |(x, y): (usize, usize)| y * w + x;
-        let degree = |c: (usize, usize)| skel.neighbours8(c.0, c.1).count();
-        // Clusters of non-path cells (degree ≠ 2) become vertices. The skeleton is a small
-        // share of the grid: its cells' clusters and routes are kept by index in maps, not
-        // in arrays of the grid's size (which cost their pages at every tracing).
-        let mut cluster: Cluster = FxHashMap::default();
-        let mut parent: FxHashMap<usize, usize> = FxHashMap::default();
         let mut g = SkeletonGraph::default();
-        let mut members: Vec<Vec<(usize, usize)>> = Vec::new();
-        for c in skel.iter() {
-            if degree(c) == 2 || cluster.contains_key(&idx(c)) {
-                continue;
-            }
-            let id = g.vertices.len();
-            let mut stack = vec![c];
-            cluster.insert(idx(c), id);
-            let mut cells = Vec::new();
-            while let Some(p) = stack.pop() {
-                cells.push(p);
-                for q in skel.neighbours8(p.0, p.1) {
-                    if degree(q) != 2 && !cluster.contains_key(&idx(q)) {
-                        cluster.insert(idx(q), id);
-                        stack.push(q);
-                    }
-                }
-            }
-            cells.sort_unstable_by_key(|&(x, y)| (y, x));
-            let best = *cells
-                .iter()
-                .max_by_key(|&&(x, y)| (field.squared(x, y), std::cmp::Reverse((y, x))))
-                .expect("a cluster has a cell");
-            // Routes inside the cluster, towards its representative cell.
-            parent.insert(idx(best), idx(best));
-            let mut queue = std::collections::VecDeque::from([best]);
-            while let Some(p) = queue.pop_front() {
-                for q in skel.neighbours8(p.0, p.1) {
-                    if cluster.get(&idx(q)) == Some(&id) && !parent.contains_key(&idx(q)) {
-                        parent.insert(idx(q), idx(p));
-                        queue.push_back(q);
-                    }
-                }
-            }
-            g.vertices.push(Vertex {
-                cell: best,
-                alive: true,
-            });
-            members.push(cells);
-        }
-        // The cells from `c` (in a cluster) to its cluster's representative.
-        let route = |c: (usize, usize)| {
-            let mut cells = vec![c];
-            let mut i = idx(c);
-            while parent[&i] != i {
-                i = parent[&i];
-                cells.push((i % w, i / w));
-            }
-            cells
-        };
-        let mut visited = vec![false; w * h];
+        let mut clusters = Clusters::find(skel, field, &mut g.vertices);
+        let mut visited = vec![false; skel.width() * skel.height()];
+        g.trace_paths(skel, &clusters, &mut visited);
+        g.trace_rings(skel, &mut clusters.of_cell, &mut visited);
+        g
+    }
+
+    /// The paths out of every cluster's cells: straight to a neighbouring cluster, or
+    /// walked along the skeleton's path cells to the cluster they reach (or back to the
+    /// cluster itself at a dead end).
+    fn trace_paths(&mut self, skel: &CellSet, clusters: &Clusters, visited: &mut [bool]) {
+        let idx = |(x, y): (usize, usize)| y * skel.width() + x;
         let mut direct = std::collections::HashSet::new();
-        for (id, cells) in members.iter().enumerate() {
+        for (id, cells) in clusters.members.iter().enumerate() {
             for &p in cells {
                 for q in skel.neighbours8(p.0, p.1) {
-                    let cq = cluster.get(&idx(q)).copied();
+                    let cq = clusters.of_cell.get(&idx(q)).copied();
                     if cq == Some(id) {
                         continue;
                     }
                     if let Some(cq) = cq {
                         if direct.insert((id.min(cq), id.max(cq))) {
-                            let mut cells = route(p);
+                            let mut cells = clusters.route(p);
                             cells.reverse();
-                            cells.extend(route(q));
-                            g.paths.push(Path {
+                            cells.extend(clusters.route(q));
+                            self.paths.push(Path {
                                 a: id,
                                 b: cq,
                                 cells,
@@ -268,21 +221,21 @@ impl SkeletonGraph {
                     if visited[idx(q)] {
                         continue;
                     }
-                    let (end, walked, last) = walk(skel, &cluster, &mut visited, p, q);
-                    let mut cells = route(p);
+                    let (end, walked, last) = walk(skel, &clusters.of_cell, visited, p, q);
+                    let mut cells = clusters.route(p);
                     cells.reverse();
                     cells.extend(walked);
                     let end = match (end, last) {
                         (Some(e), Some(l)) => {
-                            cells.extend(route(l));
+                            cells.extend(clusters.route(l));
                             e
                         }
                         _ => {
-                            cells.push(g.vertices[id].cell);
+                            cells.push(self.vertices[id].cell);
                             id
                         }
                     };
-                    g.paths.push(Path {
+                    self.paths.push(Path {
                         a: id,
                         b: end,
                         cells,
@@ -291,23 +244,28 @@ impl SkeletonGraph {
                 }
             }
         }
-        // Rings with no junction or end: make one of their cells a vertex.
+    }
+
+    /// Rings with no junction or end: one of their cells made a vertex, the ring a path
+    /// from it to itself.
+    fn trace_rings(&mut self, skel: &CellSet, cluster: &mut Cluster, visited: &mut [bool]) {
+        let idx = |(x, y): (usize, usize)| y * skel.width() + x;
         for c in skel.iter() {
             if cluster.contains_key(&idx(c)) || visited[idx(c)] {
                 continue;
             }
-            let id = g.vertices.len();
-            g.vertices.push(Vertex {
+            let id = self.vertices.len();
+            self.vertices.push(Vertex {
                 cell: c,
                 alive: true,
             });
             cluster.insert(idx(c), id);
             visited[idx(c)] = true;
             if let Some(q) = skel.neighbours8(c.0, c.1).next() {
-                let (_, mut cells, _) = walk(skel, &cluster, &mut visited, c, q);
+                let (_, mut cells, _) = walk(skel, cluster, visited, c, q);
                 cells.insert(0, c);
                 cells.push(c);
-                g.paths.push(Path {
+                self.paths.push(Path {
                     a: id,
                     b: id,
                     cells,
@@ -315,7 +273,6 @@ impl SkeletonGraph {
                 });
             }
         }
-        g
     }
 
     /// The cells of the live paths and vertices.
@@ -555,6 +512,89 @@ impl SkeletonGraph {
 
 /// The vertex (cluster) of each non-path skeleton cell, by grid index.
 type Cluster = FxHashMap<usize, usize>;
+
+/// The clusters of the skeleton's cells that are not on a path (degree ≠ 2): each one a
+/// vertex at its cell of most clearance, with routes inside it towards that cell. The
+/// skeleton is a small share of the grid: its cells' clusters and routes are kept by
+/// index in maps, not in arrays of the grid's size (which cost their pages at every
+/// tracing).
+struct Clusters {
+    /// Each clustered cell's cluster.
+    of_cell: Cluster,
+    /// Each clustered cell's next cell towards its cluster's representative (itself for
+    /// the representative).
+    parent: FxHashMap<usize, usize>,
+    /// Each cluster's cells, in row order.
+    members: Vec<Vec<(usize, usize)>>,
+    width: usize,
+}
+
+impl Clusters {
+    /// The clusters of `skel`, their vertices pushed onto `vertices`.
+    fn find(skel: &CellSet, field: &DistanceField, vertices: &mut Vec<Vertex>) -> Clusters {
+        let w = skel.width();
+        let idx = |(x, y): (usize, usize)| y * w + x;
+        let degree = |c: (usize, usize)| skel.neighbours8(c.0, c.1).count();
+        let mut out = Clusters {
+            of_cell: FxHashMap::default(),
+            parent: FxHashMap::default(),
+            members: Vec::new(),
+            width: w,
+        };
+        for c in skel.iter() {
+            if degree(c) == 2 || out.of_cell.contains_key(&idx(c)) {
+                continue;
+            }
+            let id = vertices.len();
+            let mut stack = vec![c];
+            out.of_cell.insert(idx(c), id);
+            let mut cells = Vec::new();
+            while let Some(p) = stack.pop() {
+                cells.push(p);
+                for q in skel.neighbours8(p.0, p.1) {
+                    if degree(q) != 2 && !out.of_cell.contains_key(&idx(q)) {
+                        out.of_cell.insert(idx(q), id);
+                        stack.push(q);
+                    }
+                }
+            }
+            cells.sort_unstable_by_key(|&(x, y)| (y, x));
+            let best = *cells
+                .iter()
+                .max_by_key(|&&(x, y)| (field.squared(x, y), std::cmp::Reverse((y, x))))
+                .expect("a cluster has a cell");
+            // Routes inside the cluster, towards its representative cell.
+            out.parent.insert(idx(best), idx(best));
+            let mut queue = std::collections::VecDeque::from([best]);
+            while let Some(p) = queue.pop_front() {
+                for q in skel.neighbours8(p.0, p.1) {
+                    if out.of_cell.get(&idx(q)) == Some(&id) && !out.parent.contains_key(&idx(q)) {
+                        out.parent.insert(idx(q), idx(p));
+                        queue.push_back(q);
+                    }
+                }
+            }
+            vertices.push(Vertex {
+                cell: best,
+                alive: true,
+            });
+            out.members.push(cells);
+        }
+        out
+    }
+
+    /// The cells from `c` (in a cluster) to its cluster's representative.
+    fn route(&self, c: (usize, usize)) -> Vec<(usize, usize)> {
+        let w = self.width;
+        let mut cells = vec![c];
+        let mut i = c.1 * w + c.0;
+        while self.parent[&i] != i {
+            i = self.parent[&i];
+            cells.push((i % w, i / w));
+        }
+        cells
+    }
+}
 
 /// What [`walk`] found: the cluster reached (if any), the path cells walked, and the
 /// cluster cell reached.

@@ -176,71 +176,7 @@ pub fn load_hierarchy_with(
     let count = file.levels.len();
     let mut levels = Vec::with_capacity(count);
     for (i, lf) in file.levels.iter().enumerate().rev() {
-        let number = count - 1 - i;
-        if lf.world.index() != number {
-            let (line, column) = nth_level_position(&text, i);
-            return Err(FileError {
-                file: manifest.clone(),
-                line,
-                column,
-                message: format!(
-                    "level {i} of the list plans over {:?}, but the levels must be, highest first, {}",
-                    lf.world,
-                    ["floors", "rooms", "spaces", "nodes"][4 - count.min(4)..].join(", ")
-                ),
-            });
-        }
-        if lf.theories.is_empty() {
-            let (line, column) = nth_level_position(&text, i);
-            return Err(FileError {
-                file: manifest.clone(),
-                line,
-                column,
-                message: "a level needs at least one theory file".into(),
-            });
-        }
-        let files: Vec<PathBuf> = lf
-            .theories
-            .iter()
-            .map(|t| normalise(&dir.join(t)))
-            .collect();
-        let mut sources = Vec::with_capacity(files.len());
-        for (t, f) in lf.theories.iter().zip(&files) {
-            match read(f) {
-                Ok(text) => sources.push(text),
-                Err(e) if e.line == 0 => {
-                    return Err(at(
-                        t,
-                        format!("theory file `{}`: {}", f.display(), e.message),
-                    ));
-                }
-                Err(e) => return Err(e),
-            }
-        }
-        let parts: Vec<(&str, &Path)> = sources
-            .iter()
-            .map(String::as_str)
-            .zip(files.iter().map(PathBuf::as_path))
-            .collect();
-        let loaded = domain_file::load_texts(&parts, "").map_err(load_error)?;
-        // A level's goal is the request's; its initial fluents hold at the start of every
-        // sub-problem of the level, as `Initially(F)` axioms do.
-        if !loaded.problem.goal.is_empty() {
-            return Err(problem_part_error(
-                &parts,
-                "goal",
-                "a level's theory states no goal: the goal is the request's (`hipawo plan --goal`)",
-            ));
-        }
-        let mut theory = loaded.theory;
-        theory.initially.extend(loaded.problem.initially);
-        levels.push(Level {
-            number,
-            world: lf.world,
-            theory,
-            files,
-            sources,
-        });
+        levels.push(load_level(lf, (i, count), (&manifest, &text), read)?);
     }
     for rule in &file.legs {
         let known = levels.iter().any(|l| {
@@ -274,6 +210,82 @@ pub fn load_hierarchy_with(
     };
     crate::jah::check(&h)?;
     Ok(h)
+}
+
+/// The level the manifest lists `i`-th of `count` (highest first): its theory files read
+/// and compiled, its initial fluents kept, a goal refused.
+fn load_level(
+    lf: &LevelFile,
+    (i, count): (usize, usize),
+    (manifest, text): (&Path, &str),
+    read: &dyn Fn(&Path) -> Result<String, FileError>,
+) -> Result<Level, FileError> {
+    let number = count - 1 - i;
+    let dir = manifest.parent().unwrap_or(Path::new("."));
+    let at_level = |message: String| {
+        let (line, column) = nth_level_position(text, i);
+        FileError {
+            file: manifest.to_owned(),
+            line,
+            column,
+            message,
+        }
+    };
+    if lf.world.index() != number {
+        return Err(at_level(format!(
+            "level {i} of the list plans over {:?}, but the levels must be, highest first, {}",
+            lf.world,
+            ["floors", "rooms", "spaces", "nodes"][4 - count.min(4)..].join(", ")
+        )));
+    }
+    if lf.theories.is_empty() {
+        return Err(at_level("a level needs at least one theory file".into()));
+    }
+    let files: Vec<PathBuf> = lf
+        .theories
+        .iter()
+        .map(|t| normalise(&dir.join(t)))
+        .collect();
+    let mut sources = Vec::with_capacity(files.len());
+    for (t, f) in lf.theories.iter().zip(&files) {
+        match read(f) {
+            Ok(text) => sources.push(text),
+            Err(e) if e.line == 0 => {
+                let (line, column) = locate_quoted(text, None, t, 0);
+                return Err(FileError {
+                    file: manifest.to_owned(),
+                    line,
+                    column,
+                    message: format!("theory file `{}`: {}", f.display(), e.message),
+                });
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    let parts: Vec<(&str, &Path)> = sources
+        .iter()
+        .map(String::as_str)
+        .zip(files.iter().map(PathBuf::as_path))
+        .collect();
+    let loaded = domain_file::load_texts(&parts, "").map_err(load_error)?;
+    // A level's goal is the request's; its initial fluents hold at the start of every
+    // sub-problem of the level, as `Initially(F)` axioms do.
+    if !loaded.problem.goal.is_empty() {
+        return Err(problem_part_error(
+            &parts,
+            "goal",
+            "a level's theory states no goal: the goal is the request's (`hipawo plan --goal`)",
+        ));
+    }
+    let mut theory = loaded.theory;
+    theory.initially.extend(loaded.problem.initially);
+    Ok(Level {
+        number,
+        world: lf.world,
+        theory,
+        files,
+        sources,
+    })
 }
 
 /// An error at the first string of a theory file's `section` (such as `goal`), in the
@@ -340,8 +352,12 @@ mod tests {
     const MANIFEST: &str = r#"(levels: [(world: nodes, theories: ["nodes.ron"])])"#;
 
     fn load(theory: &str) -> Result<Hierarchy, FileError> {
+        load_manifest(MANIFEST, theory)
+    }
+
+    fn load_manifest(manifest: &str, theory: &str) -> Result<Hierarchy, FileError> {
         let files = [
-            ("d/hierarchy.ron", MANIFEST.to_owned()),
+            ("d/hierarchy.ron", manifest.to_owned()),
             ("d/nodes.ron", theory.to_owned()),
         ];
         load_hierarchy_with(Path::new("d/hierarchy.ron"), &|p: &Path| {
@@ -368,5 +384,43 @@ mod tests {
     fn a_domain_is_a_folder_or_its_manifest() {
         let e = load_hierarchy(Path::new("Cargo.toml")).unwrap_err();
         assert!(e.message.contains("a domain is a folder"), "{e}");
+    }
+
+    #[test]
+    fn a_manifests_levels_are_checked_where_they_are_written() {
+        let theory = r#"(fluents: ["Lit(lamp)"])"#;
+        let e = load_manifest(
+            "(levels: [\n (world: spaces, theories: [\"nodes.ron\"])])",
+            theory,
+        )
+        .unwrap_err();
+        assert_eq!((e.line, e.column), (2, 3), "{e}");
+        assert!(e.message.contains("highest first, nodes"), "{e}");
+        let e = load_manifest("(levels: [(world: nodes, theories: [])])", theory).unwrap_err();
+        assert!(e.message.contains("at least one theory file"), "{e}");
+        let e = load_manifest(
+            "(levels: [(world: nodes,\n theories: [\"gone.ron\"])])",
+            theory,
+        )
+        .unwrap_err();
+        assert_eq!(
+            (e.file.as_path(), e.line),
+            (Path::new("d/hierarchy.ron"), 2),
+            "{e}"
+        );
+        assert!(
+            e.message.contains("theory file `d/gone.ron`: no such file"),
+            "{e}"
+        );
+        let e = load_manifest(
+            "(levels: [(world: nodes, theories: [\"nodes.ron\"])],\n legs: [(action: \"Fly\", target: Home)])",
+            theory,
+        )
+        .unwrap_err();
+        assert!(
+            e.message
+                .contains("no level declares an action of that name"),
+            "{e}"
+        );
     }
 }

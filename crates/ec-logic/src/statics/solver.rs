@@ -188,13 +188,13 @@ impl StaticDb {
                 if !*positive || *op != CmpOp::Eq {
                     b.undo(mark);
                 }
-                if ok {
-                    let flow = self.solve_cont(&rest, b, depth, limits, steps, on_solution);
-                    b.undo(mark);
-                    return flow;
-                }
+                let flow = if ok {
+                    self.solve_cont(&rest, b, depth, limits, steps, on_solution)
+                } else {
+                    Ok(Flow::Continue)
+                };
                 b.undo(mark);
-                Ok(Flow::Continue)
+                flow
             }
             StaticGoal::Atom(atom, false) => {
                 let one = [StaticGoal::Atom(atom.clone(), true)];
@@ -238,30 +238,7 @@ impl StaticDb {
                 let Some(on_demand) = on_demand else {
                     return Ok(Flow::Continue);
                 };
-                let second = atom.args().get(1).map(|a| b.deref(a).clone());
-                let second_key = index_key(second.as_ref(), b);
-                let third = atom.args().get(2).map(|a| b.deref(a).clone());
-                let third_key = index_key(third.as_ref(), b);
-                let facts = match (first_key, second_key, &first, &second) {
-                    (Some(k1), Some(k2), Some(first), Some(second)) => {
-                        on_demand.facts_by_first_two((f, n), (k1, k2), (first, second))
-                    }
-                    (Some(k1), None, Some(first_t), _)
-                        if let (Some(k3), Some(third)) = (third_key, &third)
-                            && let Some(facts) = on_demand.facts_by_first_third(
-                                (f, n),
-                                (k1, k3),
-                                (first_t, third),
-                            ) =>
-                    {
-                        facts
-                    }
-                    (None, Some(k2), _, _) => second
-                        .as_ref()
-                        .and_then(|second| on_demand.facts_by_second((f, n), (k2, second)))
-                        .unwrap_or_else(|| on_demand.facts((f, n), None)),
-                    _ => on_demand.facts((f, n), first_key.zip(first.as_ref())),
-                };
+                let facts = on_demand_facts(on_demand, (f, n), &atom, b, (first_key, first));
                 for fact in facts.iter() {
                     let mark = b.mark();
                     if b.unify_ground(fact, &atom) {
@@ -363,5 +340,38 @@ impl StaticDb {
         });
         b.undo(mark);
         r.map(|_| found)
+    }
+}
+
+/// The facts of the on-demand predicate `predicate` that may match `atom` (under `b`),
+/// by the most selective index its source keeps: the first two arguments, the first and
+/// the third, the second, the first, or none.
+fn on_demand_facts(
+    on_demand: &OnDemand,
+    predicate: (Sym, usize),
+    atom: &Term,
+    b: &Bindings,
+    (first_key, first): (Option<Key>, Option<Term>),
+) -> Arc<[Term]> {
+    let second = atom.args().get(1).map(|a| b.deref(a).clone());
+    let second_key = index_key(second.as_ref(), b);
+    let third = atom.args().get(2).map(|a| b.deref(a).clone());
+    let third_key = index_key(third.as_ref(), b);
+    match (first_key, second_key, &first, &second) {
+        (Some(k1), Some(k2), Some(first), Some(second)) => {
+            on_demand.facts_by_first_two(predicate, (k1, k2), (first, second))
+        }
+        (Some(k1), None, Some(first_t), _)
+            if let (Some(k3), Some(third)) = (third_key, &third)
+                && let Some(facts) =
+                    on_demand.facts_by_first_third(predicate, (k1, k3), (first_t, third)) =>
+        {
+            facts
+        }
+        (None, Some(k2), _, _) => second
+            .as_ref()
+            .and_then(|second| on_demand.facts_by_second(predicate, (k2, second)))
+            .unwrap_or_else(|| on_demand.facts(predicate, None)),
+        _ => on_demand.facts(predicate, first_key.zip(first.as_ref())),
     }
 }

@@ -393,7 +393,16 @@ fn report(
         s.reps,
         s.timeout.as_millis()
     );
-    // Determinism.
+    determinism(&mut r, results);
+    figure_9(&mut r, &summarise(&results["fig9"]));
+    figure_11(&mut r, &summarise(&results["fig11"]));
+    table_1(&mut r, t);
+    past_the_paper(&mut r, &summarise(&results["beyond"]));
+    r
+}
+
+/// Whether every repetition of every point gave the same expansions.
+fn determinism(r: &mut String, results: &BTreeMap<&str, Vec<Row>>) {
     let mut varying = Vec::new();
     for (name, rows) in results {
         for (planner, pts) in summarise(rows) {
@@ -416,9 +425,10 @@ fn report(
             )
         }
     );
+}
 
-    // Figure 9.
-    let f9 = summarise(&results["fig9"]);
+/// Figure 9, the small environment: HP's exponential growth against HiPAWO's and CA's.
+fn figure_9(r: &mut String, f9: &Summary) {
     let _ = writeln!(r, "## Figure 9: small environment\n");
     let _ = writeln!(r, "![fig9](fig9.svg)\n");
     let _ = writeln!(
@@ -431,7 +441,7 @@ fn report(
         .unwrap_or_default();
     for &n in &nodes9 {
         let cell = |pl: &str, ms: bool| {
-            point_of(&f9, pl, n).map_or("–".into(), |(w, e, st)| {
+            point_of(f9, pl, n).map_or("–".into(), |(w, e, st)| {
                 let v = if ms { format!("{w:.2}") } else { e.to_string() };
                 if st == "found" {
                     v
@@ -452,7 +462,7 @@ fn report(
         );
     }
     let growth = |pl: &str, a: usize, b: usize| -> Option<f64> {
-        Some(point_of(&f9, pl, b)?.1 as f64 / point_of(&f9, pl, a)?.1 as f64)
+        Some(point_of(f9, pl, b)?.1 as f64 / point_of(f9, pl, a)?.1 as f64)
     };
     let (hp, hi, ca) = (
         growth("hp", 9, 11),
@@ -492,9 +502,10 @@ fn report(
             .map(|v| v.round() as i64)
             .collect::<Vec<_>>(),
     );
+}
 
-    // Figure 11.
-    let f11 = summarise(&results["fig11"]);
+/// Figure 11, the large environment: HiPAWO's advantage over CA growing.
+fn figure_11(r: &mut String, f11: &Summary) {
     let _ = writeln!(r, "## Figure 11: large environment\n");
     let _ = writeln!(r, "![fig11](fig11.svg)\n");
     let _ = writeln!(
@@ -503,7 +514,7 @@ fn report(
     );
     let mut ratios = Vec::new();
     for p in f11.get("hipawo").cloned().unwrap_or_default() {
-        if let Some((cw, ce, _)) = point_of(&f11, "ca", p.0) {
+        if let Some((cw, ce, _)) = point_of(f11, "ca", p.0) {
             let re = ce as f64 / p.2[0] as f64;
             let rt = cw / p.1;
             ratios.push(re);
@@ -531,8 +542,10 @@ fn report(
             "Not reproduced: see the table."
         }
     );
+}
 
-    // Table 1.
+/// Table 1: one deep search against three shallow ones.
+fn table_1(r: &mut String, t: &Table1) {
     let _ = writeln!(
         r,
         "## Table 1: one deep search against three shallow ones\n"
@@ -558,9 +571,10 @@ fn report(
             "Not reproduced."
         }
     );
+}
 
-    // Beyond.
-    let fb = summarise(&results["beyond"]);
+/// The large environment's serpentine continued past the paper's sizes.
+fn past_the_paper(r: &mut String, fb: &Summary) {
     let _ = writeln!(r, "## Past the paper\n");
     let _ = writeln!(r, "![beyond](beyond.svg)\n");
     let _ = writeln!(
@@ -572,7 +586,7 @@ fn report(
         r,
         "| planner | nodes navigated | status | ms | expansions |\n|---|---:|---|---:|---:|"
     );
-    for (planner, pts) in &fb {
+    for (planner, pts) in fb {
         for p in pts {
             let _ = writeln!(
                 r,
@@ -606,5 +620,4 @@ fn report(
             None => "no data".into(),
         }
     );
-    r
 }

@@ -142,58 +142,7 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
             );
             let s = world_abstraction::scoring::score(&labels, &truth);
             if per_room {
-                // To stderr: each room's recall, and the share of the rooms' pixels that
-                // are free (a furnished map's furniture counts against every segmentation's
-                // recall: the ground truth is drawn on the empty map).
-                let mut ov: std::collections::HashMap<(u32, u32), usize> = Default::default();
-                let mut ra: std::collections::HashMap<u32, (usize, usize, usize, usize)> =
-                    Default::default();
-                for y in 0..truth.height() {
-                    for x in 0..truth.width() {
-                        let t = truth.get(x, y);
-                        if t == 0 {
-                            continue;
-                        }
-                        let e = ra.entry(t).or_default();
-                        e.0 += 1;
-                        e.1 += x;
-                        e.2 += y;
-                        e.3 += usize::from(grid.is_free(x, y));
-                        *ov.entry((t, labels.get(x, y))).or_default() += 1;
-                    }
-                }
-                let (mut fr, mut all) = (0usize, 0usize);
-                for y in 0..truth.height() {
-                    for x in 0..truth.width() {
-                        if truth.get(x, y) != 0 {
-                            all += 1;
-                            if grid.is_free(x, y) {
-                                fr += 1;
-                            }
-                        }
-                    }
-                }
-                eprintln!(
-                    "{name}{variant}: free share of the rooms' pixels {:.3}",
-                    fr as f64 / all as f64
-                );
-                let mut rooms: Vec<_> = ra.into_iter().collect();
-                rooms.sort();
-                for (t, (a, sx, sy, free)) in rooms {
-                    let best = ov
-                        .iter()
-                        .filter(|((tt, s), _)| *tt == t && *s != 0)
-                        .map(|(_, &n)| n)
-                        .max()
-                        .unwrap_or(0);
-                    eprintln!(
-                        "{name}{variant} room {t} at ({}, {}) area {a}: recall {:.3} (free {:.3})",
-                        sx / a,
-                        truth.height() - 1 - sy / a,
-                        best as f64 / a as f64,
-                        free as f64 / a as f64
-                    );
-                }
+                per_room_scores(&format!("{name}{variant}"), &grid, &truth, &labels);
             }
             if let Some(dir) = &pictures {
                 let file = dir.join(format!(
@@ -218,6 +167,65 @@ fn segmentation_scores(args: &[String]) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// To stderr: each room's recall, and the share of the rooms' pixels that are free (a
+/// furnished map's furniture counts against every segmentation's recall: the ground
+/// truth is drawn on the empty map).
+fn per_room_scores(
+    name: &str,
+    grid: &world_abstraction::OccupancyGrid,
+    truth: &world_abstraction::labels::Labels,
+    labels: &world_abstraction::labels::Labels,
+) {
+    let mut ov: std::collections::HashMap<(u32, u32), usize> = Default::default();
+    let mut ra: std::collections::HashMap<u32, (usize, usize, usize, usize)> = Default::default();
+    for y in 0..truth.height() {
+        for x in 0..truth.width() {
+            let t = truth.get(x, y);
+            if t == 0 {
+                continue;
+            }
+            let e = ra.entry(t).or_default();
+            e.0 += 1;
+            e.1 += x;
+            e.2 += y;
+            e.3 += usize::from(grid.is_free(x, y));
+            *ov.entry((t, labels.get(x, y))).or_default() += 1;
+        }
+    }
+    let (mut fr, mut all) = (0usize, 0usize);
+    for y in 0..truth.height() {
+        for x in 0..truth.width() {
+            if truth.get(x, y) != 0 {
+                all += 1;
+                if grid.is_free(x, y) {
+                    fr += 1;
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{name}: free share of the rooms' pixels {:.3}",
+        fr as f64 / all as f64
+    );
+    let mut rooms: Vec<_> = ra.into_iter().collect();
+    rooms.sort();
+    for (t, (a, sx, sy, free)) in rooms {
+        let best = ov
+            .iter()
+            .filter(|((tt, s), _)| *tt == t && *s != 0)
+            .map(|(_, &n)| n)
+            .max()
+            .unwrap_or(0);
+        eprintln!(
+            "{name} room {t} at ({}, {}) area {a}: recall {:.3} (free {:.3})",
+            sx / a,
+            truth.height() - 1 - sy / a,
+            best as f64 / a as f64,
+            free as f64 / a as f64
+        );
+    }
 }
 
 /// Writes `gvd-<map>.svg` for each shared map and prints its figures.

@@ -3,7 +3,7 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use std::path::{Path, PathBuf};
-use world_model::error::FileError;
+use file_error::FileError;
 
 const FILES: &[(&str, &str)] = &[
     ("d/navigation/rooms.ron", include_str!("../../domains/navigation/rooms.ron")),

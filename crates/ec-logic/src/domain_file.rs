@@ -21,9 +21,10 @@
 
 use crate::syntax;
 use crate::theory::{ActionKind, ClauseError, NameKind, Origin, Problem, Theory};
+use file_error::FileError;
+use file_error::location::{line_col, parse_ron};
 use serde::Deserialize;
-use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Domain files larger than this are refused.
 pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
@@ -77,71 +78,13 @@ pub struct DomainFile {
     pub problem: Problem,
 }
 
-/// An error loading a domain file.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LoadError {
-    /// The file.
-    pub file: PathBuf,
-    /// 1-based line, 0 when the error concerns the whole file.
-    pub line: usize,
-    /// 1-based column.
-    pub column: usize,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for LoadError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.line == 0 {
-            write!(f, "{}: {}", self.file.display(), self.message)
-        } else {
-            write!(
-                f,
-                "{}:{}:{}: {}",
-                self.file.display(),
-                self.line,
-                self.column,
-                self.message
-            )
-        }
-    }
-}
-
-impl std::error::Error for LoadError {}
-
 /// Reads a domain file's text: size-capped, UTF-8 checked.
-pub fn read_text(path: &Path) -> Result<String, LoadError> {
-    let whole = |message: String| LoadError {
-        file: path.to_owned(),
-        line: 0,
-        column: 0,
-        message,
-    };
-    let meta = std::fs::metadata(path).map_err(|e| whole(format!("cannot read: {e}")))?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(whole(format!(
-            "file is {} bytes; domain files are limited to {MAX_FILE_BYTES}",
-            meta.len()
-        )));
-    }
-    let bytes = std::fs::read(path).map_err(|e| whole(format!("cannot read: {e}")))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let (line, column) = line_col(
-            &String::from_utf8_lossy(&e.as_bytes()[..e.utf8_error().valid_up_to()]),
-            e.utf8_error().valid_up_to(),
-        );
-        LoadError {
-            file: path.to_owned(),
-            line,
-            column,
-            message: "the file is not valid UTF-8".into(),
-        }
-    })?;
-    Ok(text)
+pub fn read_text(path: &Path) -> Result<String, FileError> {
+    file_error::reading::read_capped(path, MAX_FILE_BYTES, "a domain file")
 }
 
 /// Reads and loads a domain file.
-pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
+pub fn load_file(path: &Path) -> Result<DomainFile, FileError> {
     let text = read_text(path)?;
     let default_name = path
         .file_stem()
@@ -154,7 +97,7 @@ pub fn load_file(path: &Path) -> Result<DomainFile, LoadError> {
 /// the names an earlier one declares (a shared navigation theory, then a task's own
 /// actions). The problem parts are concatenated; the theory is checked once, at the end.
 /// The name and description are the last file's that has one.
-pub fn load_files(paths: &[&Path]) -> Result<DomainFile, LoadError> {
+pub fn load_files(paths: &[&Path]) -> Result<DomainFile, FileError> {
     let mut texts = Vec::with_capacity(paths.len());
     for p in paths {
         texts.push(read_text(p)?);
@@ -173,13 +116,13 @@ pub fn load_files(paths: &[&Path]) -> Result<DomainFile, LoadError> {
 }
 
 /// Loads a domain file's text; `path` is used in messages only.
-pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFile, LoadError> {
+pub fn load_str(text: &str, path: &Path, default_name: &str) -> Result<DomainFile, FileError> {
     load_texts(&[(text, path)], default_name)
 }
 
 /// Loads texts (each with the path used in its messages) into one theory, as
 /// [`load_files`] does with files.
-pub fn load_texts(parts: &[(&str, &Path)], default_name: &str) -> Result<DomainFile, LoadError> {
+pub fn load_texts(parts: &[(&str, &Path)], default_name: &str) -> Result<DomainFile, FileError> {
     let mut theory = Theory::new();
     let mut problem = Problem::default();
     let mut compound_at: Vec<(String, &Path, (usize, usize))> = Vec::new();
@@ -205,7 +148,7 @@ pub fn load_texts(parts: &[(&str, &Path)], default_name: &str) -> Result<DomainF
                 (parts.last().map_or(Path::new(""), |p| p.1), (0, 0)),
                 |(_, p, pos)| (*p, *pos),
             );
-        return Err(LoadError {
+        return Err(FileError {
             file: path.to_owned(),
             line,
             column,
@@ -231,15 +174,8 @@ fn add_part<'p>(
     compound_at: &mut Vec<(String, &'p Path, (usize, usize))>,
     text: &str,
     path: &'p Path,
-) -> Result<TheoryFile, LoadError> {
-    let file: TheoryFile = ron::Options::default()
-        .from_str(text)
-        .map_err(|e| LoadError {
-            file: path.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })?;
+) -> Result<TheoryFile, FileError> {
+    let file: TheoryFile = parse_ron(text, path)?;
     let literals = StringLiterals::scan(text);
     let mut cursor = literals.cursor();
     // Each string is taken from the file in turn, so that an error in the second of two
@@ -299,15 +235,6 @@ fn add_part<'p>(
             .push(theory.parse_goal(g).map_err(|e| loc.error(e))?.0);
     }
     Ok(file)
-}
-
-/// 1-based line and column (in characters) of byte `offset` in `text`.
-pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    (line, before[line_start..].chars().count() + 1)
 }
 
 /// The string literals of a RON text, in order, with where their contents start.
@@ -450,9 +377,9 @@ impl Located<'_> {
         })
     }
 
-    fn error(&self, e: ClauseError) -> LoadError {
+    fn error(&self, e: ClauseError) -> FileError {
         let (line, column) = self.position(e.offset);
-        LoadError {
+        FileError {
             file: self.path.to_owned(),
             line,
             column,
@@ -489,7 +416,7 @@ fn unescape(s: &str) -> (String, usize) {
 mod tests {
     use super::*;
 
-    fn load(text: &str) -> Result<DomainFile, LoadError> {
+    fn load(text: &str) -> Result<DomainFile, FileError> {
         load_str(text, Path::new("t.ron"), "t")
     }
 

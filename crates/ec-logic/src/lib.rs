@@ -48,7 +48,8 @@ pub mod term;
 pub mod theory;
 
 pub use bindings::{Bindings, Env, Mark};
-pub use domain_file::{DomainFile, LoadError};
+pub use domain_file::DomainFile;
+pub use file_error::FileError;
 pub use symbol::Sym;
 pub use term::{Args, Term, TimePoint, Var};
 pub use theory::{

@@ -1,7 +1,8 @@
 //! Malformed domain files: one clear error naming the file, line and column; never a
 //! panic.
 
-use ec_logic::domain_file::{LoadError, load_file, load_str};
+use ec_logic::FileError;
+use ec_logic::domain_file::{load_file, load_str};
 use std::path::Path;
 
 const GOOD: &str = r#"(
@@ -20,7 +21,7 @@ const GOOD: &str = r#"(
     goal: ["At(r2)"],
 )"#;
 
-fn load(text: &str) -> Result<(), LoadError> {
+fn load(text: &str) -> Result<(), FileError> {
     load_str(text, Path::new("domain.ron"), "domain").map(|_| ())
 }
 

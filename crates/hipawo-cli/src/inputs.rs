@@ -25,8 +25,8 @@ impl std::fmt::Display for Failure {
     }
 }
 
-impl From<world_model::FileError> for Failure {
-    fn from(e: world_model::FileError) -> Failure {
+impl From<file_error::FileError> for Failure {
+    fn from(e: file_error::FileError) -> Failure {
         Failure::Input(e.to_string())
     }
 }

@@ -11,13 +11,12 @@
 //!   draws a world and a plan's path, over the map it came from if given.
 //! - `hipawo export-pddl --world W --goal G --out DIR` writes the task as flat PDDL and HDDL.
 
-use aec_planner::{Config, Outcome, Plan, Planner, Stats};
+use aec_planner::{Config, Outcome, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
 use ec_logic::GoalLiteral;
 use ec_logic::domain_file::{self, DomainFile};
-use hipawo_refine::plan_file::{Action, PlanFile, StatsFile, TreeFile};
+use hipawo_refine::plan_file::PlanFile;
 use inputs::Failure;
-use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -335,28 +334,16 @@ fn aec(args: &AecArgs) -> Result<ExitCode, Failure> {
     let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
     let goal_text = goal_text(&d.problem.goal);
     match args.format {
-        Format::Json => out!("{}", aec_plan_file(&outcome, &stats, &goal_text).to_json()),
+        Format::Json => out!(
+            "{}",
+            PlanFile::of_aec(&outcome, &stats, &goal_text).to_json()
+        ),
         Format::Text => print_text(&outcome, &stats, &goal_text, &d.name),
     }
     Ok(if outcome.plan().is_some() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
-    })
-}
-
-/// Writes `bytes` to `path` through a temporary file, so nothing half-written is left.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp",
-        path.file_name()
-            .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned())
-    ));
-    std::fs::write(&tmp, bytes)
-        .map_err(|e| input(format!("{}: cannot write: {e}", path.display())))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        input(format!("{}: cannot write: {e}", path.display()))
     })
 }
 
@@ -375,10 +362,10 @@ fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, Failure> {
             args.out.display()
         ))
     })?;
-    write_atomically(&args.out.join("domain.pddl"), task.domain.as_bytes())?;
-    write_atomically(&args.out.join("problem.pddl"), task.problem.as_bytes())?;
-    write_atomically(&args.out.join("domain.hddl"), htn.domain.as_bytes())?;
-    write_atomically(&args.out.join("problem.hddl"), htn.problem.as_bytes())?;
+    file_error::writing::write_atomically(&args.out.join("domain.pddl"), task.domain.as_bytes())?;
+    file_error::writing::write_atomically(&args.out.join("problem.pddl"), task.problem.as_bytes())?;
+    file_error::writing::write_atomically(&args.out.join("domain.hddl"), htn.domain.as_bytes())?;
+    file_error::writing::write_atomically(&args.out.join("problem.hddl"), htn.problem.as_bytes())?;
     eprintln!(
         "{}: domain.pddl, problem.pddl, domain.hddl, problem.hddl ({} nodes)",
         args.out.display(),
@@ -433,10 +420,10 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
         .map(|_| build::labels_png(&built, grid.width(), grid.height()));
     world::save_world(&built.world, &args.out)?;
     if let (Some(path), Some(svg)) = (&args.svg, svg) {
-        write_atomically(path, svg.as_bytes())?;
+        file_error::writing::write_atomically(path, svg.as_bytes())?;
     }
     if let (Some(path), Some(png)) = (&args.labels, labels) {
-        write_atomically(path, &png)?;
+        file_error::writing::write_atomically(path, &png)?;
     }
     eprintln!(
         "{}: {} rooms, {} nodes, {} edges",
@@ -527,48 +514,12 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {
     }
 }
 
-/// The nodes a plan visits: its start, then the node of each `Goto`.
-fn plan_path(world: &world_model::world::CheckedWorld, plan: &Path) -> Result<Vec<usize>, Failure> {
-    let file = PlanFile::load(plan)?;
-    let goto = jah_domain::Roles::default().goto;
-    let start = match &file.from {
-        Some(f) => world.node(&f.node).ok_or_else(|| {
-            input(format!(
-                "{}: `from` node `{}` is not a node of the world",
-                plan.display(),
-                f.node
-            ))
-        })?,
-        None => world.robot_node as usize,
-    };
-    let mut path = vec![start];
-    for (i, p) in file
-        .primitives
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.action == goto)
-    {
-        let Some(hipawo_refine::plan_file::ArgFile::Name(name)) = p.args.first() else {
-            return Err(input(format!(
-                "{}: primitive {i}: {goto} without a node name",
-                plan.display()
-            )));
-        };
-        let node = world.node(name).ok_or_else(|| {
-            input(format!(
-                "{}: primitive {i}: {goto} to `{name}`, which is not a node of the world",
-                plan.display()
-            ))
-        })?;
-        path.push(node);
-    }
-    Ok(path)
-}
-
 fn render(args: &RenderArgs) -> Result<ExitCode, Failure> {
     let world = inputs::world(Some(&args.world), args.changes.as_deref())?;
     let path = match &args.plan {
-        Some(p) => plan_path(&world, p)?,
+        Some(p) => PlanFile::load(p)?
+            .route(&world, &jah_domain::Roles::default().goto)
+            .map_err(|e| input(format!("{}: {e}", p.display())))?,
         None => Vec::new(),
     };
     let grid = match (&args.map, &args.scene) {
@@ -577,7 +528,7 @@ fn render(args: &RenderArgs) -> Result<ExitCode, Failure> {
         (None, None) => None,
     };
     let svg = world_abstraction::picture::world_file_svg_over(&world, &path, grid.as_ref());
-    write_atomically(&args.out, svg.as_bytes())?;
+    file_error::writing::write_atomically(&args.out, svg.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -612,88 +563,6 @@ fn goal_text(goal: &[GoalLiteral]) -> String {
         .map(|g| g.to_string())
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-fn tree_of_event(p: &Plan, e: usize) -> TreeFile {
-    TreeFile {
-        action: p.events[e].action.to_string(),
-        children: p
-            .children(e)
-            .into_iter()
-            .map(|c| tree_of_event(p, c))
-            .collect(),
-        level: 0,
-        subproblem: None,
-    }
-}
-
-/// The plan file of a single-level plan (`hipawo aec`).
-fn aec_plan_file(outcome: &Outcome, stats: &Stats, goal: &str) -> PlanFile {
-    let (primitives, children) = match outcome.plan() {
-        Some(p) => (
-            p.primitives().iter().map(Action::of).collect(),
-            p.roots().into_iter().map(|r| tree_of_event(p, r)).collect(),
-        ),
-        None => (Vec::new(), Vec::new()),
-    };
-    // The partially ordered narrative: every event with its time points, and the
-    // orderings between time points (t0 is the start; t1, the end, follows all).
-    let narrative = outcome.plan().map(|p| {
-        let events: Vec<Value> = p
-            .events
-            .iter()
-            .map(|e| {
-                json!({
-                    "action": e.action.to_string(),
-                    "start": format!("t{}", e.start.0),
-                    "end": format!("t{}", e.end.0),
-                    "compound": e.kind == ec_logic::ActionKind::Compound,
-                    "parent": e.parent,
-                })
-            })
-            .collect();
-        let orderings: Vec<Value> = p
-            .orderings
-            .iter()
-            .map(|(a, b)| json!([format!("t{}", a.0), format!("t{}", b.0)]))
-            .collect();
-        json!({"events": events, "orderings": orderings})
-    });
-    PlanFile {
-        budget: match outcome {
-            Outcome::BudgetExhausted(b) => Some(b.to_string()),
-            _ => None,
-        },
-        done: None,
-        domain: None,
-        events: Vec::new(),
-        from: None,
-        goal: goal.to_owned(),
-        goals: Vec::new(),
-        holds: Vec::new(),
-        narrative,
-        planner: "aec".into(),
-        primitives,
-        reason: None,
-        repaired: None,
-        stats: StatsFile {
-            abduced_events: Some(stats.abduced_events),
-            backtracks: Some(stats.backtracks),
-            deepening_rounds: Some(u64::from(stats.deepening_rounds)),
-            expansions: stats.resolution_steps,
-            loop_cuts: Some(stats.loop_cuts),
-            refinements: Some(stats.refinements),
-            wall_ms: stats.wall_ms,
-            ..StatsFile::default()
-        },
-        status: outcome.status().into(),
-        tree: Some(TreeFile {
-            action: goal.to_owned(),
-            children,
-            level: 1,
-            subproblem: None,
-        }),
-    }
 }
 
 fn print_text(outcome: &Outcome, stats: &Stats, goal: &str, name: &str) {

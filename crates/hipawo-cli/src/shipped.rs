@@ -1,8 +1,8 @@
 //! The domains and the default world shipped inside the binary, so that `hipawo plan`
 //! works with no files: `--domain fetch-report` (or no `--domain`) and no `--world`.
 
+use file_error::FileError;
 use std::path::{Path, PathBuf};
-use world_model::error::FileError;
 
 /// The folder name shipped files appear under in messages.
 pub const ROOT: &str = "<shipped>";

@@ -21,10 +21,13 @@
 
 use crate::procedure::PlanReport;
 use crate::tree::TreeNode;
+use aec_planner::{Outcome, Plan, Stats};
 use ec_logic::Term;
+use ec_logic::TimePoint;
+use file_error::FileError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use world_model::FileError;
+use world_model::world::CheckedWorld;
 
 /// Plan files larger than this are refused.
 pub const MAX_PLAN_BYTES: u64 = 256 * 1024 * 1024;
@@ -59,7 +62,7 @@ pub struct PlanFile {
     pub holds: Vec<String>,
     /// A single-level plan's partially ordered narrative (`hipawo aec`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub narrative: Option<serde_json::Value>,
+    pub narrative: Option<Narrative>,
     /// The planner.
     #[serde(default)]
     pub planner: String,
@@ -84,6 +87,31 @@ pub struct PlanFile {
 
 fn found() -> String {
     "found".into()
+}
+
+/// A partially ordered narrative: every event with its time points, and the orderings
+/// between time points (`t0` is the start; `t1`, the end, follows all).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Narrative {
+    /// The events, in the order they were abduced.
+    pub events: Vec<NarrativeEvent>,
+    /// Pairs of time points, the first before the second.
+    pub orderings: Vec<(String, String)>,
+}
+
+/// An event of a narrative.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NarrativeEvent {
+    /// The action, as a term.
+    pub action: String,
+    /// Whether the action is compound (decomposed by the events whose parent it is).
+    pub compound: bool,
+    /// Its end time point.
+    pub end: String,
+    /// The compound event it is part of (an index into `events`).
+    pub parent: Option<u32>,
+    /// Its start time point.
+    pub start: String,
 }
 
 /// A change to the world that became true after the first `after` primitives.
@@ -297,6 +325,111 @@ impl PlanFile {
         }
     }
 
+    /// The plan file of a single-level plan of the abductive planner (`hipawo aec`),
+    /// for goal `goal`.
+    pub fn of_aec(outcome: &Outcome, stats: &Stats, goal: &str) -> PlanFile {
+        let plan = outcome.plan();
+        let point = |t: TimePoint| format!("t{}", t.0);
+        let narrative = plan.map(|p| Narrative {
+            events: p
+                .events
+                .iter()
+                .map(|e| NarrativeEvent {
+                    action: e.action.to_string(),
+                    compound: e.kind == ec_logic::ActionKind::Compound,
+                    end: point(e.end),
+                    parent: e.parent,
+                    start: point(e.start),
+                })
+                .collect(),
+            orderings: p
+                .orderings
+                .iter()
+                .map(|&(a, b)| (point(a), point(b)))
+                .collect(),
+        });
+        fn tree_of_event(p: &Plan, e: usize) -> TreeFile {
+            TreeFile {
+                action: p.events[e].action.to_string(),
+                children: p
+                    .children(e)
+                    .into_iter()
+                    .map(|c| tree_of_event(p, c))
+                    .collect(),
+                level: 0,
+                subproblem: None,
+            }
+        }
+        let children = plan.map_or_else(Vec::new, |p| {
+            p.roots().into_iter().map(|r| tree_of_event(p, r)).collect()
+        });
+        PlanFile {
+            budget: match outcome {
+                Outcome::BudgetExhausted(b) => Some(b.to_string()),
+                _ => None,
+            },
+            done: None,
+            domain: None,
+            events: Vec::new(),
+            from: None,
+            goal: goal.to_owned(),
+            goals: Vec::new(),
+            holds: Vec::new(),
+            narrative,
+            planner: "aec".into(),
+            primitives: plan.map_or_else(Vec::new, |p| {
+                p.primitives().iter().map(Action::of).collect()
+            }),
+            reason: None,
+            repaired: None,
+            stats: StatsFile {
+                abduced_events: Some(stats.abduced_events),
+                backtracks: Some(stats.backtracks),
+                deepening_rounds: Some(u64::from(stats.deepening_rounds)),
+                expansions: stats.resolution_steps,
+                loop_cuts: Some(stats.loop_cuts),
+                refinements: Some(stats.refinements),
+                wall_ms: stats.wall_ms,
+                ..StatsFile::default()
+            },
+            status: outcome.status().into(),
+            tree: Some(TreeFile {
+                action: goal.to_owned(),
+                children,
+                level: 1,
+                subproblem: None,
+            }),
+        }
+    }
+
+    /// The nodes the plan visits in `world`: where it starts (`from`, or the world's
+    /// start), then the node of each motion primitive `goto`. An error names the
+    /// primitive (by its index) or the start that `world` does not have.
+    pub fn route(&self, world: &CheckedWorld, goto: &str) -> Result<Vec<usize>, String> {
+        let start = match &self.from {
+            Some(f) => world
+                .node(&f.node)
+                .ok_or_else(|| format!("`from` node `{}` is not a node of the world", f.node))?,
+            None => world.robot_node as usize,
+        };
+        let mut path = vec![start];
+        for (i, p) in self
+            .primitives
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.action == goto)
+        {
+            let Some(ArgFile::Name(name)) = p.args.first() else {
+                return Err(format!("primitive {i}: {goto} without a node name"));
+            };
+            let node = world.node(name).ok_or_else(|| {
+                format!("primitive {i}: {goto} to `{name}`, which is not a node of the world")
+            })?;
+            path.push(node);
+        }
+        Ok(path)
+    }
+
     /// The JSON text, pretty-printed.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a plan file serializes")
@@ -319,7 +452,7 @@ impl PlanFile {
 
     /// Reads and parses a plan file.
     pub fn load(path: &Path) -> Result<PlanFile, FileError> {
-        let text = world_model::error::read_capped(path, MAX_PLAN_BYTES, "a plan file")?;
+        let text = file_error::reading::read_capped(path, MAX_PLAN_BYTES, "a plan file")?;
         PlanFile::parse(&text, path)
     }
 }

@@ -166,7 +166,7 @@ pub enum RequestError {
     /// A fluent said to hold at the start is not one the domain declares, or malformed.
     State(String),
     /// The world's statements do not fit the domain (a located file error).
-    World(world_model::FileError),
+    World(file_error::FileError),
 }
 
 impl fmt::Display for RequestError {

@@ -22,10 +22,11 @@ use crate::model::WorldLevel;
 use crate::roles::Roles;
 use ec_logic::Theory;
 use ec_logic::domain_file;
+use file_error::FileError;
+use file_error::location::locate_quoted;
+use file_error::location::parse_ron;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
-use world_model::error::parse_ron;
-use world_model::error::{FileError, locate_quoted};
 
 /// The file a hierarchical domain folder must hold.
 pub const MANIFEST: &str = "hierarchy.ron";
@@ -142,9 +143,7 @@ pub fn load_hierarchy(path: &Path) -> Result<Hierarchy, FileError> {
             format!("a domain is a folder holding `{MANIFEST}`, or that file itself"),
         ));
     };
-    load_hierarchy_with(&manifest, &|p: &Path| {
-        domain_file::read_text(p).map_err(load_error)
-    })
+    load_hierarchy_with(&manifest, &|p: &Path| domain_file::read_text(p))
 }
 
 /// Loads a hierarchical domain whose files `read` supplies (by path, the theory paths
@@ -267,7 +266,7 @@ fn load_level(
         .map(String::as_str)
         .zip(files.iter().map(PathBuf::as_path))
         .collect();
-    let loaded = domain_file::load_texts(&parts, "").map_err(load_error)?;
+    let loaded = domain_file::load_texts(&parts, "")?;
     // A level's goal is the request's; its initial fluents hold at the start of every
     // sub-problem of the level, as `Initially(F)` axioms do.
     if !loaded.problem.goal.is_empty() {
@@ -301,7 +300,7 @@ fn problem_part_error(parts: &[(&str, &Path)], section: &str, message: &str) -> 
         if text[at..at + quote].contains(']') {
             continue;
         }
-        let (line, column) = domain_file::line_col(text, at + quote);
+        let (line, column) = file_error::location::line_col(text, at + quote);
         return FileError {
             file: path.to_owned(),
             line,
@@ -312,19 +311,10 @@ fn problem_part_error(parts: &[(&str, &Path)], section: &str, message: &str) -> 
     FileError::whole(parts.last().map_or(Path::new(""), |p| p.1), message)
 }
 
-fn load_error(e: domain_file::LoadError) -> FileError {
-    FileError {
-        file: e.file,
-        line: e.line,
-        column: e.column,
-        message: e.message,
-    }
-}
-
 /// Position of the `i`-th `world:` key in the manifest.
 fn nth_level_position(text: &str, i: usize) -> (usize, usize) {
     match text.match_indices("world:").nth(i) {
-        Some((off, _)) => domain_file::line_col(text, off),
+        Some((off, _)) => file_error::location::line_col(text, off),
         None => (0, 0),
     }
 }

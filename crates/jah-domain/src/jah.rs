@@ -18,8 +18,8 @@
 use crate::hierarchy::{Hierarchy, Level};
 use ec_logic::theory::Literal;
 use ec_logic::{ActionKind, EffectKind, NameKind, Sym, Theory};
+use file_error::FileError;
 use std::collections::{BTreeSet, VecDeque};
-use world_model::error::FileError;
 
 type Name = (Sym, usize);
 
@@ -203,7 +203,7 @@ fn signature_error(level: &Level, name: &str, message: String) -> FileError {
     for (f, text) in level.files.iter().zip(&level.sources) {
         for pat in [format!("\"{name}("), format!("\"{name}/")] {
             if let Some(off) = text.find(&pat) {
-                let (line, column) = ec_logic::domain_file::line_col(text, off);
+                let (line, column) = file_error::location::line_col(text, off);
                 return FileError {
                     file: f.clone(),
                     line,

@@ -11,7 +11,7 @@
 use crate::hierarchy::Hierarchy;
 use crate::model::WorldModel;
 use ec_logic::{NameKind, Sym, Term};
-use world_model::error::FileError;
+use file_error::FileError;
 
 /// A world's statements, parsed and checked against a domain.
 #[derive(Clone, Debug, Default)]

@@ -9,9 +9,9 @@
 //! occupancy (0 free, 255 unknown). The origin is the pose of the lower-left pixel, y up
 //! (REP 103): grid row 0 is the image's bottom row.
 
+use file_error::FileError;
 use serde::Deserialize;
 use std::path::Path;
-use world_model::error::FileError;
 
 /// Maps with more cells than this are refused before their image is decoded.
 pub const MAX_CELLS: u64 = 1 << 28;
@@ -161,7 +161,7 @@ fn key_position(text: &str, key: &str) -> (usize, usize) {
 /// Reads a ROS `map_server` map: the YAML file and the image it names (PGM or PNG,
 /// relative to the YAML's folder).
 pub fn load_map(yaml_path: &Path) -> Result<OccupancyGrid, MapError> {
-    let text = world_model::error::read_capped(yaml_path, MAX_YAML_BYTES, "a map YAML file")?;
+    let text = file_error::reading::read_capped(yaml_path, MAX_YAML_BYTES, "a map YAML file")?;
     let spec = parse_map_yaml(&text, yaml_path)?;
     let image_path = yaml_path
         .parent()

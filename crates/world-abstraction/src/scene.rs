@@ -24,12 +24,12 @@
 //! reaching half its thickness past each end, so walls that meet close their corner.
 
 use crate::occupancy::{MAX_CELLS, OccupancyGrid};
+use file_error::FileError;
+use file_error::location::parse_ron;
 use parry2d::math::{Pose, Vector};
 use parry2d::shape::{Ball, Cuboid, Polyline, Shape};
 use serde::Deserialize;
 use std::path::Path;
-use world_model::error::FileError;
-use world_model::error::parse_ron;
 
 /// Largest scene file read, bytes.
 pub const MAX_SCENE_BYTES: u64 = 1 << 26;
@@ -89,7 +89,7 @@ pub struct Scene {
 
 /// Reads, checks and rasterises a scene file.
 pub fn load_scene(path: &Path) -> Result<OccupancyGrid, FileError> {
-    let text = world_model::error::read_capped(path, MAX_SCENE_BYTES, "a scene file")?;
+    let text = file_error::reading::read_capped(path, MAX_SCENE_BYTES, "a scene file")?;
     let scene = parse_scene(&text, path)?;
     Ok(rasterise(&scene))
 }

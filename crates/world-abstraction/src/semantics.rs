@@ -14,10 +14,11 @@
 //! )
 //! ```
 
+use file_error::FileError;
+use file_error::location::locate_quoted;
+use file_error::location::parse_ron;
 use serde::Deserialize;
 use std::path::Path;
-use world_model::error::parse_ron;
-use world_model::error::{FileError, locate_quoted};
 
 /// A named region.
 #[derive(Clone, Debug, PartialEq, Deserialize)]

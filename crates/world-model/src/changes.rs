@@ -11,8 +11,9 @@
 //! had is added); a moved object is at its new node. Applying a change set to a world
 //! gives the changed world, checked as any world is.
 
-use crate::error::{FileError, locate_quoted, parse_ron};
 use crate::world::{CheckedWorld, Format, World, check_world};
+use file_error::FileError;
+use file_error::location::{locate_quoted, parse_ron};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -175,7 +176,7 @@ pub fn load_changes(path: &Path) -> Result<(ChangeSet, String), FileError> {
     let format = Format::of(path)
         .filter(|f| *f != Format::Binary)
         .ok_or_else(|| FileError::whole(path, "a change set is a .json or .ron file"))?;
-    let text = crate::error::read_capped(path, MAX_CHANGES_BYTES, "a change set")?;
+    let text = file_error::reading::read_capped(path, MAX_CHANGES_BYTES, "a change set")?;
     let changes = parse_changes(&text, format, path)?;
     Ok((changes, text))
 }

@@ -3,8 +3,9 @@
 //! the `initially` and `facts` statements shaped as atoms. Each error points at the
 //! offending name's line and column in the file's text (none in the binary form).
 
-use crate::error::{FileError, locate_quoted};
 use crate::world::{CheckedWorld, References, World, WorldError};
+use file_error::FileError;
+use file_error::location::locate_quoted;
 use std::path::Path;
 
 /// Checks a world made in memory (by a generator, say); `name` is used in messages.

@@ -7,8 +7,8 @@
 //! [`world_binary`] is the compact binary form for large worlds; [`execution`] is what
 //! the motion primitives `Turn` and `Goto` mean, as `hipawo validate` checks them;
 //! [`changes`] are changes to a world while a robot acts in it (edges blocked, nodes
-//! closed, objects moved); [`synthetic`] generates buildings of any size; [`error`] is
-//! the located file error every reader returns.
+//! closed, objects moved); [`synthetic`] generates buildings of any size. Every reader
+//! returns a located [`FileError`].
 //!
 //! This crate is what a program that only reads or writes world files needs: it does not
 //! build worlds from maps (that is `world-abstraction`) and knows nothing of planning.
@@ -44,10 +44,9 @@
 
 pub mod changes;
 pub mod checking;
-pub mod error;
 pub mod execution;
 pub mod synthetic;
 pub mod world;
 pub mod world_binary;
 
-pub use error::FileError;
+pub use file_error::FileError;

@@ -8,8 +8,8 @@
 
 use crate::checking::{NameIndex, check};
 pub use crate::checking::{check_atom, check_world};
-use crate::error::FileError;
-use crate::error::parse_ron;
+use file_error::FileError;
+use file_error::location::parse_ron;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -306,10 +306,10 @@ pub fn decode_world(bytes: &[u8], path: &Path) -> Result<CheckedWorld, WorldErro
 pub fn load_world(path: &Path) -> Result<CheckedWorld, WorldError> {
     let format = format_of(path)?;
     if format == Format::Binary {
-        let bytes = crate::error::read_capped_bytes(path, MAX_WORLD_BYTES, "a world file")?;
+        let bytes = file_error::reading::read_capped_bytes(path, MAX_WORLD_BYTES, "a world file")?;
         return decode_world(&bytes, path);
     }
-    let text = crate::error::read_capped(path, MAX_WORLD_BYTES, "a world file")?;
+    let text = file_error::reading::read_capped(path, MAX_WORLD_BYTES, "a world file")?;
     parse_world(&text, format, path)
 }
 
@@ -329,14 +329,5 @@ pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
         }
         Format::Binary => crate::world_binary::encode(world).map_err(whole)?,
     };
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp",
-        path.file_name()
-            .map_or_else(|| "world".into(), |n| n.to_string_lossy().into_owned())
-    ));
-    std::fs::write(&tmp, bytes).map_err(|e| whole(format!("cannot write: {e}")))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        whole(format!("cannot write: {e}"))
-    })
+    file_error::writing::write_atomically(path, &bytes)
 }

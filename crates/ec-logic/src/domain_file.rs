@@ -63,6 +63,10 @@ pub struct TheoryFile {
     /// Goal literals of the problem.
     #[serde(default)]
     pub goal: Vec<String>,
+    /// Actions that must happen, in this order (ground action terms): a compound one is
+    /// decomposed, as a hierarchical planner refines an abstract step.
+    #[serde(default)]
+    pub tasks: Vec<String>,
 }
 
 /// A loaded domain file.
@@ -233,6 +237,17 @@ fn add_part<'p>(
         problem
             .goal
             .push(theory.parse_goal(g).map_err(|e| loc.error(e))?.0);
+    }
+    for a in &file.tasks {
+        let loc = at(a);
+        let t = theory.parse_ground_term(a).map_err(|e| loc.error(e))?;
+        if theory.action_kind(&t).is_none() {
+            return Err(loc.error(ClauseError {
+                offset: 0,
+                message: format!("task `{a}` is not a declared action"),
+            }));
+        }
+        problem.tasks.push(t);
     }
     Ok(file)
 }

@@ -39,6 +39,7 @@
 
 pub mod bindings;
 pub mod domain_file;
+pub mod domain_text;
 pub mod ground;
 pub mod narrative;
 pub mod statics;

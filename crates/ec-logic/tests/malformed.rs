@@ -286,3 +286,21 @@ fn empty_and_binary_files() {
     assert!(e.to_string().contains("missing.ron: cannot read"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_task_must_be_a_ground_declared_action() {
+    let tasks = "goal: [\"At(r2)\"],\n    tasks: [\"GoTo(r2)\", \"Fly(r2)\"],";
+    expect(
+        "goal: [\"At(r2)\"],",
+        tasks,
+        15,
+        26,
+        "task `Fly(r2)` is not a declared action",
+    );
+    let tasks = "goal: [\"At(r2)\"],\n    tasks: [\"GoTo(R)\"],";
+    expect("goal: [\"At(r2)\"],", tasks, 15, 14, "ground");
+    let ok = GOOD.replacen("goal: [\"At(r2)\"],", "tasks: [\"GoTo(r2)\"],", 1);
+    let d = load_str(&ok, Path::new("domain.ron"), "domain").unwrap();
+    assert_eq!(d.problem.tasks.len(), 1);
+    assert!(d.problem.goal.is_empty());
+}

@@ -11,9 +11,8 @@
 //!   draws a world and a plan's path, over the map it came from if given.
 //! - `hipawo export-pddl --world W --goal G --out DIR` writes the task as flat PDDL and HDDL.
 
-use aec_planner::{Config, Outcome, Planner, Stats};
+use aec_planner::{Abduce, Config, Outcome, Planner, Stats};
 use clap::{Parser, Subcommand, ValueEnum};
-use ec_logic::GoalLiteral;
 use ec_logic::domain_file::{self, DomainFile};
 use hipawo_refine::plan_file::PlanFile;
 use inputs::Failure;
@@ -31,6 +30,7 @@ macro_rules! out {
     }};
 }
 
+mod dump;
 mod inputs;
 mod plan_command;
 mod shipped;
@@ -242,9 +242,21 @@ struct AecArgs {
     /// Cap on the number of abduced actions (iterative deepening bound).
     #[arg(long, default_value_t = 64)]
     max_depth: usize,
+    /// What a fluent of the goal or of a precondition may be established by abducing:
+    /// any action, primitive actions only, or compound actions only (as HiPAWO's
+    /// sub-problems do; `subproblems.json` of `plan --dump-subproblems` says which).
+    #[arg(long, value_enum, default_value_t = AbduceArg::Any)]
+    abduce: AbduceArg,
     /// Wall-clock budget in milliseconds; 0 for none.
     #[arg(long, default_value_t = 10_000)]
     timeout_ms: u64,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum AbduceArg {
+    Any,
+    Primitives,
+    Compounds,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -320,19 +332,24 @@ fn aec(args: &AecArgs) -> Result<ExitCode, Failure> {
             })
             .collect::<Result<_, _>>()?;
     }
-    if d.problem.goal.is_empty() {
+    if d.problem.goal.is_empty() && d.problem.tasks.is_empty() {
         return Err(input(format!(
-            "domain `{}` states no goal: give one with --goal",
+            "domain `{}` states no goal (and no tasks): give one with --goal",
             d.name
         )));
     }
     let config = Config {
         max_depth: args.max_depth,
         timeout: plan_command::timeout(args.timeout_ms),
+        abduce: match args.abduce {
+            AbduceArg::Any => Abduce::Any,
+            AbduceArg::Primitives => Abduce::Primitives,
+            AbduceArg::Compounds => Abduce::Compounds,
+        },
         ..Config::default()
     };
     let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
-    let goal_text = goal_text(&d.problem.goal);
+    let goal_text = goal_text(&d.problem);
     match args.format {
         Format::Json => out!(
             "{}",
@@ -558,11 +575,11 @@ fn world_apply(args: &ApplyArgs) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn goal_text(goal: &[GoalLiteral]) -> String {
-    goal.iter()
-        .map(|g| g.to_string())
-        .collect::<Vec<_>>()
-        .join(", ")
+/// The goal's literals, then the tasks, joined by `, `.
+fn goal_text(problem: &ec_logic::Problem) -> String {
+    let goal = problem.goal.iter().map(ToString::to_string);
+    let tasks = problem.tasks.iter().map(ToString::to_string);
+    goal.chain(tasks).collect::<Vec<_>>().join(", ")
 }
 
 fn print_text(outcome: &Outcome, stats: &Stats, goal: &str, name: &str) {

@@ -1,9 +1,12 @@
 //! `hipawo plan`: the contract's §1, §3 and §5 (planning from the current state).
 
+use crate::dump::Dump;
 use crate::inputs::{self, Failure};
 use clap::ValueEnum;
 use hipawo_refine::plan_file::{PlanFile, Start};
-use hipawo_refine::{Limits, PlanReport, PlannerKind, Status, parse_goal, plan_from, start_state};
+use hipawo_refine::{
+    Limits, PlanReport, PlannerKind, Status, parse_goal, plan_from, plan_watched, start_state,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
@@ -47,6 +50,11 @@ pub struct PlanArgs {
     /// Wall-clock budget in milliseconds for the whole request; 0 for none.
     #[arg(long, default_value_t = 10_000)]
     pub timeout_ms: u64,
+    /// Write every call of the abductive planner into folder DIR (made if missing) as a
+    /// domain file `subproblem-NNN.ron`, with `subproblems.json` saying how each was
+    /// searched: `hipawo aec` plans one again alone.
+    #[arg(long, value_name = "DIR")]
+    pub dump_subproblems: Option<PathBuf>,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -92,14 +100,16 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, Failure> {
         timeout: timeout(args.timeout_ms),
         max_steps: None,
     };
-    let report = plan_from(
-        &hierarchy,
-        &model,
-        &goal,
-        args.planner.kind(),
-        &limits,
-        &state,
-    )
+    let request = (&goal, args.planner.kind(), &limits);
+    let report = match &args.dump_subproblems {
+        None => plan_from(&hierarchy, &model, &goal, request.1, &limits, &state),
+        Some(dir) => {
+            let mut dump = Dump::new(dir)?;
+            let report = plan_watched(&hierarchy, &model, request, &state, &mut |s| dump.write(s));
+            dump.finish()?;
+            report
+        }
+    }
     .map_err(|e| Failure::Input(format!("--goal: {e}")))?;
     match args.format {
         crate::Format::Json => {

@@ -35,6 +35,7 @@ pub mod plan_file;
 pub mod procedure;
 mod refinement;
 pub mod state;
+pub mod subproblem;
 pub mod tree;
 pub mod validation;
 
@@ -42,8 +43,9 @@ pub use goal::{Goal, GoalError, parse_goal};
 pub use plan_file::PlanFile;
 pub use procedure::{
     DEFAULT_TIMEOUT, Limits, PlanReport, PlannerKind, RequestError, RunStats, Status, plan,
-    plan_from, start_state,
+    plan_from, plan_watched, start_state,
 };
 pub use state::TaskState;
+pub use subproblem::SubProblem;
 pub use tree::TreeNode;
 pub use validation::{Invalid, Validated, Worlds, validate};

@@ -19,6 +19,7 @@
 
 use crate::goal::Goal;
 use crate::state::{TaskState, abstract_state, object_places};
+use crate::subproblem::SubProblem;
 use crate::tree::TreeNode;
 use aec_planner::{Abduce, Config, Outcome, Plan, Planner};
 use ec_logic::{NameKind, Problem, Sym, Term, Theory};
@@ -237,6 +238,34 @@ pub fn plan_from(
     limits: &Limits,
     state: &TaskState,
 ) -> Result<PlanReport, RequestError> {
+    plan_inner(hierarchy, model, (goal, planner, limits), state, None)
+}
+
+/// [`plan_from`], showing `watch` each call of the abductive planner as it ends: its
+/// theory and problem, how it searched, what it found ([`SubProblem`]).
+pub fn plan_watched(
+    hierarchy: &Hierarchy,
+    model: &WorldModel,
+    (goal, planner, limits): (&Goal, PlannerKind, &Limits),
+    state: &TaskState,
+    watch: &mut dyn FnMut(&SubProblem<'_>),
+) -> Result<PlanReport, RequestError> {
+    plan_inner(
+        hierarchy,
+        model,
+        (goal, planner, limits),
+        state,
+        Some(watch),
+    )
+}
+
+fn plan_inner(
+    hierarchy: &Hierarchy,
+    model: &WorldModel,
+    (goal, planner, limits): (&Goal, PlannerKind, &Limits),
+    state: &TaskState,
+    watcher: Option<&mut dyn FnMut(&SubProblem<'_>)>,
+) -> Result<PlanReport, RequestError> {
     let started = Instant::now();
     let level_of_goal = match planner {
         PlannerKind::Hipawo | PlannerKind::Hp => hierarchy.top(),
@@ -260,6 +289,9 @@ pub fn plan_from(
     let statements = read_world_statements(hierarchy, model).map_err(RequestError::World)?;
     let h = hierarchy.with_facts(&statements.facts);
     let mut run = Run::new(&h, model, goal, planner, limits, started, state);
+    if let Some(w) = watcher {
+        run.watcher = Some(w);
+    }
     let result = match planner {
         PlannerKind::Hipawo | PlannerKind::Hp => run.hierarchical(state),
         PlannerKind::Ca | PlannerKind::Flat => run.single_level(state),
@@ -355,6 +387,8 @@ pub(crate) struct Run<'a> {
     /// Whether a level above L0 declares a task fluent L0 does not: the refinement then
     /// applies a step's effects on it (see `refinement`).
     pub upper_only: bool,
+    /// Who is shown each call of the abductive planner, if anyone.
+    watcher: Option<&'a mut (dyn FnMut(&SubProblem<'_>) + 'a)>,
 }
 
 impl<'a> Run<'a> {
@@ -390,6 +424,7 @@ impl<'a> Run<'a> {
                         && h.levels[0].theory.kind_of(n, a) != Some(NameKind::Fluent)
                 })
             }),
+            watcher: None,
         }
     }
 
@@ -522,9 +557,23 @@ impl<'a> Run<'a> {
     ) -> Result<Plan, Fail> {
         let what = format!("{what} (sub-problem {})", self.stats.subproblems);
         let config = self.config(abduce, max_depth, &what)?;
+        let max_depth = config.max_depth;
         let (outcome, stats) = Planner::new(theory, config).plan_with(problem, &mut |p| {
             tried.is_empty() || !tried.contains(&p.primitives())
         });
+        if let Some(watch) = self.watcher.as_mut() {
+            watch(&SubProblem {
+                number: self.stats.subproblems,
+                what: &what,
+                theory,
+                problem,
+                abduce,
+                max_depth,
+                refused: stats.refused_plans as usize,
+                outcome: &outcome,
+                steps: stats.resolution_steps,
+            });
+        }
         self.stats.subproblems += 1;
         self.stats.expansions += stats.resolution_steps;
         // The facts the call asked for, produced on demand.

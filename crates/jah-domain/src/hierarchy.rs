@@ -276,6 +276,13 @@ fn load_level(
             "a level's theory states no goal: the goal is the request's (`hipawo plan --goal`)",
         ));
     }
+    if !loaded.problem.tasks.is_empty() {
+        return Err(problem_part_error(
+            &parts,
+            "tasks",
+            "a level's theory states no tasks: HiPAWO makes each sub-problem's",
+        ));
+    }
     let mut theory = loaded.theory;
     theory.initially.extend(loaded.problem.initially);
     Ok(Level {

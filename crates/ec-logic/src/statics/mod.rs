@@ -152,6 +152,26 @@ impl StaticDb {
             .map_or(0, |p| p.clauses.len())
     }
 
+    /// The stored facts and rules of `name/arity`, in the order they are tried.
+    pub fn clauses(&self, name: Sym, arity: usize) -> &[StaticClause] {
+        self.preds
+            .get(&(name, arity))
+            .map_or(&[], |p| &p.clauses[..])
+    }
+
+    /// Whether `name/arity` takes facts from a [`FactSource`].
+    pub fn has_source(&self, name: Sym, arity: usize) -> bool {
+        self.on_demand.contains_key(&(name, arity))
+    }
+
+    /// Appends every fact the source of `name/arity` has (none without a source), in the
+    /// order they are tried; they are not kept, and do not count as produced.
+    pub fn source_facts(&self, name: Sym, arity: usize, out: &mut Vec<Term>) {
+        if let Some(s) = self.on_demand.get(&(name, arity)) {
+            s.every_fact((name, arity), out);
+        }
+    }
+
     /// Every ground fact of `name/arity` (rules are not run).
     pub fn facts(&self, name: Sym, arity: usize) -> impl Iterator<Item = &Term> {
         self.preds

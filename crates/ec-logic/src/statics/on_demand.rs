@@ -205,6 +205,11 @@ impl OnDemand {
 
     /// How many facts the source has produced (counting the lists by first, by second
     /// and by first two arguments and the whole list separately).
+    /// Every fact of `name/arity` the source has, in order, without keeping them.
+    pub(super) fn every_fact(&self, (name, arity): (Sym, usize), out: &mut Vec<Term>) {
+        self.source.all_facts(name, arity, out);
+    }
+
     pub(super) fn produced(&self) -> usize {
         let by_first: usize = self
             .by_first

@@ -1,5 +1,7 @@
 //! `cargo xtask`: the project's tasks that cargo does not do.
 //!
+//! - `cargo xtask check-architecture`: the layering ARCHITECTURE.md draws against the
+//!   crates' dependencies, and the lengths of files and functions ([`architecture`]).
 //! - `cargo xtask aec-chain [--reps N]`: the abductive planner on chains of rooms, flat
 //!   and compound; prints a Markdown table of deterministic resolution steps beside the
 //!   median wall time, and the growth per room compared with formula (8).
@@ -16,6 +18,7 @@
 //!   [--spaces 2] [--objects 3] [--isolated 0]`: a generated building
 //!   (`world_model::synthetic`) as a world file.
 
+mod architecture;
 mod experiments;
 
 use aec_planner::{Config, Outcome, Planner};
@@ -74,6 +77,18 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             }
         },
+        Some("check-architecture") => match architecture::check() {
+            Ok(()) => {
+                println!(
+                    "the layering is as ARCHITECTURE.md draws it; no file or function too long"
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("xtask check-architecture:\n{e}");
+                ExitCode::from(1)
+            }
+        },
         Some("segmentation-scores") => match segmentation_scores(&args[1..]) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -83,7 +98,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
+                "usage: cargo xtask check-architecture | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
             );
             ExitCode::from(2)
         }

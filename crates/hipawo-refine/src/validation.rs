@@ -181,18 +181,10 @@ fn whole_world_theory(
     state: &TaskState,
 ) -> Result<Theory, RequestError> {
     let scope = Scope {
-        level: WorldLevel::Nodes,
-        elements: (0..model.node_count() as u32).collect(),
         node: state.node,
         heading: state.heading,
-        leg: None,
-        targets: Vec::new(),
-        goal_nodes: Vec::new(),
-        goal_spaces: Vec::new(),
-        sources: Vec::new(),
-        task_nodes: Vec::new(),
-        deadline: None,
         object: Sym::new(&h.roles.object),
+        ..Scope::whole_level(model, WorldLevel::Nodes)
     };
     jah_domain::update_domain_theory(&h.levels[0].theory, model, &scope)
         .map(|(t, _)| t)

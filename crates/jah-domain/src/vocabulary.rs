@@ -70,6 +70,28 @@ pub struct Scope {
     pub deadline: Option<std::time::Instant>,
 }
 
+impl Scope {
+    /// Every element of `level`, the robot where `model` starts it facing its start
+    /// heading, nothing else known (no leg, no targets, no task): the scope of a theory
+    /// of the whole level (objects placed by `ObjectAt`).
+    pub fn whole_level(model: &WorldModel, level: WorldLevel) -> Scope {
+        Scope {
+            level,
+            elements: (0..model.levels[level.index()].len() as u32).collect(),
+            node: model.start,
+            heading: 0,
+            leg: None,
+            targets: Vec::new(),
+            goal_nodes: Vec::new(),
+            goal_spaces: Vec::new(),
+            sources: Vec::new(),
+            task_nodes: Vec::new(),
+            object: Sym::new(&crate::roles::Roles::default().object),
+            deadline: None,
+        }
+    }
+}
+
 /// Counts of what was generated, for the statistics.
 #[derive(Clone, Debug, Default)]
 pub struct Generated {

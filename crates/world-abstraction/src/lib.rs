@@ -13,27 +13,40 @@
 //! `world-model` crate's.
 //!
 //! ```
-//! use world_abstraction::occupancy::load_map;
+//! use world_abstraction::build::build_world;
+//! use world_abstraction::gvd::GvdParams;
+//! use world_abstraction::scene::{parse_scene, rasterise};
+//! use world_abstraction::segmentation::SegmentationParams;
 //! use std::path::Path;
 //!
-//! let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/ipa_lab_ipa/map.yaml");
-//! let grid = load_map(&root).unwrap();
-//! assert_eq!((grid.width(), grid.height()), (864, 768));
-//! assert_eq!(grid.resolution, 0.05);
-//! assert!(grid.free_count() > 100_000);
-//!
-//! // A scene: one wall with a door, rasterised at 5 cm.
-//! let scene = world_abstraction::scene::parse_scene(
-//!     "(resolution: 0.05, size: (4.0, 2.0), obstacles: [
-//!         Wall(from: (2.0, 0.0), to: (2.0, 0.8), thickness: 0.1),
-//!         Wall(from: (2.0, 1.6), to: (2.0, 2.0), thickness: 0.1),
+//! // Two rooms of 4 m × 3 m, a wall between them with a 0.9 m door, drawn as shapes and
+//! // rasterised at 5 cm (a map read with `occupancy::load_map` serves the same way).
+//! let scene = parse_scene(
+//!     "(resolution: 0.05, size: (8.2, 3.2), obstacles: [
+//!         Wall(from: (0.0, 0.05), to: (8.2, 0.05), thickness: 0.1),
+//!         Wall(from: (0.0, 3.15), to: (8.2, 3.15), thickness: 0.1),
+//!         Wall(from: (0.05, 0.0), to: (0.05, 3.2), thickness: 0.1),
+//!         Wall(from: (8.15, 0.0), to: (8.15, 3.2), thickness: 0.1),
+//!         Wall(from: (4.1, 0.0), to: (4.1, 1.15), thickness: 0.1),
+//!         Wall(from: (4.1, 2.05), to: (4.1, 3.2), thickness: 0.1),
 //!     ])",
-//!     Path::new("door.ron"),
+//!     Path::new("two-rooms.ron"),
 //! )
 //! .unwrap();
-//! let grid = world_abstraction::scene::rasterise(&scene);
-//! assert_eq!((grid.width(), grid.height()), (80, 40));
-//! assert!(!grid.is_free(40, 5) && grid.is_free(40, 24) && grid.is_free(10, 10));
+//! let grid = rasterise(&scene);
+//! assert_eq!((grid.width(), grid.height()), (164, 64));
+//! assert!(!grid.is_free(82, 10) && grid.is_free(82, 32));
+//!
+//! let built = build_world(&grid, &GvdParams::default(), &SegmentationParams::default(), None)
+//!     .unwrap();
+//! let world = &built.world;
+//! assert_eq!(world.rooms, ["r1", "r2"]);
+//! // Nodes of the generalized Voronoi diagram in both rooms, joined through the door.
+//! let room_of = |n: &str| {
+//!     let node = world.nodes.iter().find(|m| m.name == n).unwrap();
+//!     world.spaces.iter().find(|s| s.name == node.space).unwrap().room.clone()
+//! };
+//! assert!(world.edges.iter().any(|(a, b)| room_of(a) != room_of(b)));
 //! ```
 //!
 //! Architecture invariant: this crate knows nothing of the event calculus or planning.

@@ -2,6 +2,8 @@
 //!
 //! - `cargo xtask check-architecture`: the layering ARCHITECTURE.md draws against the
 //!   crates' dependencies, and the lengths of files and functions ([`architecture`]).
+//! - `cargo xtask crates-alone [CRATE…]`: each library crate's doc examples run in a copy
+//!   of the crate alone, outside the workspace ([`crates_alone`]).
 //! - `cargo xtask aec-chain [--reps N]`: the abductive planner on chains of rooms, flat
 //!   and compound; prints a Markdown table of deterministic resolution steps beside the
 //!   median wall time, and the growth per room compared with formula (8).
@@ -19,6 +21,7 @@
 //!   (`world_model::synthetic`) as a world file.
 
 mod architecture;
+mod crates_alone;
 mod experiments;
 
 use aec_planner::{Config, Outcome, Planner};
@@ -89,6 +92,13 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
+        Some("crates-alone") => match crates_alone::run(&args[1..]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask crates-alone: {e}");
+                ExitCode::from(1)
+            }
+        },
         Some("segmentation-scores") => match segmentation_scores(&args[1..]) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -98,7 +108,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask check-architecture | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
+                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
             );
             ExitCode::from(2)
         }

@@ -366,6 +366,9 @@ fn every_malformed_input_is_refused_with_a_clear_message() {
     let all = cases();
     assert!(all.len() >= 30, "{} cases", all.len());
     let mut failures = Vec::new();
+    // Every message, as the user reads it (the test's folder written `{dir}`, the
+    // repository `{repo}`): a golden file, `tests/snapshots/`.
+    let mut messages = String::new();
     for (i, c) in all.iter().enumerate() {
         let dir = dir_of(&i.to_string());
         for (rel, content) in &c.files {
@@ -380,6 +383,13 @@ fn every_malformed_input_is_refused_with_a_clear_message() {
         } else {
             String::from_utf8_lossy(&out.stdout).into_owned()
         };
+        let root = Path::new(&repo("")).canonicalize().unwrap();
+        let shown = text
+            .trim_end()
+            .replace(&*dir.to_string_lossy(), "{dir}")
+            .replace(&*root.to_string_lossy(), "{repo}")
+            .replace(&repo(""), "{repo}/");
+        messages += &format!("{}\n    {shown}\n", c.name);
         let mut problems = Vec::new();
         if out.status.code() != Some(c.code) {
             problems.push(format!("exit {:?}, not {}", out.status.code(), c.code));
@@ -417,4 +427,5 @@ fn every_malformed_input_is_refused_with_a_clear_message() {
         all.len(),
         failures.join("\n")
     );
+    insta::assert_snapshot!("messages", messages);
 }

@@ -166,3 +166,54 @@ fn tree_leaves_are_the_primitives_in_order() {
         assert_eq!(got, want, "{domain}");
     }
 }
+
+/// The deterministic work of each planner on the paper's worlds, as a golden table:
+/// status, resolution steps, AEC calls, facts generated and primitives (a budget of
+/// steps, not of time, so that the table is the same on every machine).
+#[test]
+fn step_counts_of_the_paper_worlds() {
+    let limits = Limits {
+        timeout: None,
+        max_steps: Some(300_000),
+        ..Limits::default()
+    };
+    let mut table = String::from(
+        "world | domain | goal | planner | levels | status | steps | calls | facts | primitives\n",
+    );
+    for (world, domain, goal) in [
+        ("figure4.ron", "navigation", "At(n8)"),
+        ("figure6.ron", "fetch-report", "Reported(cup)"),
+        ("figure7.ron", "fetch-report", "Reported(p11)"),
+        ("figure10.ron", "fetch-report", "Reported(p21)"),
+    ] {
+        let h = load_hierarchy(&root().join("domains").join(domain)).unwrap();
+        let w = world_model::world::load_world(&root().join("domains/worlds").join(world)).unwrap();
+        let model = WorldModel::new(w);
+        let g = parse_goal(goal, &model).unwrap();
+        for planner in [
+            PlannerKind::Hipawo,
+            PlannerKind::Hp,
+            PlannerKind::Ca,
+            PlannerKind::Flat,
+        ] {
+            for levels in [None, Some(2)] {
+                let h = match levels {
+                    Some(n) => h.lowest(n).unwrap(),
+                    None => h.clone(),
+                };
+                let r = plan(&h, &model, &g, planner, &limits).unwrap();
+                table += &format!(
+                    "{world} | {domain} | {goal} | {} | {} | {} | {} | {} | {} | {}\n",
+                    planner.name(),
+                    h.levels.len(),
+                    r.status.as_str(),
+                    r.stats.expansions,
+                    r.stats.subproblems,
+                    r.stats.facts,
+                    r.primitives.len()
+                );
+            }
+        }
+    }
+    insta::assert_snapshot!("step_counts", table);
+}

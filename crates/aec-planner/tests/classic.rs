@@ -87,9 +87,8 @@ fn chain_of_rooms_compound() {
 
 #[test]
 fn step_counts_of_the_ten_room_chains() {
-    // The counts of docs/performance.md (session 10): a change to the search shows here.
-    // Alternatives that could only fail at once are not listed, so not counted (before
-    // session 10: 3,539 and 877 steps, the same plans).
+    // The counts docs/performance.md gives: a change to the search shows here.
+    // Alternatives that could only fail at once are not listed, so not counted.
     let steps = |name: &str| solve(&domain(name)).1.resolution_steps;
     assert_eq!(steps("rooms-chain.ron"), 3_400);
     assert_eq!(steps("rooms-chain-compound.ron"), 479);

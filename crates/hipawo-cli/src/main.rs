@@ -1,7 +1,7 @@
 //! The `hipawo` command. Thin: argument parsing and wiring of the library crates.
 //!
 //! - `hipawo plan --world W --goal G [--domain D] [--planner P] [--from N[:H]] [--holds F]…`
-//!   plans a task with a hierarchical domain (contract §1, §3, §5).
+//!   plans a task with a hierarchical domain (docs/cli.md).
 //! - `hipawo validate --world W --plan P.json [--domain D] [--changes C]` checks a plan of
 //!   any domain on a world.
 //! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain.

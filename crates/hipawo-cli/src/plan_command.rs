@@ -1,4 +1,5 @@
-//! `hipawo plan`: the contract's §1, §3 and §5 (planning from the current state).
+//! `hipawo plan`: a task planned with a hierarchical domain, from the world's start or
+//! from the robot's current state (docs/cli.md).
 
 use crate::dump::Dump;
 use crate::inputs::{self, Failure};

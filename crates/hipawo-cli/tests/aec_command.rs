@@ -36,7 +36,7 @@ fn default_domain_plans_without_files() {
 }
 
 #[test]
-fn json_has_the_contract_fields_and_deterministic_expansions() {
+fn json_has_the_documented_fields_and_deterministic_expansions() {
     let run = || {
         let out = hipawo(&["aec", &domain("shopping.ron"), "--format", "json"]);
         assert_eq!(out.status.code(), Some(0));
@@ -366,7 +366,7 @@ fn render_draws_a_world_and_a_plan_path() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-const CONTRACT_WORLD: &str = r#"(
+const EXAMPLE_WORLD: &str = r#"(
     rooms: ["r1", "r2"],
     spaces: [(name: "kitchen", room: "r1"), (name: "living", room: "r1"), (name: "hall", room: "r2")],
     nodes: [
@@ -402,11 +402,11 @@ fn plan_json(steps: &serde_json::Value, goal: &str) -> String {
 }
 
 #[test]
-fn validate_replays_plans_by_the_contract() {
+fn validate_replays_plans_by_the_motion_semantics() {
     let dir = std::env::temp_dir().join(format!("hipawo-validate-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let world = dir.join("w.ron");
-    std::fs::write(&world, CONTRACT_WORLD).unwrap();
+    std::fs::write(&world, EXAMPLE_WORLD).unwrap();
     let plan = dir.join("p.json");
     let good: serde_json::Value = serde_json::from_str(FETCH_AND_REPORT).unwrap();
     let run = |steps: &serde_json::Value, goal: &str| {

@@ -1,7 +1,7 @@
 //! Malformed inputs of every format the CLI reads — world files (RON, JSON), domain
 //! folders (manifest and theories), goal strings, map YAML and images, obstacle scenes,
 //! semantics files,
-//! plan JSON, arguments — each with the exit status the contract gives and a message that
+//! plan JSON, arguments — each with the exit status docs/cli.md gives and a message that
 //! names the file (line:column where the format has them) and the problem.
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! `hipawo plan` and `hipawo validate` as docs/contract.md §1, §3 and §4 say: the JSON
+//! `hipawo plan` and `hipawo validate` as docs/cli.md and docs/file-formats.md say: the JSON
 //! fields, exit codes, every planner's plan replaying valid, budgets, errors.
 
 use serde_json::Value;
@@ -78,7 +78,7 @@ fn default_plan_needs_no_files() {
 }
 
 #[test]
-fn json_has_the_contract_fields() {
+fn json_has_the_documented_fields() {
     let out = hipawo(&["plan", "--goal", "Reported(cup)", "--format", "json"]);
     assert_eq!(out.status.code(), Some(0));
     let v = json(&out);

@@ -4,7 +4,7 @@
 //! the world's initial task fluents and the plan's `holds`. Each primitive in turn:
 //!
 //! - a **motion primitive** (`Turn`, `Goto`: the domain's [`jah_domain::Roles`]) must be
-//!   executable by its geometry, as the contract's §4 defines it
+//!   executable by its geometry, as docs/file-formats.md defines it
 //!   ([`world_model::execution`]); what the domain's L0 theory adds to it (a locked door
 //!   cannot be driven through) must hold as well — checked with the robot's pose as the
 //!   geometry has it;

@@ -1,4 +1,4 @@
-//! What the motion primitives mean on a world (the contract's §4): what `hipawo validate`
+//! What the motion primitives mean on a world (docs/file-formats.md): what `hipawo validate`
 //! checks of `Turn` and `Goto` by their geometry. The other primitives of a plan are the
 //! domain's, checked by its own theory.
 //!

@@ -1,4 +1,4 @@
-//! The topological world file of `docs/contract.md` §2: rooms, spaces, nodes, edges,
+//! The topological world file (docs/file-formats.md): rooms, spaces, nodes, edges,
 //! objects and the robot, as RON or JSON, or in the binary form of
 //! [`world_binary`](crate::world_binary) (chosen by the file's extension).
 //!
@@ -75,7 +75,7 @@ pub struct World {
     pub objects: Vec<Object>,
     /// The robot.
     pub robot: Robot,
-    /// Floors (L3), an addition to the contract: each names its rooms. Optional; when
+    /// Floors (L3), each names its rooms. Optional; when
     /// given, every room is on exactly one floor.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub floors: Vec<Floor>,

@@ -1,11 +1,11 @@
-//! The world file of docs/contract.md §2: the contract's example, RON and JSON, and
+//! The world file of docs/file-formats.md: its example, RON and JSON, and
 //! malformed files.
 
 use std::path::{Path, PathBuf};
 use world_model::world::{Format, check_world, decode_world, load_world, parse_world, save_world};
 use world_model::world_binary;
 
-const CONTRACT_EXAMPLE: &str = r#"(
+const EXAMPLE: &str = r#"(
     rooms: ["r1", "r2"],
     spaces: [
         (name: "kitchen", room: "r1"),
@@ -28,8 +28,8 @@ fn ron(text: &str) -> Result<world_model::world::CheckedWorld, world_model::worl
 }
 
 #[test]
-fn contract_example_loads_with_entry_nodes() {
-    let w = ron(CONTRACT_EXAMPLE).unwrap();
+fn the_documented_example_loads_with_entry_nodes() {
+    let w = ron(EXAMPLE).unwrap();
     assert_eq!(w.world().nodes.len(), 4);
     let entries: Vec<&str> = w
         .entry_nodes()
@@ -43,7 +43,7 @@ fn contract_example_loads_with_entry_nodes() {
 
 #[test]
 fn ron_and_json_round_trip() {
-    let w = ron(CONTRACT_EXAMPLE).unwrap().into_world();
+    let w = ron(EXAMPLE).unwrap().into_world();
     let dir = std::env::temp_dir().join(format!("wa-world-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for name in ["w.ron", "w.json", "w.hwb"] {
@@ -64,8 +64,8 @@ fn ron_and_json_round_trip() {
 
 #[track_caller]
 fn expect(from: &str, to: &str, line: usize, column: usize, message: &str) {
-    assert!(CONTRACT_EXAMPLE.contains(from), "{from}");
-    let e = ron(&CONTRACT_EXAMPLE.replacen(from, to, 1)).expect_err("should fail");
+    assert!(EXAMPLE.contains(from), "{from}");
+    let e = ron(&EXAMPLE.replacen(from, to, 1)).expect_err("should fail");
     assert_eq!((e.line, e.column), (line, column), "{e}");
     assert!(
         e.message.contains(message),
@@ -157,10 +157,10 @@ fn json_errors_have_positions() {
     assert!(e.message.contains(".ron, .json or .hwb"), "{e}");
 }
 
-/// The contract's example with what the text forms may leave out: a clearance, floors,
+/// The documented example with what the text forms may leave out: a clearance, floors,
 /// initial task fluents and facts.
 fn full_world() -> world_model::world::World {
-    let mut w = ron(CONTRACT_EXAMPLE).unwrap().into_world();
+    let mut w = ron(EXAMPLE).unwrap().into_world();
     w.nodes[1].clearance = Some(0.75);
     w.floors = vec![world_model::world::Floor {
         name: "ground".into(),

@@ -458,10 +458,11 @@ fn gen_world(args: &[String]) -> Result<(), String> {
 }
 
 /// The fuzz targets of `fuzz/Cargo.toml`.
-const FUZZ_TARGETS: [&str; 10] = [
+const FUZZ_TARGETS: [&str; 11] = [
     "domain_file",
     "world_file",
     "world_binary",
+    "changes",
     "hierarchy",
     "map_yaml",
     "map_image",

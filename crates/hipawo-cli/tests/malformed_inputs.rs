@@ -37,13 +37,15 @@ const WORLD: &str = r#"(
 const MANIFEST: &str = r#"(
     name: "t",
     levels: [
-        (world: spaces, theories: ["NAV/spaces.ron", "FR/spaces.ron"]),
-        (world: nodes, theories: ["NAV/nodes.ron", "FR/nodes.ron"]),
+        (world: spaces, theories: ["nav/spaces.ron", "fr/spaces.ron"]),
+        (world: nodes, theories: ["nav/nodes.ron", "fr/nodes.ron"]),
     ],
 )"#;
 
 /// One malformed input: files to write (`{dir}` in contents and arguments is the test's
-/// folder, `NAV` / `FR` the shipped navigation / fetch-report folders), the arguments,
+/// folder, `NAV` / `FR` the shipped navigation / fetch-report folders; a domain folder
+/// `d/` also reaches them as `nav/` and `fr/`, so that its columns do not depend on where
+/// the repository lies), the arguments,
 /// the exit status, and fragments the message must hold.
 struct Case {
     name: &'static str,
@@ -63,6 +65,17 @@ fn fill(s: &str, dir: &Path) -> String {
     s.replace("{dir}", &dir.to_string_lossy())
         .replace("NAV", &repo("domains/navigation"))
         .replace("FR", &repo("domains/fetch-report"))
+}
+
+/// `nav` and `fr` in a test's domain folder: the shipped navigation and fetch-report
+/// folders.
+fn link_shipped_folders(domain: &Path) {
+    for (link, shipped) in [("nav", "domains/navigation"), ("fr", "domains/fetch-report")] {
+        let at = domain.join(link);
+        if !at.exists() {
+            std::os::unix::fs::symlink(repo(shipped), at).unwrap();
+        }
+    }
 }
 
 fn world_with(from: &str, to: &str) -> String {
@@ -260,7 +273,7 @@ fn cases() -> Vec<Case> {
         ),
         domain_case(
             "domain: missing theory file",
-            MANIFEST.replace("FR/nodes.ron", "FR/nodez.ron"),
+            MANIFEST.replace("fr/nodes.ron", "fr/nodez.ron"),
             vec![],
             &["hierarchy.ron:5:", "nodez.ron"],
         ),
@@ -272,7 +285,7 @@ fn cases() -> Vec<Case> {
         ),
         domain_case(
             "domain: clause syntax in a theory",
-            MANIFEST.replace("FR/nodes.ron", "{dir}/d/bad.ron"),
+            MANIFEST.replace("fr/nodes.ron", "{dir}/d/bad.ron"),
             vec![(
                 "d/bad.ron",
                 "(\n    fluents: [\"Found(object)\"],\n    axioms: [\"Initiates(X, Found(O) T)\"],\n)".into(),
@@ -281,7 +294,7 @@ fn cases() -> Vec<Case> {
         ),
         domain_case(
             "domain: JAH violated",
-            MANIFEST.replace(", \"FR/nodes.ron\"", ""),
+            MANIFEST.replace(", \"fr/nodes.ron\"", ""),
             vec![],
             &["spaces.ron:", "JAH", "FindObject/1"],
         ),
@@ -375,6 +388,9 @@ fn every_malformed_input_is_refused_with_a_clear_message() {
             let p = dir.join(rel);
             std::fs::create_dir_all(p.parent().unwrap()).unwrap();
             std::fs::write(&p, fill(content, &dir)).unwrap();
+            if rel.ends_with("hierarchy.ron") {
+                link_shipped_folders(p.parent().unwrap());
+            }
         }
         let args: Vec<String> = c.args.iter().map(|a| fill(a, &dir)).collect();
         let out = hipawo(&args);

@@ -37,6 +37,19 @@ pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Res
         .map_err(|e| ron_error(e, path))
 }
 
+/// Parses JSON text into `T`; a syntax or type error gives the line and column in `path`.
+pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T, FileError> {
+    serde_json::from_str(text).map_err(|e| {
+        let m = e.to_string();
+        // serde_json ends its message with " at line L column C": the position is kept
+        // apart.
+        let message = m
+            .rsplit_once(" at line ")
+            .map_or(m.clone(), |(head, _)| head.to_owned());
+        FileError::at(path, (e.line(), e.column()), message)
+    })
+}
+
 /// A RON error of the file at `path`, at its position.
 pub fn ron_error(e: ron::error::SpannedError, path: &Path) -> FileError {
     FileError::at(

@@ -4,6 +4,9 @@
 //!   plans a task with a hierarchical domain (docs/cli.md).
 //! - `hipawo validate --world W --plan P.json [--domain D] [--changes C]` checks a plan of
 //!   any domain on a world.
+//! - `hipawo repair --world W --plan P.json --done K --changes C` repairs a plan begun when
+//!   the world changes; `hipawo simulate --world W --goal G --events E` carries a plan out
+//!   through a list of changes, repairing it after each.
 //! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain.
 //! - `hipawo world build|show|convert|apply`: world files from maps, as JSON, in another
 //!   form, with a change set applied.
@@ -30,6 +33,7 @@ macro_rules! out {
     }};
 }
 
+mod acting;
 mod dump;
 mod inputs;
 mod plan_command;
@@ -82,6 +86,12 @@ enum Command {
     /// executable (motion by its geometry, the rest by the domain's L0 theory) and the
     /// goal holds at its end.
     Validate(ValidateArgs),
+    /// Repair a plan the robot has begun when the world changes: the sub-trees of the plan
+    /// the change breaks are refined again, the rest kept.
+    Repair(acting::RepairArgs),
+    /// Carry out a plan while the world changes as an events file says, repairing it
+    /// after each change as an executive would; the executed trace.
+    Simulate(acting::SimulateArgs),
 }
 
 #[derive(clap::Args)]
@@ -277,6 +287,8 @@ fn main() -> ExitCode {
         Command::World(WorldCommand::Apply(args)) => world_apply(&args),
         Command::Render(args) => render(&args),
         Command::Validate(args) => validate(&args),
+        Command::Repair(args) => acting::repair_command(&args),
+        Command::Simulate(args) => acting::simulate_command(&args),
     };
     match result {
         Ok(code) => code,

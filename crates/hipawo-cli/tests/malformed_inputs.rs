@@ -70,7 +70,10 @@ fn fill(s: &str, dir: &Path) -> String {
 /// `nav` and `fr` in a test's domain folder: the shipped navigation and fetch-report
 /// folders.
 fn link_shipped_folders(domain: &Path) {
-    for (link, shipped) in [("nav", "domains/navigation"), ("fr", "domains/fetch-report")] {
+    for (link, shipped) in [
+        ("nav", "domains/navigation"),
+        ("fr", "domains/fetch-report"),
+    ] {
         let at = domain.join(link);
         if !at.exists() {
             std::os::unix::fs::symlink(repo(shipped), at).unwrap();

@@ -78,6 +78,7 @@ pub mod pddl;
 pub mod plan_file;
 pub mod procedure;
 mod refinement;
+pub mod repair;
 pub mod state;
 pub mod subproblem;
 pub mod tree;
@@ -89,6 +90,7 @@ pub use procedure::{
     DEFAULT_TIMEOUT, Limits, PlanReport, PlannerKind, RequestError, RunStats, Status, plan,
     plan_from, plan_watched, start_state,
 };
+pub use repair::{RepairReport, RepairedStep, repair};
 pub use state::TaskState;
 pub use subproblem::SubProblem;
 pub use tree::TreeNode;

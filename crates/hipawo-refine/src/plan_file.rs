@@ -20,6 +20,7 @@
 //! a tree node refined by a sub-problem of its own carries that sub-problem's number.
 
 use crate::procedure::PlanReport;
+use crate::repair::RepairReport;
 use crate::tree::TreeNode;
 use aec_planner::{Outcome, Plan, Stats};
 use ec_logic::Term;
@@ -71,9 +72,9 @@ pub struct PlanFile {
     /// Why there is no plan, when there is none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
-    /// What a repair re-planned.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub repaired: Option<serde_json::Value>,
+    /// What a repair planned again (a repaired plan's; a simulated trace's, each repair).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub repaired: Vec<RepairFile>,
     /// Statistics.
     #[serde(default)]
     pub stats: StatsFile,
@@ -122,6 +123,91 @@ pub struct Event {
     pub after: usize,
     /// What changed.
     pub changes: world_model::changes::ChangeSet,
+}
+
+/// One repair: the sub-trees it refined again, after how many primitives, and its work.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RepairFile {
+    /// How many primitives had been executed when the world changed.
+    pub after: usize,
+    /// Resolution steps of all its calls of the abductive planner.
+    pub expansions: u64,
+    /// What planning the task afresh from the same state took, when asked for
+    /// (`--compare-full`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub full_replan: Option<FullReplanFile>,
+    /// `found`, `no_plan` or `budget_exhausted`.
+    pub status: String,
+    /// Its calls of the abductive planner.
+    pub subproblems: u64,
+    /// The sub-trees refined again, in order.
+    pub subtrees: Vec<RepairedStepFile>,
+    /// Wall-clock milliseconds.
+    pub wall_ms: f64,
+}
+
+/// A sub-tree refined again by a repair.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RepairedStepFile {
+    /// Resolution steps of its calls of the abductive planner.
+    pub expansions: u64,
+    /// Its first primitive in the repaired plan.
+    pub from: usize,
+    /// Its level (the new refinement is one level down).
+    pub level: usize,
+    /// The step refined again, or the goal (`whole`).
+    pub step: String,
+    /// Its calls of the abductive planner.
+    pub subproblems: u64,
+    /// One past its last primitive in the repaired plan.
+    pub to: usize,
+    /// Whether the task was planned afresh from where the robot was.
+    pub whole: bool,
+}
+
+/// A fresh plan of the rest of the task, beside a repair.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FullReplanFile {
+    /// Resolution steps.
+    pub expansions: u64,
+    /// Its primitives (the rest of the task alone).
+    pub primitives: usize,
+    /// `found`, `no_plan` or `budget_exhausted`.
+    pub status: String,
+    /// Calls of the abductive planner.
+    pub subproblems: u64,
+    /// Wall-clock milliseconds.
+    pub wall_ms: f64,
+}
+
+impl RepairFile {
+    /// The file form of a repair of a plan after its first `after` primitives.
+    pub fn of(report: &RepairReport) -> RepairFile {
+        RepairFile {
+            after: report.done,
+            expansions: report.stats.expansions,
+            full_replan: None,
+            status: report.status.as_str().to_owned(),
+            subproblems: report.stats.subproblems,
+            subtrees: report
+                .repaired
+                .iter()
+                .map(|r| RepairedStepFile {
+                    expansions: r.expansions,
+                    from: r.primitives.0,
+                    level: r.level,
+                    step: r.step.to_string(),
+                    subproblems: r.subproblems,
+                    to: r.primitives.1,
+                    whole: r.whole,
+                })
+                .collect(),
+            wall_ms: report.stats.wall_ms,
+        }
+    }
 }
 
 /// Where a plan starts.
@@ -311,7 +397,7 @@ impl PlanFile {
             planner: report.planner.name().to_owned(),
             primitives: report.primitives.iter().map(Action::of).collect(),
             reason: report.reason.clone(),
-            repaired: None,
+            repaired: Vec::new(),
             stats: StatsFile {
                 backtracks: Some(report.stats.backtracks),
                 expansions: report.stats.expansions,
@@ -323,6 +409,22 @@ impl PlanFile {
             status: report.status.as_str().to_owned(),
             tree: report.tree.as_ref().map(TreeFile::of),
         }
+    }
+
+    /// `old` repaired by `report` after world change `event`: its first `report.done`
+    /// primitives, then the new rest; `done` and the event recorded, the repair added to
+    /// `repaired`. Without a plan, the file says why and holds no primitives.
+    pub fn of_repair(old: &PlanFile, report: &RepairReport, event: Event) -> PlanFile {
+        let mut file = old.clone();
+        file.budget = report.stats.budget.clone();
+        file.done = Some(report.done);
+        file.events.push(event);
+        file.primitives = report.primitives.iter().map(Action::of).collect();
+        file.reason = report.reason.clone();
+        file.repaired.push(RepairFile::of(report));
+        file.status = report.status.as_str().to_owned();
+        file.tree = report.tree.as_ref().map(TreeFile::of);
+        file
     }
 
     /// The plan file of a single-level plan of the abductive planner (`hipawo aec`),
@@ -381,7 +483,7 @@ impl PlanFile {
                 p.primitives().iter().map(Action::of).collect()
             }),
             reason: None,
-            repaired: None,
+            repaired: Vec::new(),
             stats: StatsFile {
                 abduced_events: Some(stats.abduced_events),
                 backtracks: Some(stats.backtracks),
@@ -437,17 +539,7 @@ impl PlanFile {
 
     /// Parses a plan file's text; `path` is used in messages (with line:column).
     pub fn parse(text: &str, path: &Path) -> Result<PlanFile, FileError> {
-        serde_json::from_str(text).map_err(|e| {
-            let m = e.to_string();
-            FileError {
-                file: path.to_owned(),
-                line: e.line(),
-                column: e.column(),
-                message: m
-                    .rsplit_once(" at line ")
-                    .map_or(m.clone(), |(head, _)| head.to_owned()),
-            }
-        })
+        file_error::location::parse_json(text, path)
     }
 
     /// Reads and parses a plan file.

@@ -392,7 +392,7 @@ pub(crate) struct Run<'a> {
 }
 
 impl<'a> Run<'a> {
-    fn new(
+    pub(crate) fn new(
         h: &'a Hierarchy,
         model: &'a WorldModel,
         goal: &'a Goal,

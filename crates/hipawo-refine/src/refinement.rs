@@ -431,7 +431,7 @@ impl Run<'_> {
 
     /// ActionRefinement of `step`, a primitive of `level`, at `level - 1`, from `state`:
     /// its node of the tree, its primitives, the state they leave.
-    fn refine_step(
+    pub(crate) fn refine_step(
         &mut self,
         step: &Term,
         level: usize,
@@ -625,7 +625,7 @@ type RefineFn<'r> = dyn FnMut(
     + 'r;
 
 /// The root of a plan of several roots: the goal (a conjunction as `Goal(L1, L2, …)`).
-fn goal_term(goal: &Goal) -> Term {
+pub(crate) fn goal_term(goal: &Goal) -> Term {
     let lit = |l: &GoalLiteral| {
         if l.positive {
             l.fluent.clone()

@@ -65,6 +65,41 @@ impl TreeNode {
         }
     }
 
+    /// The primitives under this node (itself, if it is one), in execution order.
+    pub fn leaves(&self) -> Vec<&Term> {
+        let mut out = Vec::new();
+        self.collect_leaves(&mut out);
+        out
+    }
+
+    fn collect_leaves<'t>(&'t self, out: &mut Vec<&'t Term>) {
+        if self.primitive {
+            out.push(&self.action);
+        }
+        for c in &self.children {
+            c.collect_leaves(out);
+        }
+    }
+
+    /// The node reached from this one by child indices `path`.
+    pub fn at(&self, path: &[usize]) -> &TreeNode {
+        path.iter().fold(self, |n, &i| &n.children[i])
+    }
+
+    /// [`TreeNode::at`], to change it.
+    pub fn at_mut(&mut self, path: &[usize]) -> &mut TreeNode {
+        path.iter().fold(self, |n, &i| &mut n.children[i])
+    }
+
+    /// The highest sub-problem number in the tree.
+    pub fn last_subproblem(&self) -> Option<u32> {
+        self.children
+            .iter()
+            .filter_map(TreeNode::last_subproblem)
+            .chain(self.subproblem)
+            .max()
+    }
+
     /// The number of primitives under this node (itself, if it is one).
     pub fn primitive_count(&self) -> usize {
         if self.primitive {

@@ -17,7 +17,7 @@
 //! are checked against the world as changed.
 
 use crate::goal::parse_goal;
-use crate::plan_file::PlanFile;
+use crate::plan_file::{Action, PlanFile};
 use crate::procedure::{RequestError, start_state};
 use crate::state::{TaskState, abstract_state};
 use ec_logic::narrative::{self, State};
@@ -80,84 +80,19 @@ pub fn validate(
             )));
         }
     }
-    let holds = plan
-        .holds
-        .iter()
-        .map(|f| {
-            ec_logic::ground::parse_ground_atom(f)
-                .map_err(|e| RequestError::State(format!("`{f}` in `holds`: {}", e.message)))
-        })
-        .collect::<Result<Vec<Term>, _>>()?;
-    let start = start_state(h, model, &holds)?;
-    let statements = read_world_statements(h, model).map_err(RequestError::World)?;
-    let h = h.with_facts(&statements.facts);
-    let roles = &h.roles;
-    let names = MotionNames {
-        turn: &roles.turn,
-        goto: &roles.goto,
-    };
-    let mut world = model;
-    let mut theory = whole_world_theory(&h, model, &start)?;
-    let mut state = State::new(abstract_state(&h, model, 0, &start));
-    let mut pose = Pose {
-        node: start.node as usize,
-        heading: model.heading,
-    };
-    let mut distance = 0.0;
+    let start = plan_start(h, model, plan)?;
+    let mut replay = Replay::new(h, model, &start)?;
     let mut next_change = 0;
     for (i, p) in plan.primitives.iter().enumerate() {
         while next_change < worlds.then.len() && worlds.then[next_change].0 <= i {
-            world = worlds.then[next_change].1;
-            let here = TaskState {
-                node: pose.node as u32,
-                ..start.clone()
-            };
-            theory = whole_world_theory(&h, world, &here)?;
+            replay.change_world(worlds.then[next_change].1)?;
             next_change += 1;
         }
-        let invalid = |message: String| Ok(Err(Invalid { step: i, message }));
-        let Some(action) = p.term() else {
-            return invalid(format!(
-                "`{}`: an argument is not an integer or a name",
-                p.action
-            ));
-        };
-        let primitive = p.primitive();
-        let checked = match execution::step(&world.world, pose, &primitive, names) {
-            Err(m) => return invalid(m),
-            Ok(Some((after, metres))) => {
-                let theory_action =
-                    motion_in_theory(&h, world, &mut state, &action, pose.node as u32);
-                distance += metres;
-                pose = after;
-                theory_action
-            }
-            Ok(None) => action.clone(),
-        };
-        match theory.action_kind(&checked) {
-            Some(ec_logic::ActionKind::Primitive) => {}
-            Some(ec_logic::ActionKind::Compound) => {
-                return invalid(format!("`{action}` is a compound action, not executable"));
-            }
-            None => {
-                return invalid(format!(
-                    "`{action}` is not a primitive action of domain `{}`'s L0 theory",
-                    h.name
-                ));
-            }
-        }
-        match narrative::effects(&theory, &state, &checked) {
-            Ok(Some(fx)) => state.apply(fx),
-            Ok(None) => {
-                return invalid(format!(
-                    "`{action}` is not executable here: {}",
-                    failed_precondition(&theory, &state, &checked)
-                ));
-            }
-            Err(m) => return invalid(m),
+        if let Err(message) = replay.step(p) {
+            return Ok(Err(Invalid { step: i, message }));
         }
     }
-    if let Some(g) = state.unsatisfied(&goal.literals) {
+    if let Some(g) = replay.state.unsatisfied(&goal.literals) {
         return Ok(Err(Invalid {
             step: plan.primitives.len(),
             message: format!(
@@ -169,9 +104,194 @@ pub fn validate(
     }
     Ok(Ok(Validated {
         primitives: plan.primitives.len(),
-        distance,
-        end: state.sorted(),
+        distance: replay.distance,
+        end: replay.state.sorted(),
     }))
+}
+
+/// Where `plan` starts in `model` (whose start the caller has set to the plan's `from`):
+/// the world's task fluents and the plan's `holds`.
+pub(crate) fn plan_start(
+    h: &Hierarchy,
+    model: &WorldModel,
+    plan: &PlanFile,
+) -> Result<TaskState, RequestError> {
+    let holds = plan
+        .holds
+        .iter()
+        .map(|f| {
+            ec_logic::ground::parse_ground_atom(f)
+                .map_err(|e| RequestError::State(format!("`{f}` in `holds`: {}", e.message)))
+        })
+        .collect::<Result<Vec<Term>, _>>()?;
+    start_state(h, model, &holds)
+}
+
+/// Primitives executed one after another on a world: by their geometry and the domain's
+/// L0 theory, as [`validate`] checks them.
+pub(crate) struct Replay<'a> {
+    h: Hierarchy,
+    world: &'a WorldModel,
+    theory: Theory,
+    /// The L0 fluents that hold.
+    pub state: State,
+    pose: Pose,
+    start: TaskState,
+    /// Metres driven.
+    pub distance: f64,
+}
+
+impl<'a> Replay<'a> {
+    /// At `start` in `model`.
+    pub fn new(
+        h: &Hierarchy,
+        model: &'a WorldModel,
+        start: &TaskState,
+    ) -> Result<Replay<'a>, RequestError> {
+        let statements = read_world_statements(h, model).map_err(RequestError::World)?;
+        let h = h.with_facts(&statements.facts);
+        let theory = whole_world_theory(&h, model, start)?;
+        let state = State::new(abstract_state(&h, model, 0, start));
+        Ok(Replay {
+            pose: Pose {
+                node: start.node as usize,
+                heading: model.heading + start.heading as f64,
+            },
+            h,
+            world: model,
+            theory,
+            state,
+            start: start.clone(),
+            distance: 0.0,
+        })
+    }
+
+    /// From here on, the world is `world` (the same world changed).
+    pub fn change_world(&mut self, world: &'a WorldModel) -> Result<(), RequestError> {
+        // The robot where it is, facing where it faces: the theory's turns are those
+        // from its pose.
+        let here = self.task_state();
+        self.world = world;
+        self.theory = whole_world_theory(&self.h, world, &here)?;
+        Ok(())
+    }
+
+    /// Where the replay is: to come back to with [`Replay::restore`].
+    pub fn mark(&self) -> Mark {
+        Mark {
+            state: self.state.clone(),
+            pose: self.pose,
+            distance: self.distance,
+        }
+    }
+
+    /// Back to `mark` (of this replay, on the world it has now).
+    pub fn restore(&mut self, mark: &Mark) {
+        self.state = mark.state.clone();
+        self.pose = mark.pose;
+        self.distance = mark.distance;
+    }
+
+    /// The robot's state: where it is and the task fluents that hold.
+    pub fn task_state(&self) -> TaskState {
+        TaskState::after(
+            &self.start,
+            &self.state.sorted(),
+            &self.h.roles,
+            self.world,
+            &self.h.levels[0].theory,
+        )
+    }
+
+    /// `p`, a turn of the domain toward an adjacent node, as the robot's heading now needs
+    /// it: the same target, the direction and angle from where it faces. `None` for
+    /// another primitive, or a node not adjacent.
+    pub fn aimed_turn(&self, p: &Term) -> Option<Term> {
+        let roles = &self.h.roles;
+        let (name, 3) = p.functor()? else {
+            return None;
+        };
+        if name.as_str() != roles.turn {
+            return None;
+        }
+        let from = self.pose.node as u32;
+        let to = p.args()[0]
+            .as_sym()
+            .and_then(|s| self.world.levels[0].find_sym(s))?;
+        if !self.world.edges[from as usize].iter().any(|e| e.0 == to) {
+            return None;
+        }
+        let heading = self.state.sorted().into_iter().find_map(|f| {
+            f.functor()
+                .filter(|(n, a)| n.as_str() == roles.heading && *a == 1)
+                .and_then(|_| f.args()[0].as_int())
+        })?;
+        let (lr, r) = turn_between(heading, self.world.heading_toward(from, to));
+        Some(Term::app(
+            &roles.turn,
+            [p.args()[0].clone(), Term::sym(lr), Term::Int(r)],
+        ))
+    }
+
+    /// Executes `p`; what is wrong if it cannot be.
+    pub fn step(&mut self, p: &Action) -> Result<(), String> {
+        let h = &self.h;
+        let Some(action) = p.term() else {
+            return Err(format!(
+                "`{}`: an argument is not an integer or a name",
+                p.action
+            ));
+        };
+        let names = MotionNames {
+            turn: &h.roles.turn,
+            goto: &h.roles.goto,
+        };
+        let primitive = p.primitive();
+        let checked = match execution::step(&self.world.world, self.pose, &primitive, names)? {
+            Some((after, metres)) => {
+                let theory_action = motion_in_theory(
+                    h,
+                    self.world,
+                    &mut self.state,
+                    &action,
+                    self.pose.node as u32,
+                );
+                self.distance += metres;
+                self.pose = after;
+                theory_action
+            }
+            None => action.clone(),
+        };
+        match self.theory.action_kind(&checked) {
+            Some(ec_logic::ActionKind::Primitive) => {}
+            Some(ec_logic::ActionKind::Compound) => {
+                return Err(format!("`{action}` is a compound action, not executable"));
+            }
+            None => {
+                return Err(format!(
+                    "`{action}` is not a primitive action of domain `{}`'s L0 theory",
+                    h.name
+                ));
+            }
+        }
+        match narrative::effects(&self.theory, &self.state, &checked)? {
+            Some(fx) => {
+                self.state.apply(fx);
+                Ok(())
+            }
+            None => Err(format!(
+                "`{action}` is not executable here: {}",
+                failed_precondition(&self.theory, &self.state, &checked)
+            )),
+        }
+    }
+}
+
+/// A point of a [`Replay`].
+pub(crate) struct Mark {
+    state: State,
+    pose: Pose,
+    distance: f64,
 }
 
 /// The domain's L0 theory with the facts of the whole world, the robot at `state`.

@@ -152,17 +152,7 @@ impl ChangeSet {
 pub fn parse_changes(text: &str, format: Format, path: &Path) -> Result<ChangeSet, FileError> {
     match format {
         Format::Ron => parse_ron(text, path),
-        Format::Json => serde_json::from_str(text).map_err(|e| {
-            let m = e.to_string();
-            FileError {
-                file: path.to_owned(),
-                line: e.line(),
-                column: e.column(),
-                message: m
-                    .rsplit_once(" at line ")
-                    .map_or(m.clone(), |(head, _)| head.to_owned()),
-            }
-        }),
+        Format::Json => file_error::location::parse_json(text, path),
         Format::Binary => Err(FileError::whole(
             path,
             "a change set is a .json or .ron file",

@@ -279,17 +279,7 @@ pub fn parse_world(text: &str, format: Format, path: &Path) -> Result<CheckedWor
     let world: World = match format {
         Format::Binary => return decode_world(text.as_bytes(), path),
         Format::Ron => parse_ron(text, path)?,
-        Format::Json => serde_json::from_str(text).map_err(|e| WorldError {
-            file: path.to_owned(),
-            line: e.line(),
-            column: e.column(),
-            message: {
-                let m = e.to_string();
-                // serde_json appends " at line L column C": the position is reported already.
-                m.rsplit_once(" at line ")
-                    .map_or(m.clone(), |(head, _)| head.to_owned())
-            },
-        })?,
+        Format::Json => file_error::location::parse_json(text, path)?,
     };
     check(world, text, path, None)
 }

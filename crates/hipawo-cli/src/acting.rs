@@ -117,7 +117,7 @@ pub fn repair_command(args: &RepairArgs) -> Result<ExitCode, Failure> {
     let limits = limits(args.max_depth, args.timeout_ms);
     let (report, file) = history.repair(
         &hierarchy,
-        &plan,
+        (&plan, &args.plan),
         (args.done, &set, &text, &args.changes),
         &limits,
     )?;
@@ -199,7 +199,7 @@ pub fn simulate_command(args: &SimulateArgs) -> Result<ExitCode, Failure> {
         }
         let (report, next) = history.repair(
             &hierarchy,
-            &plan,
+            (&plan, &args.events),
             (event.after, &event.changes, &text, &args.events),
             &limits,
         )?;
@@ -293,19 +293,19 @@ impl History {
         }
     }
 
-    /// Repairs `plan` after its first `done` primitives, when `set` becomes true; the
-    /// change is then part of the history.
+    /// Repairs `plan` (read from `source`) after its first `done` primitives, when `set`
+    /// (read from `text` of `file`) becomes true; the change is then part of the history.
     fn repair(
         &mut self,
         h: &Hierarchy,
-        plan: &PlanFile,
+        (plan, source): (&PlanFile, &Path),
         (done, set, text, file): (usize, &ChangeSet, &str, &Path),
         limits: &Limits,
     ) -> Result<(RepairReport, PlanFile), Failure> {
         let after = set.apply_to(&self.current, text, file)?;
         let after = WorldModel::new(after).with_start(self.start.0, self.start.1);
         let report = repair(h, (&self.worlds(), &after), plan, done, limits)
-            .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
+            .map_err(|e| Failure::Input(format!("{}: {e}", source.display())))?;
         let event = Event {
             after: done,
             changes: set.clone(),

@@ -42,6 +42,10 @@ const MANIFEST: &str = r#"(
     ],
 )"#;
 
+/// A plan of the navigation domain on [`WORLD`]: turn toward n2, drive there.
+const GOTO_N2: &str = r#"{"goal": "At(n2)", "planner": "hipawo", "primitives": [
+    {"action": "Turn", "args": ["n2", "left", 0]}, {"action": "Goto", "args": ["n2", 100]}]}"#;
+
 /// One malformed input: files to write (`{dir}` in contents and arguments is the test's
 /// folder, `NAV` / `FR` the shipped navigation / fetch-report folders; a domain folder
 /// `d/` also reaches them as `nav/` and `fr/`, so that its columns do not depend on where
@@ -359,6 +363,56 @@ fn cases() -> Vec<Case> {
             1,
             &["primitive 1", "Fly"],
         ),
+        // Repair and simulate: plans, how much was done, events.
+        Case {
+            name: "repair: more primitives done than the plan has",
+            files: vec![("w.ron", WORLD.to_string()), ("p.json", GOTO_N2.into()), ("c.json", "{}".into())],
+            args: s(&["repair", "--world", "{dir}/w.ron", "--plan", "{dir}/p.json", "--done", "5", "--changes", "{dir}/c.json", "--domain", "navigation"]),
+            code: 2,
+            expect: s(&["5 primitives done", "the plan has 2"]),
+        },
+        Case {
+            name: "repair: a plan that is not one",
+            files: vec![("w.ron", WORLD.to_string()), ("p.json", "{\"goal\": \"At(n2)\", \"primitives\": [], \"status\": \"no_plan\"}".into()), ("c.json", "{}".into())],
+            args: s(&["repair", "--world", "{dir}/w.ron", "--plan", "{dir}/p.json", "--done", "0", "--changes", "{dir}/c.json"]),
+            code: 2,
+            expect: s(&["p.json", "holds no plan"]),
+        },
+        Case {
+            name: "repair: the done part does not execute",
+            files: vec![("w.ron", WORLD.to_string()), ("p.json", GOTO_N2.replace("\"n2\", 100", "\"n1\", 100")), ("c.json", "{}".into())],
+            args: s(&["repair", "--world", "{dir}/w.ron", "--plan", "{dir}/p.json", "--done", "2", "--changes", "{dir}/c.json", "--domain", "navigation"]),
+            code: 2,
+            expect: s(&["the 2 primitives done do not execute", "primitive 1"]),
+        },
+        Case {
+            name: "repair: a change naming no node",
+            files: vec![("w.ron", WORLD.to_string()), ("p.json", GOTO_N2.into()), ("c.json", "{\"closed_nodes\": [\"n7\"]}".into())],
+            args: s(&["repair", "--world", "{dir}/w.ron", "--plan", "{dir}/p.json", "--done", "0", "--changes", "{dir}/c.json", "--domain", "navigation"]),
+            code: 2,
+            expect: s(&["c.json:1:", "n7"]),
+        },
+        Case {
+            name: "simulate: events syntax",
+            files: vec![("w.ron", WORLD.to_string()), ("e.json", "[\n  {\"after\": 1, \"changes\": {}},\n  {\"after\": }\n]".into())],
+            args: s(&["simulate", "--world", "{dir}/w.ron", "--goal", "Reported(cup)", "--events", "{dir}/e.json"]),
+            code: 2,
+            expect: s(&["e.json:3:"]),
+        },
+        Case {
+            name: "simulate: unknown event field",
+            files: vec![("w.ron", WORLD.to_string()), ("e.ron", "[(after: 1, changes: (), when: 2)]".into())],
+            args: s(&["simulate", "--world", "{dir}/w.ron", "--goal", "Reported(cup)", "--events", "{dir}/e.ron"]),
+            code: 2,
+            expect: s(&["e.ron:1:", "when"]),
+        },
+        Case {
+            name: "simulate: events file of another kind",
+            files: vec![("w.ron", WORLD.to_string()), ("e.txt", "after 1".into())],
+            args: s(&["simulate", "--world", "{dir}/w.ron", "--goal", "Reported(cup)", "--events", "{dir}/e.txt"]),
+            code: 2,
+            expect: s(&["e.txt", ".json or .ron"]),
+        },
         // Arguments.
         Case {
             name: "args: --levels 0",

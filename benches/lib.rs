@@ -49,6 +49,8 @@ pub fn rooms_chain(n: usize, compound: bool) -> DomainFile {
     load_str(&text, Path::new("rooms-chain.ron"), "rooms-chain").expect("generated domain loads")
 }
 
+pub mod repair_case;
+
 /// The experiments of the paper's §6, shared by `cargo xtask reproduce-experiments` and
 /// the criterion benchmark `experiments`.
 pub mod experiments {

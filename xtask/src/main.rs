@@ -99,6 +99,13 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
+        Some("repair-case") => match repair_case(&args[1..]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask: {e}");
+                ExitCode::from(1)
+            }
+        },
         Some("segmentation-scores") => match segmentation_scores(&args[1..]) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -108,7 +115,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
+                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | repair-case --rooms AxB --out DIR | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
             );
             ExitCode::from(2)
         }
@@ -400,6 +407,39 @@ fn per_room(rows: &[(usize, usize, u64, f64)], i: usize) -> String {
 }
 
 /// `gen-world`: writes a generated building.
+/// The repair benchmark's task as files, for `hipawo repair` and `hipawo plan` on the
+/// whole process: DIR/world.hwb, DIR/plan.json, DIR/changes.json; prints the commands.
+fn repair_case(args: &[String]) -> Result<(), String> {
+    let usage = "usage: cargo xtask repair-case --rooms AxB --out DIR";
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1))
+            .ok_or(usage)
+    };
+    let (a, b) = value("--rooms")?.split_once('x').ok_or(usage)?;
+    let rooms = (a.parse().map_err(|_| usage)?, b.parse().map_err(|_| usage)?);
+    let dir = std::path::PathBuf::from(value("--out")?);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let case = hipawo_benches::repair_case::repair_case(rooms);
+    let world = dir.join("world.hwb");
+    world_model::world::save_world(case.world.world(), &world).map_err(|e| e.to_string())?;
+    let write = |name: &str, text: String| {
+        std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
+    };
+    write("plan.json", case.plan.to_json())?;
+    write(
+        "changes.json",
+        serde_json::to_string(&case.changes).map_err(|e| e.to_string())?,
+    )?;
+    let d = dir.display();
+    println!(
+        "hipawo repair --world {d}/world.hwb --plan {d}/plan.json --done {} --changes {d}/changes.json --compare-full",
+        case.done
+    );
+    Ok(())
+}
+
 fn gen_world(args: &[String]) -> Result<(), String> {
     use world_model::synthetic::{BuildingParams, building};
     let value = |flag: &str| {

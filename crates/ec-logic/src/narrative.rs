@@ -56,6 +56,11 @@ impl State {
     }
 
     /// The fluents, in no particular order.
+    pub fn iter(&self) -> impl Iterator<Item = &Term> {
+        self.fluents.iter()
+    }
+
+    /// The fluents, in no particular order.
     pub fn into_fluents(self) -> Vec<Term> {
         self.fluents.into_iter().collect()
     }

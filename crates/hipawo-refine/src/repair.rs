@@ -21,14 +21,14 @@
 //! executed part: they are as they were at the plan's start.
 
 use crate::goal::{Goal, parse_goal};
-use crate::plan_file::{Action, PlanFile, TreeFile};
+use crate::plan_file::{PlanFile, TreeFile};
 use crate::procedure::{Fail, Limits, PlannerKind, RequestError, Run, RunStats, Status};
 use crate::refinement::goal_term;
 use crate::state::TaskState;
 use crate::tree::TreeNode;
-use crate::validation::{Replay, Worlds, plan_start};
+use crate::validation::{Mark, Replay, Worlds, plan_start};
 use ec_logic::{ActionKind, Term, Theory};
-use jah_domain::{Hierarchy, WorldModel, read_world_statements};
+use jah_domain::{Hierarchy, WorldLevel, WorldModel, read_world_statements};
 use rustc_hash::FxHashSet;
 use std::time::Instant;
 
@@ -142,13 +142,15 @@ pub fn repair(
     let goal = parse_goal(&plan.goal, after).map_err(|e| RequestError::Goal(e.to_string()))?;
     // The executed part, on the world as it was.
     let start = plan_start(h, before.first, plan)?;
-    let mut replay = Replay::new(h, before.first, &start)?;
+    // The facts of the spaces the plan passes through are all its primitives read.
+    let nodes = nodes_around(after, &primitives, start.node);
+    let mut replay = Replay::around(h, before.first, &start, Some(nodes))?;
     let mut changes = before.then.iter().peekable();
-    for (i, p) in plan.primitives[..done].iter().enumerate() {
+    for (i, p) in primitives[..done].iter().enumerate() {
         while let Some((_, world)) = changes.next_if(|(k, _)| *k <= i) {
             replay.change_world(world)?;
         }
-        replay.step(p).map_err(|m| {
+        replay.step_term(p).map_err(|m| {
             RequestError::State(format!(
                 "the {done} primitives done do not execute on the world as it was: primitive {i}: {m}"
             ))
@@ -243,13 +245,14 @@ impl<'a> Repair<'a> {
     /// Repairs until the rest of the plan executes and reaches the goal, from `replay`
     /// (the robot after the executed part, on the changed world).
     fn run(&mut self, replay: &mut Replay<'_>) -> Result<(), Fail> {
-        let now = replay.mark();
-        let mut states = Vec::new();
+        let now = replay.task_state();
+        // `marks[i]`: the replay before primitive `done + i`, as far as it was checked.
+        let mut marks = vec![replay.mark()];
+        let mut checked_to = self.done;
         let mut tried: FxHashSet<Candidate> = FxHashSet::default();
         let mut planned_afresh = false;
         for round in 0..=MAX_LOCAL_REPAIRS {
-            replay.restore(&now);
-            let Check::FailsAt(failed) = self.check(replay, &mut states) else {
+            let Check::FailsAt(failed) = self.check(replay, &mut marks, checked_to) else {
                 return Ok(());
             };
             if planned_afresh {
@@ -257,14 +260,14 @@ impl<'a> Repair<'a> {
             }
             // The rest as planned, detours of blocked edges counted straight: what a good
             // repair drives about as far as.
-            let planned = self.metres(&self.primitives[self.done..], states[0].node);
+            let planned = self.metres(&self.primitives[self.done..], now.node);
             let local = match round < MAX_LOCAL_REPAIRS {
-                true => self.repair_locally(failed, &states, &mut tried, planned)?,
+                true => self.repair_locally(failed, (replay, &marks), &mut tried, planned)?,
                 false => None,
             };
             let chosen = match local {
                 Some(p) if p.metres <= GOOD * planned => p,
-                local => match (self.propose_afresh(&states[0]), local) {
+                local => match (self.propose_afresh(&now), local) {
                     (Ok(fresh), Some(p)) if p.metres <= fresh.metres => p,
                     (Ok(fresh), _) => fresh,
                     (Err(f), _) if f.stop => return Err(f),
@@ -273,24 +276,36 @@ impl<'a> Repair<'a> {
                 },
             };
             planned_afresh = chosen.at.is_none();
+            // What comes before the new part stands as checked.
+            checked_to = chosen.from;
+            let added = nodes_around(self.model, &chosen.primitives, now.node);
             self.apply(chosen);
+            replay
+                .widen(&added, &marks[checked_to - self.done])
+                .map_err(|e| Fail {
+                    proved: false,
+                    stop: true,
+                    budget: None,
+                    reason: e.to_string(),
+                })?;
         }
         unreachable!("the last round plans afresh")
     }
 
-    /// Executes the plan's primitives from `done` on in thought; `states[i]` is the state
-    /// before primitive `done + i` (and, last, the state after those that executed). A
-    /// turn toward a node that the robot now reaches facing another way is aimed anew
-    /// (the same target, the angle from the heading it has): a turn's angle is the
-    /// robot's to compute, not the plan's to keep.
-    fn check(&mut self, replay: &mut Replay<'_>, states: &mut Vec<TaskState>) -> Check {
-        states.clear();
-        states.push(replay.task_state());
-        for i in self.done..self.primitives.len() {
-            if replay.step(&Action::of(&self.primitives[i])).is_err() {
+    /// Executes the plan's primitives from `from` on in thought, from `marks[from - done]`
+    /// (those before stand as checked); `marks[i]` becomes the replay before primitive
+    /// `done + i`, as far as they execute. A turn toward a node that the robot now reaches
+    /// facing another way is aimed anew (the same target, the angle from the heading it
+    /// has): a turn's angle is the robot's to compute, not the plan's to keep.
+    fn check(&mut self, replay: &mut Replay<'_>, marks: &mut Vec<Mark>, from: usize) -> Check {
+        marks.truncate(from - self.done + 1);
+        replay.restore(&marks[from - self.done]);
+        for i in from..self.primitives.len() {
+            if replay.step_term(&self.primitives[i]).is_err() {
+                replay.restore(marks.last().expect("the mark before it"));
                 let Some(turn) = replay
                     .aimed_turn(&self.primitives[i])
-                    .filter(|t| replay.step(&Action::of(t)).is_ok())
+                    .filter(|t| replay.step_term(t).is_ok())
                 else {
                     return Check::FailsAt(i);
                 };
@@ -300,7 +315,7 @@ impl<'a> Repair<'a> {
                 self.primitives[i] = turn;
                 self.turns_aimed.push(i);
             }
-            states.push(replay.task_state());
+            marks.push(replay.mark());
         }
         match replay.state.unsatisfied(&self.goal.literals) {
             None => Check::Stands,
@@ -314,10 +329,11 @@ impl<'a> Repair<'a> {
     fn repair_locally(
         &mut self,
         failed: usize,
-        states: &[TaskState],
+        (replay, marks): (&Replay<'_>, &[Mark]),
         tried: &mut FxHashSet<Candidate>,
         planned: f64,
     ) -> Result<Option<Proposal>, Fail> {
+        let now = replay.task_state_at(&marks[0]).node;
         let candidates = match &self.tree {
             Some(t) if failed < self.primitives.len() => refinable_ancestors(t, failed),
             _ => Vec::new(),
@@ -328,7 +344,8 @@ impl<'a> Repair<'a> {
                 continue;
             }
             let from = c.range.0.max(self.done);
-            match self.propose_local(c, from, &states[from - self.done], states[0].node) {
+            let state = replay.task_state_at(&marks[from - self.done]);
+            match self.propose_local(c, from, &state, now) {
                 Ok(p) => {
                     if best.as_ref().is_none_or(|b| p.metres < b.metres) {
                         best = Some(p);
@@ -538,6 +555,31 @@ impl<'a> Repair<'a> {
         self.stats.facts += s.facts;
         self.stats.backtracks += s.backtracks;
     }
+}
+
+/// The L0 nodes of every space that `primitives` (from node `start`) name a node of, with
+/// their neighbours, ascending.
+fn nodes_around(model: &WorldModel, primitives: &[Term], start: u32) -> Vec<u32> {
+    let spaces = WorldLevel::Spaces.index();
+    let mut seen = FxHashSet::default();
+    let mut out = Vec::new();
+    let named = primitives
+        .iter()
+        .flat_map(|p| p.args())
+        .filter_map(|a| model.levels[0].find_sym(a.as_sym()?));
+    for node in std::iter::once(start).chain(named) {
+        let space = model.element_of(spaces, node);
+        if !seen.insert(space) {
+            continue;
+        }
+        for &n in &model.levels[spaces].members[space as usize] {
+            out.push(n);
+            out.extend(model.edges[n as usize].iter().map(|e| e.0));
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 /// A repaired plan that still does not execute: the repair's own fault, reported.

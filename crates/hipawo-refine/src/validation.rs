@@ -132,6 +132,8 @@ pub(crate) fn plan_start(
 pub(crate) struct Replay<'a> {
     h: Hierarchy,
     world: &'a WorldModel,
+    /// The L0 nodes whose facts the theory holds, ascending (`None`: every node).
+    nodes: Option<Vec<u32>>,
     theory: Theory,
     /// The L0 fluents that hold.
     pub state: State,
@@ -142,15 +144,27 @@ pub(crate) struct Replay<'a> {
 }
 
 impl<'a> Replay<'a> {
-    /// At `start` in `model`.
+    /// At `start` in `model`, the theory holding the facts of every node.
     pub fn new(
         h: &Hierarchy,
         model: &'a WorldModel,
         start: &TaskState,
     ) -> Result<Replay<'a>, RequestError> {
+        Replay::around(h, model, start, None)
+    }
+
+    /// At `start` in `model`, the theory holding the facts of `nodes` (ascending) only, or
+    /// of every node: a primitive that needs a fact of another node fails, as it would if
+    /// the fact did not hold.
+    pub fn around(
+        h: &Hierarchy,
+        model: &'a WorldModel,
+        start: &TaskState,
+        nodes: Option<Vec<u32>>,
+    ) -> Result<Replay<'a>, RequestError> {
         let statements = read_world_statements(h, model).map_err(RequestError::World)?;
         let h = h.with_facts(&statements.facts);
-        let theory = whole_world_theory(&h, model, start)?;
+        let theory = world_theory(&h, model, start, nodes.as_deref())?;
         let state = State::new(abstract_state(&h, model, 0, start));
         Ok(Replay {
             pose: Pose {
@@ -159,6 +173,7 @@ impl<'a> Replay<'a> {
             },
             h,
             world: model,
+            nodes,
             theory,
             state,
             start: start.clone(),
@@ -172,8 +187,26 @@ impl<'a> Replay<'a> {
         // from its pose.
         let here = self.task_state();
         self.world = world;
-        self.theory = whole_world_theory(&self.h, world, &here)?;
+        self.theory = world_theory(&self.h, world, &here, self.nodes.as_deref())?;
         Ok(())
+    }
+
+    /// The theory holds the facts of `nodes` too, from `at` on (where the replay goes
+    /// back to: the turns the theory knows are those from the robot's pose there).
+    pub fn widen(&mut self, nodes: &[u32], at: &Mark) -> Result<(), RequestError> {
+        self.restore(at);
+        let Some(have) = &self.nodes else {
+            return Ok(());
+        };
+        if nodes.iter().all(|n| have.binary_search(n).is_ok()) {
+            return Ok(());
+        }
+        let mut all = have.clone();
+        all.extend_from_slice(nodes);
+        all.sort_unstable();
+        all.dedup();
+        self.nodes = Some(all);
+        self.change_world(self.world)
     }
 
     /// Where the replay is: to come back to with [`Replay::restore`].
@@ -190,6 +223,17 @@ impl<'a> Replay<'a> {
         self.state = mark.state.clone();
         self.pose = mark.pose;
         self.distance = mark.distance;
+    }
+
+    /// The robot's state at `mark`.
+    pub fn task_state_at(&self, mark: &Mark) -> TaskState {
+        TaskState::after(
+            &self.start,
+            &mark.state.sorted(),
+            &self.h.roles,
+            self.world,
+            &self.h.levels[0].theory,
+        )
     }
 
     /// The robot's state: where it is and the task fluents that hold.
@@ -221,7 +265,7 @@ impl<'a> Replay<'a> {
         if !self.world.edges[from as usize].iter().any(|e| e.0 == to) {
             return None;
         }
-        let heading = self.state.sorted().into_iter().find_map(|f| {
+        let heading = self.state.iter().find_map(|f| {
             f.functor()
                 .filter(|(n, a)| n.as_str() == roles.heading && *a == 1)
                 .and_then(|_| f.args()[0].as_int())
@@ -235,25 +279,55 @@ impl<'a> Replay<'a> {
 
     /// Executes `p`; what is wrong if it cannot be.
     pub fn step(&mut self, p: &Action) -> Result<(), String> {
-        let h = &self.h;
         let Some(action) = p.term() else {
             return Err(format!(
                 "`{}`: an argument is not an integer or a name",
                 p.action
             ));
         };
+        self.step_checked(&action, &p.primitive())
+    }
+
+    /// [`Replay::step`] of a primitive given as a term.
+    pub fn step_term(&mut self, action: &Term) -> Result<(), String> {
+        use world_model::execution::{Arg, Primitive};
+        let Some((name, _)) = action.functor() else {
+            return Err(format!("`{action}` is not an action"));
+        };
+        let primitive = Primitive {
+            action: name.as_str().to_owned(),
+            args: action
+                .args()
+                .iter()
+                .map(|a| match (a.as_int(), a.as_sym()) {
+                    (Some(i), _) => Ok(Arg::Number(i as f64)),
+                    (_, Some(s)) => Ok(Arg::Name(s.as_str().to_owned())),
+                    _ => Err(format!(
+                        "`{action}`: an argument is not an integer or a name"
+                    )),
+                })
+                .collect::<Result<_, _>>()?,
+        };
+        self.step_checked(action, &primitive)
+    }
+
+    fn step_checked(
+        &mut self,
+        action: &Term,
+        primitive: &world_model::execution::Primitive,
+    ) -> Result<(), String> {
+        let h = &self.h;
         let names = MotionNames {
             turn: &h.roles.turn,
             goto: &h.roles.goto,
         };
-        let primitive = p.primitive();
-        let checked = match execution::step(&self.world.world, self.pose, &primitive, names)? {
+        let checked = match execution::step(&self.world.world, self.pose, primitive, names)? {
             Some((after, metres)) => {
                 let theory_action = motion_in_theory(
                     h,
                     self.world,
                     &mut self.state,
-                    &action,
+                    action,
                     self.pose.node as u32,
                 );
                 self.distance += metres;
@@ -294,17 +368,21 @@ pub(crate) struct Mark {
     distance: f64,
 }
 
-/// The domain's L0 theory with the facts of the whole world, the robot at `state`.
-fn whole_world_theory(
+/// The domain's L0 theory with the facts of `nodes` (ascending; every node if `None`),
+/// the robot at `state`.
+fn world_theory(
     h: &Hierarchy,
     model: &WorldModel,
     state: &TaskState,
+    nodes: Option<&[u32]>,
 ) -> Result<Theory, RequestError> {
+    let whole = Scope::whole_level(model, WorldLevel::Nodes);
     let scope = Scope {
         node: state.node,
         heading: state.heading,
         object: Sym::new(&h.roles.object),
-        ..Scope::whole_level(model, WorldLevel::Nodes)
+        elements: nodes.map_or(whole.elements.clone(), <[u32]>::to_vec),
+        ..whole
     };
     jah_domain::update_domain_theory(&h.levels[0].theory, model, &scope)
         .map(|(t, _)| t)
@@ -337,8 +415,7 @@ fn motion_in_theory(
         .map(|(f, _)| f.as_str())
         .unwrap_or_default();
     let heading_now = state
-        .sorted()
-        .into_iter()
+        .iter()
         .find(|f| {
             f.functor()
                 .is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1)
@@ -353,13 +430,13 @@ fn motion_in_theory(
     }
     // A move: the heading as the theory has it for facing `to`.
     if heading_now.is_some_and(|h| h != bearing) {
-        let fluents = state.sorted().into_iter().map(|f| {
+        let fluents = state.iter().map(|f| {
             if f.functor()
                 .is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1)
             {
                 Term::app(&roles.heading, [Term::Int(bearing)])
             } else {
-                f
+                f.clone()
             }
         });
         *state = State::new(fluents.collect::<Vec<_>>());

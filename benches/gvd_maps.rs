@@ -1,6 +1,6 @@
 //! World abstraction on the shared real maps: the distance transform alone, map → GVD →
-//! node graph, and map → GVD → room segmentation. Target (issue 3): GVD and segmentation
-//! under 50 ms per map on one core.
+//! node graph, and map → GVD → room segmentation, on one core
+//! (`cargo bench -p hipawo-benches --bench gvd_maps`; figures in docs/performance.md).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;

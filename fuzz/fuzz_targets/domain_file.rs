@@ -4,7 +4,9 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else { return };
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
     let path = std::path::Path::new("fuzz.ron");
     if let Ok(d) = ec_logic::domain_file::load_str(text, path, "fuzz")
         && !d.problem.goal.is_empty()

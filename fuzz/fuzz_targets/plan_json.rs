@@ -23,10 +23,15 @@ fn setup() -> &'static (Hierarchy, WorldModel) {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else { return };
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
     if let Ok(plan) = PlanFile::parse(text, std::path::Path::new("fuzz.json")) {
         let (h, model) = setup();
-        let worlds = Worlds { first: model, then: Vec::new() };
+        let worlds = Worlds {
+            first: model,
+            then: Vec::new(),
+        };
         let _ = validate(h, &worlds, &plan);
     }
 });

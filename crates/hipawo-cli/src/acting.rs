@@ -14,9 +14,6 @@ use std::process::ExitCode;
 use world_model::changes::ChangeSet;
 use world_model::world::CheckedWorld;
 
-/// Event files larger than this are refused.
-const MAX_EVENTS_BYTES: u64 = 64 * 1024 * 1024;
-
 #[derive(clap::Args)]
 pub struct RepairArgs {
     /// The world file the plan was made for (before its `events`, if it has any).
@@ -149,7 +146,7 @@ pub fn simulate_command(args: &SimulateArgs) -> Result<ExitCode, Failure> {
         .unwrap_or_else(|| crate::shipped::DEFAULT_DOMAIN.to_owned());
     let hierarchy = inputs::domain(&domain, None)?;
     let world = inputs::world(Some(&args.world), None)?;
-    let (events, text) = load_events(&args.events)?;
+    let (events, text) = hipawo_refine::plan_file::load_events(&args.events)?;
     let (start, heading) = inputs::start(&world, args.from.as_deref())?;
     let model = WorldModel::new(world.clone()).with_start(start, heading);
     let goal = parse_goal(&args.goal.join(", "), &model)
@@ -415,25 +412,4 @@ fn repair_text(r: &RepairReport, file: &PlanFile) -> String {
         }
     }
     s
-}
-
-/// Reads an events file: a JSON or RON list of `{after, changes}`, ordered by `after`
-/// (stably), with its text (for locating names when the changes are applied).
-fn load_events(path: &Path) -> Result<(Vec<Event>, String), Failure> {
-    use world_model::world::Format;
-    let format = Format::of(path)
-        .filter(|f| *f != Format::Binary)
-        .ok_or_else(|| {
-            Failure::Input(format!(
-                "{}: an events file is a .json or .ron file",
-                path.display()
-            ))
-        })?;
-    let text = file_error::reading::read_capped(path, MAX_EVENTS_BYTES, "an events file")?;
-    let mut events: Vec<Event> = match format {
-        Format::Ron => file_error::location::parse_ron(&text, path)?,
-        _ => file_error::location::parse_json(&text, path)?,
-    };
-    events.sort_by_key(|e| e.after);
-    Ok((events, text))
 }

@@ -6,6 +6,8 @@
 //! only L0 primitives remain. The baselines of the paper's experiments (§6) share the
 //! code: `hp` (world abstraction, each refinement a fresh search), `ca` (compound actions
 //! on the L0 world at once) and `flat` (the AEC on L0 primitives). See [`procedure`].
+//! [`validation`] checks a plan of any domain on a world; [`repair`] carries a begun plan
+//! on when the world changes, refining again only the sub-trees the change breaks.
 //! [`pddl`] writes the same task as flat PDDL for other planners, [`hddl`] as HDDL (the
 //! world's hierarchy as compound tasks) for HTN planners.
 //!

@@ -210,6 +210,42 @@ impl RepairFile {
     }
 }
 
+/// Events files larger than this are refused.
+pub const MAX_EVENTS_BYTES: u64 = 64 * 1024 * 1024;
+
+/// Parses an events file's text (`hipawo simulate --events`): a list of [`Event`]s in
+/// `format` (JSON or RON), ordered by `after` (stably); `path` is used in messages.
+pub fn parse_events(
+    text: &str,
+    format: world_model::world::Format,
+    path: &Path,
+) -> Result<Vec<Event>, FileError> {
+    use world_model::world::Format;
+    let mut events: Vec<Event> = match format {
+        Format::Ron => file_error::location::parse_ron(text, path)?,
+        Format::Json => file_error::location::parse_json(text, path)?,
+        Format::Binary => {
+            return Err(FileError::whole(
+                path,
+                "an events file is a .json or .ron file",
+            ));
+        }
+    };
+    events.sort_by_key(|e| e.after);
+    Ok(events)
+}
+
+/// Reads an events file (`.json` or `.ron`), with its text (for locating names when the
+/// changes are applied).
+pub fn load_events(path: &Path) -> Result<(Vec<Event>, String), FileError> {
+    use world_model::world::Format;
+    let format = Format::of(path)
+        .filter(|f| *f != Format::Binary)
+        .ok_or_else(|| FileError::whole(path, "an events file is a .json or .ron file"))?;
+    let text = file_error::reading::read_capped(path, MAX_EVENTS_BYTES, "an events file")?;
+    Ok((parse_events(&text, format, path)?, text))
+}
+
 /// Where a plan starts.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Start {

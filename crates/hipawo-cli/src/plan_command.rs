@@ -42,9 +42,17 @@ pub struct PlanArgs {
     /// A task fluent that already holds, such as `Found(cup)`; repeatable.
     #[arg(long)]
     pub holds: Vec<String>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = crate::Format::Text)]
-    pub format: crate::Format,
+    /// Output format: the plan as text or JSON, or for an executor — a BehaviorTree.CPP
+    /// v4 tree of nav2 actions (`bt-xml`), the moves as nav2 pose lists (`nav2-poses`),
+    /// the plan tree for Graphviz (`dot`).
+    #[arg(long, value_enum, default_value_t = PlanFormat::Text)]
+    pub format: PlanFormat,
+    /// The robot's speed for estimated durations (`nav2-poses`, `dot`), metres per second.
+    #[arg(long, default_value_t = 0.5)]
+    pub speed: f64,
+    /// The robot's turn rate for estimated durations, degrees per second.
+    #[arg(long, default_value_t = 90.0)]
+    pub turn_rate: f64,
     /// Iterative-deepening bound of every AEC call.
     #[arg(long, default_value_t = 64)]
     pub max_depth: usize,
@@ -56,6 +64,16 @@ pub struct PlanArgs {
     /// searched: `hipawo aec` plans one again alone.
     #[arg(long, value_name = "DIR")]
     pub dump_subproblems: Option<PathBuf>,
+}
+
+/// What `hipawo plan` writes.
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+pub enum PlanFormat {
+    Text,
+    Json,
+    BtXml,
+    Nav2Poses,
+    Dot,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -112,19 +130,36 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, Failure> {
         }
     }
     .map_err(|e| Failure::Input(format!("--goal: {e}")))?;
+    let mut file = PlanFile::of_report(&report, &domain_name);
+    if args.from.is_some() {
+        file.from = Some(Start {
+            node: model.levels[0].names[model.start as usize].to_owned(),
+            heading: model.heading,
+        });
+    }
+    file.holds = args.holds.clone();
     match args.format {
-        crate::Format::Json => {
-            let mut file = PlanFile::of_report(&report, &domain_name);
-            if args.from.is_some() {
-                file.from = Some(Start {
-                    node: model.levels[0].names[model.start as usize].to_owned(),
-                    heading: model.heading,
-                });
+        PlanFormat::Json => out!("{}", file.to_json()),
+        PlanFormat::Text => out!("{}", report_text(&report, &hierarchy.name).trim_end()),
+        PlanFormat::BtXml | PlanFormat::Nav2Poses | PlanFormat::Dot => {
+            if !(args.speed > 0.0 && args.turn_rate > 0.0) {
+                return Err(Failure::Input(
+                    "--speed and --turn-rate must be positive".into(),
+                ));
             }
-            file.holds = args.holds.clone();
-            out!("{}", file.to_json());
+            if report.status != Status::Found {
+                eprintln!(
+                    "hipawo: {}: {}",
+                    report.status.as_str(),
+                    report.reason.as_deref().unwrap_or("no plan")
+                );
+            } else {
+                out!(
+                    "{}",
+                    executor_text(&file, &model, &hierarchy, args).trim_end()
+                );
+            }
         }
-        crate::Format::Text => out!("{}", report_text(&report, &hierarchy.name).trim_end()),
     }
     let code = if report.status == Status::Found {
         ExitCode::SUCCESS
@@ -136,6 +171,28 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, Failure> {
     // (4.5 M instructions, 1.5 % of the process, at 10,000 nodes).
     std::mem::forget((model, hierarchy, report));
     Ok(code)
+}
+
+/// The plan in one of the executors' formats.
+fn executor_text(
+    file: &PlanFile,
+    model: &jah_domain::WorldModel,
+    h: &jah_domain::Hierarchy,
+    args: &PlanArgs,
+) -> String {
+    use hipawo_refine::executors::{self, Pace};
+    let pace = Pace {
+        speed: args.speed,
+        turn_rate: args.turn_rate,
+    };
+    let steps = executors::steps(file, &model.world, &h.roles, pace)
+        .expect("a plan made on the world names its nodes");
+    let tree = executors::plan_tree(file, &steps);
+    match args.format {
+        PlanFormat::BtXml => executors::behavior_tree::behavior_tree_xml(&tree, &steps),
+        PlanFormat::Nav2Poses => executors::nav2_poses::nav2_poses_yaml(&steps),
+        _ => executors::dot::plan_dot(&tree, &steps),
+    }
 }
 
 fn report_text(r: &PlanReport, domain: &str) -> String {

@@ -73,6 +73,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod executors;
 pub mod goal;
 pub mod hddl;
 mod ordering;

@@ -5,6 +5,7 @@ use crate::gvd::CellSet;
 use crate::occupancy::OccupancyGrid;
 use crate::topology::{NodeGraph, NodeKind};
 use base64::Engine as _;
+use quick_xml::escape::escape;
 use std::fmt::Write as _;
 
 /// The map as a PNG: free cells white, occupied black, unknown grey; image row 0 at the top.
@@ -263,7 +264,7 @@ pub fn world_file_svg_over(
             y - 18.0,
             x + 8.0,
             y - 10.0,
-            o.name
+            escape(&o.name)
         );
     }
     let (rx, ry) = at(world.node(&w.robot.node).expect("checked"));
@@ -371,11 +372,11 @@ fn draw_nodes(s: &mut String, world: &world_model::world::CheckedWorld, frame: &
             s,
             r#"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="{}"{stroke}><title>{} ({})</title></circle><text x="{:.1}" y="{:.1}">{}</text>"#,
             PALETTE[space % PALETTE.len()],
-            n.name,
-            n.space,
+            escape(&n.name),
+            escape(&n.space),
             x + 6.0,
             y - 6.0,
-            n.name
+            escape(&n.name)
         );
     }
 }

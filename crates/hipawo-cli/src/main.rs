@@ -8,8 +8,8 @@
 //!   the world changes; `hipawo simulate --world W --goal G --events E` carries a plan out
 //!   through a list of changes, repairing it after each.
 //! - `hipawo aec [DOMAIN.ron]` plans the problem of a single-level event-calculus domain.
-//! - `hipawo world build|show|convert|apply`: world files from maps, as JSON, in another
-//!   form, with a change set applied.
+//! - `hipawo world build|show|convert|apply|export`: world files from maps, as JSON, in
+//!   another form, with a change set applied, for other stacks (nav2's route graph).
 //! - `hipawo render --world W [--plan P.json] [--map M.yaml|--scene S.ron] --out F.svg`
 //!   draws a world and a plan's path, over the map it came from if given.
 //! - `hipawo export-pddl --world W --goal G --out DIR` writes the task as flat PDDL and HDDL.
@@ -166,6 +166,30 @@ enum WorldCommand {
     /// Write the world with a change set applied (edges blocked or reopened, nodes
     /// closed, objects moved).
     Apply(ApplyArgs),
+    /// Write the world for another stack: its node graph as the nav2 Route Server's
+    /// GeoJSON (`nav2-route`).
+    Export(ExportArgs),
+}
+
+#[derive(clap::Args)]
+struct ExportArgs {
+    /// The world file to read.
+    #[arg(long)]
+    world: PathBuf,
+    /// A change set applied to the world as it is read.
+    #[arg(long)]
+    changes: Option<PathBuf>,
+    /// What to write.
+    #[arg(long, value_enum)]
+    format: ExportFormat,
+    /// The file to write; default: stdout.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum ExportFormat {
+    Nav2Route,
 }
 
 #[derive(clap::Args)]
@@ -285,6 +309,7 @@ fn main() -> ExitCode {
         Command::World(WorldCommand::Build(args)) => world_build(&args),
         Command::World(WorldCommand::Convert(args)) => world_convert(&args),
         Command::World(WorldCommand::Apply(args)) => world_apply(&args),
+        Command::World(WorldCommand::Export(args)) => world_export(&args),
         Command::Render(args) => render(&args),
         Command::Validate(args) => validate(&args),
         Command::Repair(args) => acting::repair_command(&args),
@@ -584,6 +609,17 @@ fn world_apply(args: &ApplyArgs) -> Result<ExitCode, Failure> {
     world::format_of(&args.out)?;
     let w = inputs::world(Some(&args.world), Some(&args.changes))?;
     world::save_world(w.world(), &args.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn world_export(args: &ExportArgs) -> Result<ExitCode, Failure> {
+    let w = inputs::world(Some(&args.world), args.changes.as_deref())?;
+    let ExportFormat::Nav2Route = args.format;
+    let text = world_model::nav2_route::route_graph_geojson(&w);
+    match &args.out {
+        Some(path) => file_error::writing::write_atomically(path, text.as_bytes())?,
+        None => out!("{text}"),
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -430,3 +430,76 @@ fn speeds_must_be_positive() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--speed"));
 }
+
+/// Checks a world's nav2 route graph: GeoJSON (a `FeatureCollection` of `Feature`s, each
+/// with `properties` and a `Point` or `MultiLineString` geometry of coordinate pairs), one
+/// point per node at its coordinates with its name, space and room, each edge both ways
+/// with its length as cost, ids unique.
+fn check_route_graph(world: &str) {
+    let text = stdout(&[
+        "world",
+        "export",
+        "--world",
+        world,
+        "--format",
+        "nav2-route",
+    ]);
+    let geo: Value = serde_json::from_str(&text).expect("JSON");
+    assert_eq!(geo["type"], "FeatureCollection");
+    let features = geo["features"].as_array().unwrap();
+    let w: Value = serde_json::from_str(&stdout(&["world", "show", "--world", world])).unwrap();
+    let (nodes, edges) = (
+        w["nodes"].as_array().unwrap(),
+        w["edges"].as_array().unwrap(),
+    );
+    assert_eq!(features.len(), nodes.len() + 2 * edges.len());
+    let pair = |c: &Value| -> (f64, f64) {
+        let c = c.as_array().expect("a position");
+        assert_eq!(c.len(), 2);
+        (c[0].as_f64().unwrap(), c[1].as_f64().unwrap())
+    };
+    let xy = |n: &Value| (n["x"].as_f64().unwrap(), n["y"].as_f64().unwrap());
+    let mut ids = std::collections::BTreeSet::new();
+    let mut directed = std::collections::BTreeSet::new();
+    for f in features {
+        assert_eq!(f["type"], "Feature");
+        let p = f["properties"].as_object().expect("properties");
+        assert!(ids.insert(p["id"].as_u64().unwrap()), "ids are unique");
+        let g = &f["geometry"];
+        match g["type"].as_str().unwrap() {
+            "Point" => {
+                let n = &nodes[p["id"].as_u64().unwrap() as usize];
+                assert_eq!(pair(&g["coordinates"]), xy(n));
+                assert_eq!(p["metadata"]["name"], n["name"]);
+                assert_eq!(p["metadata"]["space"], n["space"]);
+                assert_eq!(p["frame"], "map");
+            }
+            "MultiLineString" => {
+                let (s, e) = (p["startid"].as_u64().unwrap(), p["endid"].as_u64().unwrap());
+                let (a, b) = (&nodes[s as usize], &nodes[e as usize]);
+                let ((ax, ay), (bx, by)) = (xy(a), xy(b));
+                assert!((p["cost"].as_f64().unwrap() - (bx - ax).hypot(by - ay)).abs() < 1e-9);
+                let line = g["coordinates"][0].as_array().unwrap();
+                assert_eq!((pair(&line[0]), pair(&line[1])), (xy(a), xy(b)));
+                directed.insert((
+                    a["name"].as_str().unwrap().to_owned(),
+                    b["name"].as_str().unwrap().to_owned(),
+                ));
+            }
+            other => panic!("unexpected geometry {other}"),
+        }
+    }
+    for e in edges {
+        let (a, b) = (
+            e[0].as_str().unwrap().to_owned(),
+            e[1].as_str().unwrap().to_owned(),
+        );
+        assert!(directed.contains(&(a.clone(), b.clone())) && directed.contains(&(b, a)));
+    }
+}
+
+#[test]
+fn the_route_graph_for_nav2() {
+    check_route_graph(&repo("domains/worlds/office.ron"));
+    check_route_graph(&awkward_world());
+}

@@ -51,6 +51,9 @@ pub struct SimulateArgs {
     /// The world file.
     #[arg(long)]
     world: PathBuf,
+    /// A change set applied to the world as it is read (before the plan is made).
+    #[arg(long)]
+    changes: Option<PathBuf>,
     /// The goal, as `hipawo plan` takes it.
     #[arg(long, required = true)]
     goal: Vec<String>,
@@ -145,7 +148,7 @@ pub fn simulate_command(args: &SimulateArgs) -> Result<ExitCode, Failure> {
         .clone()
         .unwrap_or_else(|| crate::shipped::DEFAULT_DOMAIN.to_owned());
     let hierarchy = inputs::domain(&domain, None)?;
-    let world = inputs::world(Some(&args.world), None)?;
+    let world = inputs::world(Some(&args.world), args.changes.as_deref())?;
     let (events, text) = hipawo_refine::plan_file::load_events(&args.events)?;
     let (start, heading) = inputs::start(&world, args.from.as_deref())?;
     let model = WorldModel::new(world.clone()).with_start(start, heading);

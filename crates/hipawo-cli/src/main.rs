@@ -99,6 +99,9 @@ struct ExportPddlArgs {
     /// The world file.
     #[arg(long)]
     world: PathBuf,
+    /// A change set applied to the world as it is read.
+    #[arg(long)]
+    changes: Option<PathBuf>,
     /// The goal: Reported(O), Found(O), At(N) or Delivered(O, N), or several of them
     /// separated by commas (or the option repeated).
     #[arg(long, required = true)]
@@ -210,6 +213,9 @@ struct ConvertArgs {
     /// The world file to read.
     #[arg(long)]
     world: PathBuf,
+    /// A change set applied to the world as it is read.
+    #[arg(long)]
+    changes: Option<PathBuf>,
     /// The world file to write (.ron, .json or .hwb).
     #[arg(long)]
     out: PathBuf,
@@ -402,7 +408,7 @@ fn aec(args: &AecArgs) -> Result<ExitCode, Failure> {
 }
 
 fn export_pddl(args: &ExportPddlArgs) -> Result<ExitCode, Failure> {
-    let world = world_model::world::load_world(&args.world)?;
+    let world = inputs::world(Some(&args.world), args.changes.as_deref())?;
     let model = jah_domain::WorldModel::new(world);
     let goal = hipawo_refine::parse_goal(&args.goal.join(", "), &model)
         .map_err(|e| input(format!("--goal: {e}")))?;
@@ -599,7 +605,7 @@ fn world_show(args: &ShowArgs) -> Result<ExitCode, Failure> {
 fn world_convert(args: &ConvertArgs) -> Result<ExitCode, Failure> {
     use world_model::world;
     world::format_of(&args.out)?;
-    let w = world::load_world(&args.world)?;
+    let w = inputs::world(Some(&args.world), args.changes.as_deref())?;
     world::save_world(w.world(), &args.out)?;
     Ok(ExitCode::SUCCESS)
 }

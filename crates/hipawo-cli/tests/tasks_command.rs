@@ -300,3 +300,78 @@ fn a_domain_is_a_folder_or_its_manifest() {
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
 }
+
+#[test]
+fn every_command_that_reads_a_world_applies_a_change_set() {
+    let dir = temp_dir("changes-everywhere");
+    let changes = dir.join("c.json");
+    std::fs::write(&changes, r#"{"blocked_edges": [["n5", "n7"]]}"#).unwrap();
+    let c = changes.to_str().unwrap();
+    let world = repo("domains/worlds/figure6.ron");
+    let d = dir.to_str().unwrap();
+    let events = dir.join("e.json");
+    std::fs::write(&events, "[]").unwrap();
+    // With n5–n7 blocked the cup cannot be reached: each command sees the changed world.
+    let plan = hipawo(&[
+        "plan",
+        "--world",
+        &world,
+        "--changes",
+        c,
+        "--goal",
+        "Reported(cup)",
+    ]);
+    assert_eq!(plan.status.code(), Some(1), "{}", text(&plan));
+    let sim = hipawo(&[
+        "simulate",
+        "--world",
+        &world,
+        "--changes",
+        c,
+        "--goal",
+        "Reported(cup)",
+        "--events",
+        events.to_str().unwrap(),
+    ]);
+    assert_eq!(sim.status.code(), Some(1), "{}", text(&sim));
+    // The files the others write differ from those of the world unchanged.
+    let (w, g, p) = (
+        format!("{d}/w.json"),
+        format!("{d}/g.json"),
+        format!("{d}/pddl"),
+    );
+    for (args, file) in [
+        (vec!["world", "convert", "--out", w.as_str()], "w.json"),
+        (
+            vec![
+                "world",
+                "export",
+                "--format",
+                "nav2-route",
+                "--out",
+                g.as_str(),
+            ],
+            "g.json",
+        ),
+        (
+            vec!["export-pddl", "--goal", "At(n9)", "--out", p.as_str()],
+            "pddl/problem.pddl",
+        ),
+    ] {
+        let mut written = Vec::new();
+        for extra in [&["--changes", c][..], &[]] {
+            let mut all = args.clone();
+            all.extend(["--world", world.as_str()]);
+            all.extend(extra);
+            let out = hipawo(&all);
+            assert_eq!(out.status.code(), Some(0), "{all:?}: {}", text(&out));
+            written.push(std::fs::read_to_string(dir.join(file)).unwrap());
+        }
+        assert_ne!(written[0], written[1], "{file}");
+        if file.ends_with(".pddl") {
+            assert!(
+                !written[0].contains("(adjacent n5 n7)") && written[1].contains("(adjacent n5 n7)")
+            );
+        }
+    }
+}

@@ -170,7 +170,7 @@ enum WorldCommand {
     /// closed, objects moved).
     Apply(ApplyArgs),
     /// Write the world for another stack: its node graph as the nav2 Route Server's
-    /// GeoJSON (`nav2-route`).
+    /// GeoJSON (`nav2-route`), its rooms, spaces and doors as JSON (`rooms-json`).
     Export(ExportArgs),
 }
 
@@ -193,6 +193,7 @@ struct ExportArgs {
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
 enum ExportFormat {
     Nav2Route,
+    RoomsJson,
 }
 
 #[derive(clap::Args)]
@@ -620,8 +621,10 @@ fn world_apply(args: &ApplyArgs) -> Result<ExitCode, Failure> {
 
 fn world_export(args: &ExportArgs) -> Result<ExitCode, Failure> {
     let w = inputs::world(Some(&args.world), args.changes.as_deref())?;
-    let ExportFormat::Nav2Route = args.format;
-    let text = world_model::nav2_route::route_graph_geojson(&w);
+    let text = match args.format {
+        ExportFormat::Nav2Route => world_model::nav2_route::route_graph_geojson(&w),
+        ExportFormat::RoomsJson => world_model::rooms_json::rooms_json(&w),
+    };
     match &args.out {
         Some(path) => file_error::writing::write_atomically(path, text.as_bytes())?,
         None => out!("{text}"),

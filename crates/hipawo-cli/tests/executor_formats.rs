@@ -503,3 +503,96 @@ fn the_route_graph_for_nav2() {
     check_route_graph(&repo("domains/worlds/office.ron"));
     check_route_graph(&awkward_world());
 }
+
+/// Checks a world's rooms JSON against the world: every room and space with its nodes'
+/// bounding box, a centre among its nodes, its entry nodes exactly those with an edge
+/// leaving it; a door for every edge between two rooms.
+fn check_rooms(world: &str) {
+    let text = stdout(&[
+        "world",
+        "export",
+        "--world",
+        world,
+        "--format",
+        "rooms-json",
+    ]);
+    let r: Value = serde_json::from_str(&text).expect("JSON");
+    let w: Value = serde_json::from_str(&stdout(&["world", "show", "--world", world])).unwrap();
+    let nodes = w["nodes"].as_array().unwrap();
+    let space_room: BTreeMap<&str, &str> = w["spaces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| (s["name"].as_str().unwrap(), s["room"].as_str().unwrap()))
+        .collect();
+    let node = |n: &str| nodes.iter().find(|x| x["name"] == n).unwrap();
+    let space = |n: &str| node(n)["space"].as_str().unwrap().to_owned();
+    let room = |n: &str| space_room[space(n).as_str()].to_owned();
+    let edges: Vec<(String, String)> = w["edges"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e[0].as_str().unwrap().to_owned(),
+                e[1].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect();
+    for (key, of) in [
+        ("spaces", &space as &dyn Fn(&str) -> String),
+        ("rooms", &room),
+    ] {
+        let listed = r[key].as_array().unwrap();
+        assert_eq!(listed.len(), w[key].as_array().unwrap().len());
+        for e in listed {
+            let name = e["name"].as_str().unwrap();
+            let members: Vec<&Value> = nodes
+                .iter()
+                .filter(|n| of(n["name"].as_str().unwrap()) == name)
+                .collect();
+            assert_eq!(e["nodes"], members.len());
+            let (lo, hi) = (&e["bounding_box"]["min"], &e["bounding_box"]["max"]);
+            for n in &members {
+                let (x, y) = (n["x"].as_f64().unwrap(), n["y"].as_f64().unwrap());
+                assert!(lo[0].as_f64().unwrap() <= x && x <= hi[0].as_f64().unwrap());
+                assert!(lo[1].as_f64().unwrap() <= y && y <= hi[1].as_f64().unwrap());
+            }
+            assert!(members.iter().any(|n| n["name"] == e["centre"]));
+            assert!(e["hull_area_m2"].as_f64().unwrap() >= 0.0);
+            let mut want: Vec<&str> = members
+                .iter()
+                .map(|n| n["name"].as_str().unwrap())
+                .filter(|n| {
+                    edges
+                        .iter()
+                        .any(|(a, b)| (a == n && of(b) != name) || (b == n && of(a) != name))
+                })
+                .collect();
+            let mut got: Vec<&str> = e["entry_nodes"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_str().unwrap())
+                .collect();
+            want.sort();
+            got.sort();
+            assert_eq!(got, want, "{key} {name}");
+        }
+    }
+    let doors = r["doors"].as_array().unwrap();
+    let between: Vec<&(String, String)> =
+        edges.iter().filter(|(a, b)| room(a) != room(b)).collect();
+    assert_eq!(doors.len(), between.len());
+    for (d, (a, b)) in doors.iter().zip(between) {
+        assert_eq!(d["nodes"], serde_json::json!([a, b]));
+        assert_eq!(d["rooms"], serde_json::json!([room(a), room(b)]));
+    }
+}
+
+#[test]
+fn rooms_spaces_and_doors_as_json() {
+    check_rooms(&repo("domains/worlds/house.ron"));
+    check_rooms(&repo("domains/worlds/office.ron"));
+    check_rooms(&awkward_world());
+}

@@ -46,6 +46,7 @@ pub mod changes;
 pub mod checking;
 pub mod execution;
 pub mod nav2_route;
+pub mod rooms_json;
 pub mod synthetic;
 pub mod world;
 pub mod world_binary;

@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// Copies every library crate under `crates/` (or those named) out of the workspace and
-/// runs its doc tests there; the names of those that fail.
+/// Copies every library crate of the workspace under `crates/` (or those named) out of
+/// the workspace and runs its doc tests there; the names of those that fail.
 pub fn run(names: &[String]) -> Result<(), String> {
     let root = crate::architecture::root()
         .canonicalize()
@@ -21,6 +21,11 @@ pub fn run(names: &[String]) -> Result<(), String> {
         .filter_map(Result::ok)
         .map(|e| e.path())
         .filter(|p| p.join("src/lib.rs").exists())
+        // A crate that is a workspace of its own (the Python module) stands alone already.
+        .filter(|p| {
+            std::fs::read_to_string(p.join("Cargo.toml"))
+                .is_ok_and(|m| !m.lines().any(|l| l.trim() == "[workspace]"))
+        })
         .filter(|p| {
             names.is_empty()
                 || names

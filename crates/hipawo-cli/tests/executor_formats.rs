@@ -596,3 +596,26 @@ fn rooms_spaces_and_doors_as_json() {
     check_rooms(&repo("domains/worlds/office.ron"));
     check_rooms(&awkward_world());
 }
+
+#[test]
+fn without_a_plan_the_executor_formats_write_nothing_and_exit_1() {
+    let changes = std::env::temp_dir().join(format!("hipawo-exec-{}-cut.json", std::process::id()));
+    std::fs::write(&changes, r#"{"blocked_edges": [["n5", "n7"]]}"#).unwrap();
+    for format in ["bt-xml", "nav2-poses", "dot"] {
+        let out = hipawo(&[
+            "plan",
+            "--goal",
+            "Reported(cup)",
+            "--changes",
+            changes.to_str().unwrap(),
+            "--format",
+            format,
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{format}");
+        assert!(out.stdout.is_empty(), "{format}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("no_plan"),
+            "{format}"
+        );
+    }
+}

@@ -289,7 +289,11 @@ impl<'a> Repair<'a> {
                     reason: e.to_string(),
                 })?;
         }
-        unreachable!("the last round plans afresh")
+        // The last round planned afresh: that plan is checked like any other.
+        match self.check(replay, &mut marks, checked_to) {
+            Check::Stands => Ok(()),
+            Check::FailsAt(failed) => Err(not_executable(failed)),
+        }
     }
 
     /// Executes the plan's primitives from `from` on in thought, from `marks[from - done]`
@@ -518,18 +522,28 @@ impl<'a> Repair<'a> {
         self.add_stats(&run.stats, first);
         let solution = result?;
         let goal = goal_term(self.goal);
-        let tree = match &self.tree {
-            Some(old) if self.done > 0 => {
-                let mut children = executed_part(old, 0, self.done);
-                let fresh = solution.tree;
-                if fresh.action == old.action && fresh.subproblem.is_none() {
-                    children.extend(fresh.children);
-                } else {
-                    children.push(fresh);
-                }
-                TreeNode::new(goal.clone(), self.h.top(), children)
+        let tree = if self.done == 0 {
+            solution.tree
+        } else {
+            // What was executed, then the fresh plan, under the goal.
+            let (mut children, root) = match &self.tree {
+                Some(old) => (executed_part(old, 0, self.done), Some(&old.action)),
+                None => (
+                    self.primitives[..self.done]
+                        .iter()
+                        .cloned()
+                        .map(TreeNode::primitive)
+                        .collect(),
+                    None,
+                ),
+            };
+            let fresh = solution.tree;
+            if root == Some(&fresh.action) && fresh.subproblem.is_none() {
+                children.extend(fresh.children);
+            } else {
+                children.push(fresh);
             }
-            _ => solution.tree,
+            TreeNode::new(goal.clone(), self.h.top(), children)
         };
         Ok(Proposal {
             metres: self.metres(&solution.primitives, state.node),

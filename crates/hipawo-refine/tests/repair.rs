@@ -550,3 +550,24 @@ fn repairs_on_random_buildings_are_valid_and_near_a_fresh_plan() {
     assert!(ratios.len() >= 40, "{} cases", ratios.len());
     assert!(median <= 1.02, "median {median}");
 }
+
+#[test]
+fn a_plan_without_its_tree_is_planned_afresh_from_where_the_robot_is() {
+    let (mut t, _) = far_trip(3);
+    t.file.tree = None;
+    let nodes = t.nodes();
+    let i = (2..t.file.primitives.len())
+        .find(|&i| t.file.primitives[i].action == "Goto")
+        .unwrap();
+    let c = edge(&nodes[i], &nodes[i + 1]);
+    let (after, r) = t.repair(2, &c);
+    t.check_valid(&after, &r, &c);
+    assert!(r.repaired.iter().all(|s| s.whole), "{:?}", r.repaired);
+    let tree = r.tree.as_ref().unwrap();
+    let leaves: Vec<String> = tree.leaves().iter().map(|l| l.to_string()).collect();
+    let primitives: Vec<String> = r.primitives.iter().map(|p| p.to_string()).collect();
+    assert_eq!(
+        leaves, primitives,
+        "the tree holds the executed part and the new plan"
+    );
+}

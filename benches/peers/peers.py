@@ -37,7 +37,7 @@ def run(cmd, timeout, cwd=None):
     """Runs cmd in its own process group (a timeout kills the planner's children too)."""
     t = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=cwd, start_new_session=True)
+                            cwd=cwd, process_group=0)
     try:
         out, err = proc.communicate(timeout=timeout)
         return time.perf_counter() - t, subprocess.CompletedProcess(cmd, proc.returncode, out, err)

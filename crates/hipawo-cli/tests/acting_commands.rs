@@ -2,42 +2,13 @@
 //! kept, the changed parts refined again, a task with no way left answered `no_plan`
 //! (exit 1), and every repaired plan and simulated trace valid under `hipawo validate`.
 
+mod common;
+
+use common::{fresh_dir, hipawo, json, repo};
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn hipawo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hipawo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn repo(rel: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-        .to_string_lossy()
-        .into_owned()
-}
-
-/// A fresh folder for one test.
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hipawo-acting-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}): {}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
+use std::path::Path;
+use std::process::Output;
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
@@ -68,7 +39,7 @@ fn validate(world: &str, plan: &str) -> Output {
 
 #[test]
 fn repair_keeps_the_done_part_refines_what_the_change_breaks_and_validates() {
-    let dir = temp_dir("repair");
+    let dir = fresh_dir("acting", "repair");
     let world = repo("domains/worlds/office.ron");
     let (plan_path, plan) = office_plan(&dir);
     // The robot has driven three edges; the next space's way is blocked ahead of it.
@@ -157,7 +128,7 @@ fn repair_keeps_the_done_part_refines_what_the_change_breaks_and_validates() {
 
 #[test]
 fn a_repair_with_no_way_left_exits_1() {
-    let dir = temp_dir("no-way");
+    let dir = fresh_dir("acting", "no-way");
     let world = repo("domains/worlds/figure6.ron");
     let out = hipawo(&[
         "plan",
@@ -194,7 +165,7 @@ fn a_repair_with_no_way_left_exits_1() {
 
 #[test]
 fn the_shipped_simulation_repairs_twice_and_its_trace_validates() {
-    let dir = temp_dir("simulate");
+    let dir = fresh_dir("acting", "simulate");
     let world = repo("domains/worlds/office.ron");
     let events = repo("domains/worlds/office-events.json");
     let args = [
@@ -232,7 +203,7 @@ fn the_shipped_simulation_repairs_twice_and_its_trace_validates() {
 
 #[test]
 fn a_simulation_whose_change_leaves_no_way_stops_with_exit_1() {
-    let dir = temp_dir("stop");
+    let dir = fresh_dir("acting", "stop");
     let world = repo("domains/worlds/figure6.ron");
     let events = write(
         &dir,

@@ -1,14 +1,10 @@
 //! `hipawo aec`: exit codes, JSON output, and error messages.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn hipawo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hipawo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use common::hipawo;
+
+use std::path::PathBuf;
 
 fn domain(name: &str) -> String {
     let p: PathBuf = [

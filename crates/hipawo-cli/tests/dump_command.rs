@@ -1,31 +1,17 @@
 //! `hipawo plan --dump-subproblems`: every call of the abductive planner written out as a
 //! domain file, and `hipawo aec` on each giving the same plan with the same steps.
 
+mod common;
+
+use common::{hipawo, json};
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn hipawo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hipawo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hipawo-dump-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}): {}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
 }
 
 /// Plans with `args` dumping into a fresh folder; re-runs every sub-problem with `hipawo

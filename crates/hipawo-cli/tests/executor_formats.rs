@@ -2,26 +2,14 @@
 //! format and checked against the plan and the world; names with `&`, `<` and `"` kept
 //! through every export and the SVG picture.
 
+mod common;
+
+use common::{hipawo, repo};
+
 use serde::Deserialize;
 use serde_json::Value;
 use std::collections::BTreeMap;
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn hipawo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hipawo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn repo(rel: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-        .to_string_lossy()
-        .into_owned()
-}
+use std::process::Command;
 
 fn stdout(args: &[&str]) -> String {
     let out = hipawo(args);

@@ -1,44 +1,18 @@
 //! `hipawo plan` and `hipawo validate` as docs/cli.md and docs/file-formats.md say: the JSON
 //! fields, exit codes, every planner's plan replaying valid, budgets, errors.
 
+mod common;
+
+use common::{fresh_dir, hipawo, json, repo};
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 use world_model::synthetic::{BuildingParams, building};
 use world_model::world::save_world;
 
-fn hipawo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hipawo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn repo(rel: &str) -> String {
-    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel);
-    p.to_string_lossy().into_owned()
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}): {}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
-
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hipawo-plan-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// Writes a plan's JSON to `file` and asserts `hipawo validate` accepts it on `world`.
@@ -61,7 +35,7 @@ fn assert_validates(world: &str, plan_json: &[u8], file: &Path, context: &str) {
 
 /// Writes a generated building; returns its path.
 fn generated(name: &str, p: &BuildingParams) -> String {
-    let path = temp_dir(name).join("world.ron");
+    let path = fresh_dir("plan", name).join("world.ron");
     save_world(&building(p), &path).unwrap();
     path.to_string_lossy().into_owned()
 }
@@ -125,7 +99,7 @@ fn same_input_same_json_but_wall_time() {
 #[test]
 fn every_planner_gives_a_plan_validate_accepts() {
     let world = repo("domains/worlds/figure6.ron");
-    let dir = temp_dir("planners");
+    let dir = fresh_dir("plan", "planners");
     for (domain, goal) in [
         ("fetch-report", "Reported(cup)"),
         ("deliver", "Delivered(book, n9)"),
@@ -212,7 +186,7 @@ fn budgets_end_in_budget_exhausted_with_exit_1() {
 
 #[test]
 fn unreachable_object_is_no_plan_with_exit_1() {
-    let dir = temp_dir("unreachable");
+    let dir = fresh_dir("plan", "unreachable");
     let path = dir.join("world.ron");
     std::fs::write(
         &path,
@@ -243,7 +217,7 @@ fn unreachable_object_is_no_plan_with_exit_1() {
 #[test]
 fn bad_requests_exit_2_with_one_message() {
     let world = repo("domains/worlds/figure6.ron");
-    let dir = temp_dir("bad");
+    let dir = fresh_dir("plan", "bad");
     let broken = dir.join("broken.ron");
     std::fs::write(&broken, "(rooms: [\"r1\"],\n spaces: [(name: \"s\", room: \"r9\")], nodes: [], edges: [], robot: (node: \"n1\", heading: 0.0))").unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
@@ -294,7 +268,7 @@ fn bad_requests_exit_2_with_one_message() {
 fn from_a_real_map_to_a_valid_plan() {
     // A ROS map_server map → world file → plan to the reachable node farthest from the
     // start → validate.
-    let dir = temp_dir("real-map");
+    let dir = fresh_dir("plan", "real-map");
     let world = dir.join("world.json");
     let built = hipawo(&[
         "world",
@@ -356,7 +330,7 @@ fn one_level_and_goals_without_a_compound_root() {
     // `--levels 1` plans on L0 alone; `Found(cup)` has no compound action that
     // establishes it, so HiPAWO and CA abduce primitives for it too. Each plan validates.
     let world = repo("domains/worlds/figure6.ron");
-    let dir = temp_dir("one-level");
+    let dir = fresh_dir("plan", "one-level");
     for (goal, extra) in [
         ("Reported(cup)", vec!["--levels", "1"]),
         ("Found(cup)", vec![]),
@@ -390,7 +364,7 @@ fn one_level_and_goals_without_a_compound_root() {
 
 #[test]
 fn export_pddl_writes_the_flat_and_the_hierarchical_task() {
-    let dir = temp_dir("export");
+    let dir = fresh_dir("plan", "export");
     let out = dir.join("task");
     let world = repo("domains/worlds/figure6.ron");
     let run = hipawo(&[
@@ -434,7 +408,7 @@ fn export_pddl_writes_the_flat_and_the_hierarchical_task() {
 
 #[test]
 fn a_world_converted_to_the_binary_form_plans_the_same() {
-    let dir = temp_dir("convert");
+    let dir = fresh_dir("plan", "convert");
     let ron = generated("convert-source", &BuildingParams::default());
     let (hwb, json_world) = (dir.join("w.hwb"), dir.join("w.json"));
     for (from, to) in [(ron.as_str(), &hwb), (hwb.to_str().unwrap(), &json_world)] {

@@ -2,39 +2,12 @@
 //! that already hold, a start elsewhere, impossible tasks, world statements the domain
 //! cannot take, change sets.
 
+mod common;
+
+use common::{fresh_dir, hipawo, json, repo};
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn hipawo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hipawo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn repo(rel: &str) -> String {
-    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel);
-    p.to_string_lossy().into_owned()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hipawo-tasks-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "not JSON ({e}): {}\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
+use std::process::Output;
 
 fn text(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr)
@@ -47,7 +20,7 @@ fn plan_and_validate(world: &str, args: &[&str], extra: &[&str]) -> Value {
     let out = hipawo(&all);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     let v = json(&out);
-    let file = temp_dir("validate").join(format!("{}.json", args.join("_").len()));
+    let file = fresh_dir("tasks", "validate").join(format!("{}.json", args.join("_").len()));
     std::fs::write(&file, &out.stdout).unwrap();
     let mut check = vec![
         "validate",
@@ -139,7 +112,7 @@ fn fluents_that_hold_and_a_start_elsewhere() {
 
 #[test]
 fn impossible_tasks_end_with_exit_1_and_no_plan() {
-    let dir = temp_dir("impossible");
+    let dir = fresh_dir("tasks", "impossible");
     // The key to the study lies in the study.
     let locked = std::fs::read_to_string(repo("domains/worlds/locked-house.ron"))
         .unwrap()
@@ -206,7 +179,7 @@ fn world_statements_the_domain_cannot_take_are_refused() {
 
 #[test]
 fn change_sets_apply_to_the_world_as_it_is_read() {
-    let dir = temp_dir("changes");
+    let dir = fresh_dir("tasks", "changes");
     let changes = dir.join("c.json");
     // The hall is cut between its two spaces; the cup moved to the kitchen.
     std::fs::write(
@@ -303,7 +276,7 @@ fn a_domain_is_a_folder_or_its_manifest() {
 
 #[test]
 fn every_command_that_reads_a_world_applies_a_change_set() {
-    let dir = temp_dir("changes-everywhere");
+    let dir = fresh_dir("tasks", "changes-everywhere");
     let changes = dir.join("c.json");
     std::fs::write(&changes, r#"{"blocked_edges": [["n5", "n7"]]}"#).unwrap();
     let c = changes.to_str().unwrap();

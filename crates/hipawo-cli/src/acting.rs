@@ -240,8 +240,9 @@ pub fn simulate_command(args: &SimulateArgs) -> Result<ExitCode, Failure> {
     Ok(exit_of(status))
 }
 
-/// The world a plan runs through: the world it started in, then each change.
-struct History {
+/// The world a plan runs through: the world it started in, then each change (`hipawo
+/// validate`, `repair` and `simulate`).
+pub(crate) struct History {
     first: WorldModel,
     then: Vec<(usize, WorldModel)>,
     current: CheckedWorld,
@@ -250,7 +251,11 @@ struct History {
 
 impl History {
     /// `world`, the plan starting where its `from` says.
-    fn new(world: CheckedWorld, plan: &PlanFile, path: &Path) -> Result<History, Failure> {
+    pub(crate) fn new(
+        world: CheckedWorld,
+        plan: &PlanFile,
+        path: &Path,
+    ) -> Result<History, Failure> {
         let start = match &plan.from {
             Some(from) => {
                 let n = world.node(&from.node).ok_or_else(|| {
@@ -273,7 +278,7 @@ impl History {
     }
 
     /// The world changes by `set` (read from `text` of `file`) after `after` primitives.
-    fn change(
+    pub(crate) fn change(
         &mut self,
         after: usize,
         set: &ChangeSet,
@@ -286,7 +291,8 @@ impl History {
         Ok(())
     }
 
-    fn worlds(&self) -> Worlds<'_> {
+    /// The worlds so far, each model starting where the plan does.
+    pub(crate) fn worlds(&self) -> Worlds<'_> {
         Worlds {
             first: &self.first,
             then: self.then.iter().map(|(k, m)| (*k, m)).collect(),

@@ -497,7 +497,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
 }
 
 fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {
-    use hipawo_refine::validation::{Worlds, validate};
+    use hipawo_refine::validation::validate;
     let plan = PlanFile::load(&args.plan)?;
     let path = args.plan.display();
     if plan.goal.trim().is_empty() {
@@ -520,18 +520,6 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {
         .unwrap_or_else(|| shipped::DEFAULT_DOMAIN.to_owned());
     let hierarchy = inputs::domain(&domain, None)?;
     let world = inputs::world(Some(&args.world), None)?;
-    let (start, heading) = match &plan.from {
-        Some(from) => {
-            let n = world.node(&from.node).ok_or_else(|| {
-                input(format!(
-                    "{path}: `from` node `{}` is not a node of the world",
-                    from.node
-                ))
-            })?;
-            (n as u32, from.heading)
-        }
-        None => (world.robot_node, world.elements().robot.heading),
-    };
     // The worlds the plan runs through: its own events, then the change set given after
     // its `done` primitives.
     let mut changes: Vec<(usize, world_model::changes::ChangeSet, String, PathBuf)> = plan
@@ -544,20 +532,11 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {
         changes.push((plan.done.unwrap_or(0), set, text, c.clone()));
     }
     changes.sort_by_key(|c| c.0);
-    let mut models = Vec::new();
-    let mut current = world.clone();
+    let mut history = acting::History::new(world, &plan, &args.plan)?;
     for (after, set, text, file) in &changes {
-        current = set.apply_to(&current, text, file)?;
-        models.push((
-            *after,
-            jah_domain::WorldModel::new(current.clone()).with_start(start, heading),
-        ));
+        history.change(*after, set, text, file)?;
     }
-    let first = jah_domain::WorldModel::new(world).with_start(start, heading);
-    let worlds = Worlds {
-        first: &first,
-        then: models.iter().map(|(k, m)| (*k, m)).collect(),
-    };
+    let worlds = history.worlds();
     match validate(&hierarchy, &worlds, &plan).map_err(|e| input(format!("{path}: {e}")))? {
         Ok(v) => {
             out!(

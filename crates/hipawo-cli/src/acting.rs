@@ -2,7 +2,7 @@
 //! (docs/cli.md). The repair itself is the library's ([`hipawo_refine::repair`]).
 
 use crate::inputs::{self, Failure};
-use crate::plan_command::{PlannerArg, timeout};
+use crate::plan_command::{BudgetArgs, PlannerArg};
 use hipawo_refine::plan_file::{Event, FullReplanFile, PlanFile, Start};
 use hipawo_refine::{
     Limits, PlanReport, RepairReport, Status, Worlds, parse_goal, plan_from, repair, start_state,
@@ -38,12 +38,8 @@ pub struct RepairArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = crate::Format::Text)]
     format: crate::Format,
-    /// Iterative-deepening bound of every AEC call.
-    #[arg(long, default_value_t = 64)]
-    max_depth: usize,
-    /// Wall-clock budget in milliseconds for the repair; 0 for none.
-    #[arg(long, default_value_t = 10_000)]
-    timeout_ms: u64,
+    #[command(flatten)]
+    budget: BudgetArgs,
 }
 
 #[derive(clap::Args)]
@@ -77,13 +73,8 @@ pub struct SimulateArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = crate::Format::Text)]
     format: crate::Format,
-    /// Iterative-deepening bound of every AEC call.
-    #[arg(long, default_value_t = 64)]
-    max_depth: usize,
-    /// Wall-clock budget in milliseconds for the first plan, and for each repair; 0 for
-    /// none.
-    #[arg(long, default_value_t = 10_000)]
-    timeout_ms: u64,
+    #[command(flatten)]
+    budget: BudgetArgs,
 }
 
 /// `hipawo repair`.
@@ -114,7 +105,7 @@ pub fn repair_command(args: &RepairArgs) -> Result<ExitCode, Failure> {
     for e in &plan.events {
         history.change(e.after, &e.changes, "", &args.plan)?;
     }
-    let limits = limits(args.max_depth, args.timeout_ms);
+    let limits = args.budget.limits();
     let (report, file) = history.repair(
         &hierarchy,
         (&plan, &args.plan),
@@ -157,7 +148,7 @@ pub fn simulate_command(args: &SimulateArgs) -> Result<ExitCode, Failure> {
     let holds = inputs::holds(&args.holds)?;
     let state = start_state(&hierarchy, &model, &holds)
         .map_err(|e| Failure::Input(format!("--holds: {e}")))?;
-    let limits = limits(args.max_depth, args.timeout_ms);
+    let limits = args.budget.limits();
     let report = plan_from(
         &hierarchy,
         &model,
@@ -348,14 +339,6 @@ impl History {
                 Err(e) => format!("the trace does not execute: {e}"),
             },
         )
-    }
-}
-
-fn limits(max_depth: usize, timeout_ms: u64) -> Limits {
-    Limits {
-        max_depth,
-        timeout: timeout(timeout_ms),
-        max_steps: None,
     }
 }
 

@@ -53,12 +53,8 @@ pub struct PlanArgs {
     /// The robot's turn rate for estimated durations, degrees per second.
     #[arg(long, default_value_t = 90.0)]
     pub turn_rate: f64,
-    /// Iterative-deepening bound of every AEC call.
-    #[arg(long, default_value_t = 64)]
-    pub max_depth: usize,
-    /// Wall-clock budget in milliseconds for the whole request; 0 for none.
-    #[arg(long, default_value_t = 10_000)]
-    pub timeout_ms: u64,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
     /// Write every call of the abductive planner into folder DIR (made if missing) as a
     /// domain file `subproblem-NNN.ron`, with `subproblems.json` saying how each was
     /// searched: `hipawo aec` plans one again alone.
@@ -95,6 +91,29 @@ impl PlannerArg {
     }
 }
 
+/// The budgets of a request to the hierarchical planners (`plan`, `repair`, `simulate`).
+#[derive(clap::Args)]
+pub struct BudgetArgs {
+    /// Iterative-deepening bound of every AEC call.
+    #[arg(long, default_value_t = 64)]
+    pub max_depth: usize,
+    /// Wall-clock budget in milliseconds of each request: the plan, or the repair (in
+    /// `simulate`, the first plan and each repair); 0 for none.
+    #[arg(long, default_value_t = 10_000)]
+    pub timeout_ms: u64,
+}
+
+impl BudgetArgs {
+    /// The limits they give.
+    pub fn limits(&self) -> Limits {
+        Limits {
+            max_depth: self.max_depth,
+            timeout: timeout(self.timeout_ms),
+            max_steps: None,
+        }
+    }
+}
+
 /// The time budget `--timeout-ms` gives.
 pub fn timeout(ms: u64) -> Option<Duration> {
     (ms > 0).then(|| Duration::from_millis(ms))
@@ -114,11 +133,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, Failure> {
     let holds = inputs::holds(&args.holds)?;
     let state = start_state(&hierarchy, &model, &holds)
         .map_err(|e| Failure::Input(format!("--holds: {e}")))?;
-    let limits = Limits {
-        max_depth: args.max_depth,
-        timeout: timeout(args.timeout_ms),
-        max_steps: None,
-    };
+    let limits = args.budget.limits();
     let request = (&goal, args.planner.kind(), &limits);
     let report = match &args.dump_subproblems {
         None => plan_from(&hierarchy, &model, &goal, request.1, &limits, &state),

@@ -14,25 +14,8 @@ use jah_domain::{WorldModel, load_hierarchy};
 use std::collections::{HashSet, VecDeque};
 use std::path::Path;
 use std::time::Duration;
-use world_model::synthetic::{BuildingParams, building};
+use world_model::synthetic::{BuildingParams, SplitMix64 as Rng, building};
 use world_model::world::{CheckedWorld, Object, check_world};
-
-/// SplitMix64, for the cases' own choices.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
 
 /// A case: a building of 2–5 rooms and at most 40 nodes, some rooms locked (never the
 /// robot's), a key for each somewhere, the cup somewhere.

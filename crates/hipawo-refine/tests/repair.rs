@@ -9,7 +9,7 @@ use jah_domain::{Hierarchy, WorldModel, load_hierarchy};
 use std::collections::{BTreeSet, VecDeque};
 use std::path::Path;
 use world_model::changes::ChangeSet;
-use world_model::synthetic::{BuildingParams, building};
+use world_model::synthetic::{BuildingParams, SplitMix64, building};
 use world_model::world::{CheckedWorld, check_world};
 
 fn domain() -> Hierarchy {
@@ -450,32 +450,17 @@ fn a_change_that_leaves_no_way_is_no_plan() {
     }
 }
 
-/// A fixed pseudo-random sequence (SplitMix64), so that the cases are the same each run.
-struct Cases(u64);
-
-impl Cases {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
 /// Random buildings, executed prefixes and blocked edges ahead of the robot: the repaired
 /// plan keeps the prefix and is valid exactly when there is still a way; the rest it
 /// drives is within 1.10× of a fresh plan's from the same state, 1.02× in the median.
 #[test]
 fn repairs_on_random_buildings_are_valid_and_near_a_fresh_plan() {
-    let mut rng = Cases(21);
+    // A fixed pseudo-random sequence: the same cases each run.
+    let mut rng = SplitMix64(21);
     let mut ratios = Vec::new();
     let mut no_way = 0;
     for case in 0..60 {
-        let seed = rng.next() % 10_000;
+        let seed = rng.next_u64() % 10_000;
         let rooms = (1 + rng.below(3), 1 + rng.below(3));
         let t = task(world(rooms, seed), "Reported(cup)");
         let nodes = t.nodes();

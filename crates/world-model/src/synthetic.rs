@@ -57,11 +57,13 @@ impl Default for BuildingParams {
     }
 }
 
-/// SplitMix64.
-struct Rng(u64);
+/// SplitMix64: the generator's own pseudo-random sequence, the same on every machine (and
+/// for tests that want one of their own).
+pub struct SplitMix64(pub u64);
 
-impl Rng {
-    fn next(&mut self) -> u64 {
+impl SplitMix64 {
+    /// The next number.
+    pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -69,18 +71,18 @@ impl Rng {
         z ^ (z >> 31)
     }
     /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
     /// Uniform in 0..n (n > 0).
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
     }
 }
 
 /// Generates a building.
 pub fn building(p: &BuildingParams) -> World {
-    let mut rng = Rng(p.seed ^ 0x5EED_0FB0_11D1);
+    let mut rng = SplitMix64(p.seed ^ 0x5EED_0FB0_11D1);
     let (nx, ny) = (p.room_nodes.0.max(1), p.room_nodes.1.max(1));
     let gap = 1.0; // metres between rooms (a wall and a door)
     let plan = Plan {
@@ -190,7 +192,7 @@ impl Plan<'_> {
 
     /// Room `local` of the floor whose first room is `base`: its spaces, its lattice of
     /// nodes and their edges, some cells with a diagonal.
-    fn room(&self, rng: &mut Rng, base: usize, local: usize, out: &mut Parts) {
+    fn room(&self, rng: &mut SplitMix64, base: usize, local: usize, out: &mut Parts) {
         let (p, (nx, ny)) = (self.p, self.nodes);
         let r = base + local;
         let (cx, cy) = (local % self.rooms.0, local / self.rooms.0);
@@ -245,7 +247,7 @@ impl Plan<'_> {
 
     /// The doors of the floor whose first room is `base`: a random spanning tree of the
     /// room grid, then extra doors; none to an isolated room.
-    fn doors(&self, rng: &mut Rng, base: usize, edges: &mut Vec<(usize, usize)>) {
+    fn doors(&self, rng: &mut SplitMix64, base: usize, edges: &mut Vec<(usize, usize)>) {
         let (p, (rx, ry), (nx, ny)) = (self.p, self.rooms, self.nodes);
         let mut walls = Vec::new();
         for r in 0..rx * ry {
@@ -291,7 +293,7 @@ impl Plan<'_> {
     }
 
     /// A staircase to the floor whose first room is `base` from the floor below.
-    fn staircase(&self, rng: &mut Rng, base: usize, edges: &mut Vec<(usize, usize)>) {
+    fn staircase(&self, rng: &mut SplitMix64, base: usize, edges: &mut Vec<(usize, usize)>) {
         let (nx, ny) = self.nodes;
         let per_floor = self.rooms.0 * self.rooms.1;
         let room = rng.below(per_floor);

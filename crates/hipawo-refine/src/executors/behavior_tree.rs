@@ -80,7 +80,7 @@ fn write_node(w: &mut Xml, node: &PlanNode<'_>, steps: &[Step<'_>]) {
 fn leaf(s: &Step<'_>) -> (String, Vec<(String, String, &'static str)>) {
     match &s.motion {
         Motion::Goto { x, y, yaw, .. } => {
-            let (qz, qw) = ((yaw / 2.0).sin(), (yaw / 2.0).cos());
+            let (qz, qw) = super::yaw_quaternion(*yaw);
             let goal = format!("0;{FRAME};{x:.3};{y:.3};0.0;0.0;0.0;{qz:.6};{qw:.6}");
             (
                 "NavigateToPose".into(),

@@ -143,6 +143,12 @@ pub fn steps<'p>(
     Ok(out)
 }
 
+/// The quaternion of a rotation by `yaw` radians about the vertical: its `z` and `w`
+/// (`x` and `y` are 0).
+pub fn yaw_quaternion(yaw: f64) -> (f64, f64) {
+    ((yaw / 2.0).sin(), (yaw / 2.0).cos())
+}
+
 /// A primitive as the plan tree writes it, a term: `Goto(n5, 150)`, `Goto('n&2', 100)`.
 pub fn action_text(a: &Action) -> String {
     if let Some(t) = a.term() {

@@ -30,7 +30,7 @@ pub fn nav2_poses_yaml(steps: &[Step<'_>]) -> String {
                 node, x, y, yaw, ..
             } = &steps[i].motion
             {
-                let (qz, qw) = ((yaw / 2.0).sin(), (yaw / 2.0).cos());
+                let (qz, qw) = super::yaw_quaternion(*yaw);
                 let _ = write!(
                     poses,
                     "      - header: {{frame_id: map}}\n        node: {}\n        pose:\n          position: {{x: {x:.3}, y: {y:.3}, z: 0.0}}\n          orientation: {{x: 0.0, y: 0.0, z: {qz:.6}, w: {qw:.6}}}\n",

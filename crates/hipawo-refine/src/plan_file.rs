@@ -386,23 +386,6 @@ impl Action {
             .collect();
         Some(Term::app(&self.action, args?))
     }
-
-    /// As the motion semantics read it.
-    pub fn primitive(&self) -> world_model::execution::Primitive {
-        use world_model::execution::Arg;
-        world_model::execution::Primitive {
-            action: self.action.clone(),
-            args: self
-                .args
-                .iter()
-                .map(|a| match a {
-                    ArgFile::Int(i) => Arg::Number(*i as f64),
-                    ArgFile::Number(x) => Arg::Number(*x),
-                    ArgFile::Name(n) => Arg::Name(n.clone()),
-                })
-                .collect(),
-        }
-    }
 }
 
 impl TreeFile {

@@ -285,7 +285,7 @@ impl<'a> Replay<'a> {
                 p.action
             ));
         };
-        self.step_checked(&action, &p.primitive())
+        self.step_term(&action)
     }
 
     /// [`Replay::step`] of a primitive given as a term.

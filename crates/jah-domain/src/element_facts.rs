@@ -12,6 +12,7 @@
 //! The answers are those the stored facts of a task that named T, N or S would give.
 
 use crate::distances::Region;
+use crate::fact_order::FactOrder;
 use crate::model::Elements;
 use ec_logic::statics::FactSource;
 use ec_logic::{Sym, Term};
@@ -22,13 +23,15 @@ use std::sync::{Arc, Mutex};
 /// and y of B.
 pub(crate) type CrossEdge = (u32, u32, u32, u32, f64);
 
-/// The neighbours B of an element, each by the best route over its edges `edges` (all
-/// from that element, sorted by B): `base(x)` to reach x, the edge, `to_target(y)` from
-/// y on; those that reach the target at all, cheapest first (ties by B).
+/// The neighbours B of an element A, each by the best route over its edges `edges` (all
+/// from A, sorted by B): `base(x)` to reach x, the edge, `to_target(y)` from y on; those
+/// that reach the target at all, cheapest first (ties by B), or in `order`'s order of
+/// choices (under [`FactOrder::World`], B as the world file lists the elements).
 pub(crate) fn toward_choices(
     edges: &[CrossEdge],
     base: impl Fn(u32) -> f64,
     to_target: impl Fn(u32) -> f64,
+    order: FactOrder,
 ) -> Vec<u32> {
     let mut choices: Vec<(f64, u32)> = Vec::new();
     for run in edges.chunk_by(|p, q| p.1 == q.1) {
@@ -40,7 +43,11 @@ pub(crate) fn toward_choices(
             choices.push((best, run[0].1));
         }
     }
-    choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+    if order.by_route() {
+        choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+    } else if let Some(a) = edges.first().map(|e| e.0) {
+        choices.sort_by_key(|&(_, b)| (order.rank(a, b, u64::from(b)), b));
+    }
     choices.into_iter().map(|c| c.1).collect()
 }
 
@@ -78,6 +85,8 @@ pub(crate) struct ElementFacts {
     pub known_spaces: FxHashSet<u32>,
     /// Distances to each target asked about, by position.
     pub to_target: Mutex<FxHashMap<u32, Arc<Vec<f64>>>>,
+    /// How the choices of `Next<K>Toward` are ordered.
+    pub order: FactOrder,
 }
 
 impl ElementFacts {
@@ -114,6 +123,7 @@ impl ElementFacts {
             &self.cross[from..to],
             |x| self.region.get(&self.from_robot, x),
             |y| self.region.get(&dt, y),
+            self.order,
         );
         let terms = &self.lv().terms;
         for b in choices {

@@ -77,6 +77,7 @@
 
 pub mod distances;
 mod element_facts;
+pub mod fact_order;
 pub mod hierarchy;
 pub mod jah;
 pub mod lists;
@@ -86,6 +87,7 @@ pub mod roles;
 pub mod vocabulary;
 pub mod world_statements;
 
+pub use fact_order::FactOrder;
 pub use hierarchy::{Hierarchy, LegRule, LegTarget, Level, load_hierarchy};
 pub use model::{WorldLevel, WorldModel};
 pub use roles::Roles;

@@ -8,6 +8,7 @@
 //! into one element per piece, named `name`, `name#2`, `name#3`, … in the order of their
 //! lowest node; [`WorldModel::splits`] says which were.
 
+use crate::fact_order::FactOrder;
 use crate::lists::Lists;
 use ec_logic::{Sym, Term};
 use rustc_hash::FxHashMap;
@@ -131,6 +132,9 @@ pub struct WorldModel {
     pub splits: Vec<String>,
     /// Shortest-path trees over the whole graph, computed once for the same seeds.
     pub whole_trees: crate::distances::WholeTrees,
+    /// How the world's facts order a planner's choices ([`FactOrder::Route`] unless
+    /// [`WorldModel::with_order`] says otherwise).
+    pub order: FactOrder,
 }
 
 impl WorldModel {
@@ -170,7 +174,24 @@ impl WorldModel {
             splits,
             world,
             whole_trees: Default::default(),
+            order: FactOrder::Route,
         }
+    }
+
+    /// The same world with its facts offering a planner's choices in `order`.
+    pub fn with_order(mut self, order: FactOrder) -> WorldModel {
+        self.order = order;
+        self
+    }
+
+    /// The rank of `b` among `a`'s neighbours in the world file: the position of their
+    /// edge among `a`'s edges, as the file lists them.
+    pub fn listed_rank(&self, a: u32, b: u32) -> u64 {
+        let listed = &self.world.adjacency[a as usize];
+        listed
+            .iter()
+            .position(|&n| n == b as usize)
+            .unwrap_or(listed.len()) as u64
     }
 
     /// The same world with the robot planning from `node` facing `heading` (degrees, REP

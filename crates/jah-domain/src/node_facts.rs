@@ -12,6 +12,7 @@
 //! sub-lists).
 
 use crate::distances::Region;
+use crate::fact_order::FactOrder;
 use crate::model::{Elements, WorldModel, quantised_heading, turn_between};
 use ec_logic::statics::FactSource;
 use ec_logic::{Sym, Term};
@@ -27,6 +28,9 @@ struct Edge {
     length: f64,
     /// The neighbour's position.
     at: (f64, f64),
+    /// Its rank among the node's choices when they are not ordered by the route
+    /// ([`FactOrder::rank`]).
+    rank: u64,
 }
 
 /// `NextNodeToward(·, ·, T)` for one target T: the distances that order the moves.
@@ -87,6 +91,8 @@ pub(crate) struct NodeFacts {
     /// The robot's node (position) and heading; the start heading.
     robot: (Option<u32>, i64),
     start_heading: f64,
+    /// How the choices of `NextNodeToward` are ordered.
+    order: FactOrder,
     towards: Vec<Toward>,
     /// `towards`' positions by target.
     target_index: FxHashMap<u32, usize>,
@@ -133,7 +139,16 @@ impl NodeFacts {
             for &(b, length) in &model.edges[a as usize] {
                 let at = model.xy[b as usize];
                 if region.contains(b) {
-                    edges.push(Edge { to: b, length, at });
+                    let rank = match model.order {
+                        FactOrder::Route => 0,
+                        order => order.rank(a, b, model.listed_rank(a, b)),
+                    };
+                    edges.push(Edge {
+                        to: b,
+                        length,
+                        at,
+                        rank,
+                    });
                 }
                 from.push(at);
             }
@@ -158,6 +173,7 @@ impl NodeFacts {
             from,
             robot: (robot_at, heading),
             start_heading: model.heading,
+            order: model.order,
             towards,
             target_index,
             from_robot,
@@ -283,24 +299,29 @@ impl NodeFacts {
         }
     }
 
-    /// `NextNodeToward(A, B, T)` for A in position `i`: the neighbours B, the move's best
-    /// route to T (from where the robot comes from, through A and B) shortest first.
+    /// `NextNodeToward(A, B, T)` for A in position `i`: the neighbours B from which T can
+    /// be reached, by the move's best route to T (from where the robot comes from,
+    /// through A and B) shortest first, or in the world's order of choices.
     fn toward_at(&self, name: Sym, i: usize, tw: &Toward, out: &mut Vec<Term>) {
         let a = self.region.nodes()[i];
         if a == tw.target {
             return;
         }
         let base = self.region.get(&tw.from_source, a);
-        let mut choices: Vec<(f64, u32)> = Vec::new();
+        let mut choices: Vec<(f64, u64, u32)> = Vec::new();
         for e in self.edges_of(i) {
             let best = base + e.length + self.region.get(&tw.to_target, e.to);
             if best.is_finite() {
-                choices.push((best, e.to));
+                choices.push((best, e.rank, e.to));
             }
         }
-        choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)));
+        if self.order.by_route() {
+            choices.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.2.cmp(&q.2)));
+        } else {
+            choices.sort_by_key(|c| (c.1, c.2));
+        }
         let t = self.term_of(tw.target);
-        for (_, b) in choices {
+        for (_, _, b) in choices {
             out.push(app(
                 name,
                 [self.terms[i].clone(), self.term_of(b), t.clone()],

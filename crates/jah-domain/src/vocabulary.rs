@@ -21,7 +21,9 @@
 //!
 //! Only the predicates a theory declares are generated. The orderings are heuristic
 //! knowledge from the world model (distances to a target); they decide which choice the
-//! planner tries first, never what it accepts: every step is still proved.
+//! planner tries first, never what it accepts: every step is still proved. A model made
+//! [`WorldModel::with_order`] lists the choices of `Next<K>Toward` and `Entry<K>` as its
+//! world file does, or shuffled, instead ([`crate::FactOrder`]).
 
 use crate::distances::{Region, Trees, seeds_key};
 use crate::element_facts::{CrossEdge, ElementFacts, ElementWanted, toward_choices};
@@ -404,6 +406,7 @@ impl<'a> Generation<'a> {
                     &self.cross[from..to],
                     |x| region.get(&from_source, x),
                     |y| region.get(&dt, y),
+                    self.model.order,
                 );
                 for b in choices {
                     let f = app(toward_s, [self.term(a), self.term(b), self.term(t)]);
@@ -450,7 +453,14 @@ impl<'a> Generation<'a> {
                     entries.push((cost, p1, e, pe));
                 }
             }
-            entries.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
+            let order = self.model.order;
+            if order.by_route() {
+                entries.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
+            } else {
+                // As listed: by the entry node, then the element entered from.
+                let listed = |e: u32, p1: u32| (u64::from(e) << 32) | u64::from(p1);
+                entries.sort_by_key(|&(_, p1, e, _)| (order.rank(p1, e, listed(e, p1)), e, p1));
+            }
             let entry_s = Sym::new(&entry);
             for (_, p1, e, p2) in entries {
                 let f = app(entry_s, [pterm(p1), self.term(e), pterm(p2)]);
@@ -593,6 +603,7 @@ impl<'a> Generation<'a> {
             cross: std::mem::take(&mut self.cross),
             from_robot: self.from_robot.clone(),
             to_target: Default::default(),
+            order: self.model.order,
         });
         Facts {
             stored: self.stored,

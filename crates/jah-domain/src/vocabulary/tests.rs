@@ -2,6 +2,7 @@
 //! first version's, which stored them all.
 
 use super::*;
+use crate::FactOrder;
 use world_model::synthetic::{BuildingParams, building};
 use world_model::world::check_world;
 
@@ -275,4 +276,80 @@ fn reference_node_facts(model: &WorldModel, scope: &Scope) -> Vec<Term> {
         }
     }
     out
+}
+
+#[test]
+fn an_order_changes_the_order_of_the_choices_and_nothing_else() {
+    let params = BuildingParams {
+        rooms: (2, 2),
+        room_nodes: (4, 3),
+        spaces_per_room: 2,
+        diagonals: 0.5,
+        ..BuildingParams::default()
+    };
+    let world = building(&params);
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report");
+    let h = crate::load_hierarchy(&dir).unwrap();
+    // The L0 theory (NextNodeToward, EntryNode) over every node, toward the last node.
+    let choices = |order: FactOrder| {
+        let model =
+            WorldModel::new(check_world(world.clone(), "generated").unwrap()).with_order(order);
+        let mut scope = Scope::whole_level(&model, WorldLevel::Nodes);
+        let last = model.node_count() as u32 - 1;
+        scope.targets = vec![last];
+        let (theory, _) = update_domain_theory(&h.levels[0].theory, &model, &scope).unwrap();
+        let toward: Vec<Vec<String>> = (0..model.node_count())
+            .map(|a| {
+                answers_at(
+                    &theory,
+                    "NextNodeToward",
+                    3,
+                    &[
+                        (0, model.levels[0].terms[a].clone()),
+                        (2, model.levels[0].terms[last as usize].clone()),
+                    ],
+                )
+            })
+            .collect();
+        (toward, answers(&theory, "EntryNode", 3, None), model)
+    };
+    let (route, route_entries, _) = choices(FactOrder::Route);
+    let (listed, listed_entries, model) = choices(FactOrder::World);
+    let (one, one_entries, _) = choices(FactOrder::Shuffled(1));
+    let (again, again_entries, _) = choices(FactOrder::Shuffled(1));
+    let (two, _, _) = choices(FactOrder::Shuffled(2));
+    let sorted = |v: &[String]| {
+        let mut v = v.to_vec();
+        v.sort();
+        v
+    };
+    for a in 0..route.len() {
+        // The same facts, in another order.
+        for other in [&listed, &one, &two] {
+            assert_eq!(sorted(&other[a]), sorted(&route[a]), "node {a}");
+        }
+        // Under `world`, a node's neighbours as the file's edges list them.
+        let name = |n: usize| model.levels[0].terms[n].to_string();
+        let expected: Vec<String> = model.world.adjacency[a]
+            .iter()
+            .map(|&b| name(b))
+            .filter(|b| {
+                route[a]
+                    .iter()
+                    .any(|f| f.contains(&format!("({}, {b},", name(a))))
+            })
+            .collect();
+        let got: Vec<String> = listed[a]
+            .iter()
+            .map(|f| f.split(", ").nth(1).unwrap().to_owned())
+            .collect();
+        assert_eq!(got, expected, "node {a}");
+    }
+    assert_eq!(sorted(&listed_entries), sorted(&route_entries));
+    assert_eq!(sorted(&one_entries), sorted(&route_entries));
+    // Orders that differ somewhere, and a seed that draws the same order each time.
+    assert_ne!(listed, route);
+    assert_ne!(listed_entries, route_entries);
+    assert_ne!(one, two);
+    assert_eq!((one, one_entries), (again, again_entries));
 }

@@ -23,6 +23,8 @@ pub struct Entry {
     pub subproblem: u64,
     /// The domain file, in the folder.
     pub file: String,
+    /// The level it planned at (0: L0).
+    pub level: usize,
     /// What the call was for.
     pub what: String,
     /// `any`, `primitives` or `compounds` (`hipawo aec --abduce`).
@@ -93,6 +95,7 @@ impl Dump {
         self.entries.push(Entry {
             subproblem: s.number,
             file,
+            level: s.level,
             what: s.what.to_owned(),
             abduce: abduce_name(s.abduce),
             max_depth: s.max_depth,

@@ -8,6 +8,7 @@ use hipawo_refine::plan_file::{PlanFile, Start};
 use hipawo_refine::{
     Limits, PlanReport, PlannerKind, Status, parse_goal, plan_from, plan_watched, start_state,
 };
+use jah_domain::FactOrder;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
@@ -53,6 +54,12 @@ pub struct PlanArgs {
     /// The robot's turn rate for estimated durations, degrees per second.
     #[arg(long, default_value_t = 90.0)]
     pub turn_rate: f64,
+    /// How the world's facts order the planner's choices of move and entry node: the
+    /// shortest route first (`route`), as the world file lists them (`world`, the
+    /// condition of the paper's experiments), or shuffled by a seed (`shuffled:SEED`).
+    /// Plans are proved either way; the order changes how much the search backtracks.
+    #[arg(long, value_name = "route|world|shuffled:SEED", default_value = "route", value_parser = FactOrder::parse)]
+    pub ordering: FactOrder,
     #[command(flatten)]
     pub budget: BudgetArgs,
     /// Write every call of the abductive planner into folder DIR (made if missing) as a
@@ -127,7 +134,9 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode, Failure> {
     let hierarchy = inputs::domain(&domain_name, args.levels)?;
     let world = inputs::world(args.world.as_deref(), args.changes.as_deref())?;
     let (start, heading) = inputs::start(&world, args.from.as_deref())?;
-    let model = jah_domain::WorldModel::new(world).with_start(start, heading);
+    let model = jah_domain::WorldModel::new(world)
+        .with_start(start, heading)
+        .with_order(args.ordering);
     let goal = parse_goal(&args.goal.join(", "), &model)
         .map_err(|e| Failure::Input(format!("--goal: {e}")))?;
     let holds = inputs::holds(&args.holds)?;

@@ -440,3 +440,73 @@ fn a_world_converted_to_the_binary_form_plans_the_same() {
     };
     assert_eq!(plan(&ron), plan(hwb.to_str().unwrap()));
 }
+
+#[test]
+fn every_ordering_gives_plans_validate_accepts() {
+    let dir = fresh_dir("plan", "orderings");
+    let building = generated(
+        "orderings-building",
+        &BuildingParams {
+            rooms: (3, 2),
+            room_nodes: (4, 4),
+            spaces_per_room: 2,
+            diagonals: 0.3,
+            ..BuildingParams::default()
+        },
+    );
+    let figure6 = repo("domains/worlds/figure6.ron");
+    let mut expansions = std::collections::BTreeSet::new();
+    for (world, planners) in [
+        (&figure6, &["hipawo", "hp", "ca", "flat"][..]),
+        // CA's one search of the whole building can run for minutes under an order
+        // that sends it round the rooms first: HiPAWO's searches stay in one space.
+        (&building, &["hipawo"][..]),
+    ] {
+        for planner in planners {
+            for ordering in ["route", "world", "shuffled:7", "shuffled:8"] {
+                let out = hipawo(&[
+                    "plan",
+                    "--world",
+                    world,
+                    "--goal",
+                    "Reported(cup)",
+                    "--planner",
+                    planner,
+                    "--ordering",
+                    ordering,
+                    "--format",
+                    "json",
+                    "--timeout-ms",
+                    "20000",
+                ]);
+                let context = format!("{world} {planner} {ordering}");
+                assert_eq!(out.status.code(), Some(0), "{context}: {}", stderr(&out));
+                let v = json(&out);
+                expansions.insert((
+                    world.clone(),
+                    *planner,
+                    v["stats"]["expansions"].clone().to_string(),
+                ));
+                let file = dir.join(format!("{planner}-{}.json", ordering.replace(':', "-")));
+                assert_validates(world, &out.stdout, &file, &context);
+            }
+        }
+    }
+    // The orderings change the searches: on the generated building, HiPAWO's four runs
+    // take more than one count of expansions between them.
+    let hipawo_counts = expansions
+        .iter()
+        .filter(|(w, p, _)| *w == building && *p == "hipawo")
+        .count();
+    assert!(hipawo_counts > 1, "{expansions:?}");
+    for bad in ["shuffled", "shuffled:x", "nearest"] {
+        let out = hipawo(&["plan", "--goal", "Reported(cup)", "--ordering", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        assert!(out.stdout.is_empty());
+        assert!(
+            stderr(&out).contains("--ordering"),
+            "{bad}: {}",
+            stderr(&out)
+        );
+    }
+}

@@ -2,7 +2,9 @@
 //! from the robot through each literal's sites in turn (`Delivered(cup, n9)`: the cup's
 //! node, then n9), shortest first. A heuristic: the planner tries the orders in this
 //! order, and plans the literals together in whatever order its search finds when none
-//! of them works.
+//! of them works. Under a world whose facts are not ordered by the route
+//! ([`jah_domain::FactOrder`]), one order: the literals as written, or shuffled by the
+//! seed.
 
 use crate::goal::Goal;
 use jah_domain::WorldModel;
@@ -34,6 +36,13 @@ pub(crate) fn literal_orders(
     };
     if placed.len() < 2 {
         return vec![with_rest(placed)];
+    }
+    if !model.order.by_route() {
+        // The world's order of choices, not its distances: the literals as written, or
+        // shuffled by the seed.
+        let mut order = placed;
+        order.sort_by_key(|&i| (model.order.rank(i as u32, 0, i as u64), i));
+        return vec![with_rest(order)];
     }
     let routes = Routes::new(model, goal, from);
     let mut orders: Vec<(f64, Vec<usize>)> = if placed.len() <= 7 {

@@ -545,14 +545,14 @@ impl<'a> Run<'a> {
     }
 
     /// One AEC call, refusing the plans in `tried`, abducing `abduce` and at most
-    /// `max_depth` events (at most the request's bound). `what` names the (sub-)problem,
-    /// for messages: the call's number is added.
+    /// `max_depth` events (at most the request's bound), at level `level`. `what` names
+    /// the (sub-)problem, for messages: the call's number is added.
     pub fn solve(
         &mut self,
         theory: &Theory,
         problem: &Problem,
         (abduce, max_depth): (Abduce, usize),
-        what: &str,
+        (level, what): (usize, &str),
         tried: &FxHashSet<Vec<Term>>,
     ) -> Result<Plan, Fail> {
         let what = format!("{what} (sub-problem {})", self.stats.subproblems);
@@ -564,6 +564,7 @@ impl<'a> Run<'a> {
         if let Some(watch) = self.watcher.as_mut() {
             watch(&SubProblem {
                 number: self.stats.subproblems,
+                level,
                 what: &what,
                 theory,
                 problem,

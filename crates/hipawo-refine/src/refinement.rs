@@ -335,7 +335,13 @@ impl Run<'_> {
             } else {
                 usize::MAX
             };
-            match self.solve(&s.theory, &s.problem, (mode, depth), &s.what, &s.tried) {
+            match self.solve(
+                &s.theory,
+                &s.problem,
+                (mode, depth),
+                (s.level, &s.what),
+                &s.tried,
+            ) {
                 Ok(plan) => {
                     s.tried.insert(plan.primitives());
                     return Ok(Some(plan));
@@ -497,8 +503,13 @@ impl Run<'_> {
         let mut last: Option<Fail> = None;
         loop {
             let id = self.stats.subproblems as u32;
-            let plan = match self.solve(&sub_theory, &problem, (abduce, usize::MAX), &what, &tried)
-            {
+            let plan = match self.solve(
+                &sub_theory,
+                &problem,
+                (abduce, usize::MAX),
+                (lower, &what),
+                &tried,
+            ) {
                 Ok(p) => p,
                 Err(mut f) => {
                     if let Some(l) = last.filter(|_| !f.stop) {

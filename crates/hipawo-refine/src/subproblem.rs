@@ -12,6 +12,8 @@ use ec_logic::{Problem, Theory};
 pub struct SubProblem<'a> {
     /// Its number in the request (the `subproblem` of the plan tree's nodes).
     pub number: u64,
+    /// The level of the hierarchy it plans at (0: L0).
+    pub level: usize,
     /// What it was for, in words (`` `GotoSpace(s1, s2)` at level L1 ``).
     pub what: &'a str,
     /// Its theory.

@@ -48,7 +48,8 @@ pub struct PlanArgs {
     /// the plan tree for Graphviz (`dot`).
     #[arg(long, value_enum, default_value_t = PlanFormat::Text)]
     pub format: PlanFormat,
-    /// The robot's speed for estimated durations (`nav2-poses`, `dot`), metres per second.
+    /// The robot's speed for estimated durations (`bt-xml`, `nav2-poses`, `dot`), metres per
+    /// second.
     #[arg(long, default_value_t = 0.5)]
     pub speed: f64,
     /// The robot's turn rate for estimated durations, degrees per second.

@@ -140,8 +140,33 @@ fn check_bt(xml: &str, plan: &Value, nodes: &BTreeMap<String, (f64, f64)>, start
     }
     let primitives = plan["primitives"].as_array().unwrap();
     assert_eq!(leaves.len(), primitives.len());
+    // The estimated duration in a comment before each node of the tree.
+    let estimate = |n: &roxmltree::Node| -> f64 {
+        let c = n
+            .prev_siblings()
+            .skip(1)
+            .find(|s| !s.is_text())
+            .filter(|s| s.is_comment())
+            .unwrap_or_else(|| panic!("no comment before `{:?}`", n.attribute("name")));
+        let t = c.text().unwrap().trim();
+        t.strip_prefix("estimated ")
+            .and_then(|t| t.strip_suffix(" s"))
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_else(|| panic!("`{t}`"))
+    };
     let mut at = nodes[start];
+    let mut leaf_seconds = Vec::new();
     for (leaf, p) in leaves.iter().zip(primitives) {
+        let expected = match p["action"].as_str().unwrap() {
+            "Goto" => {
+                let to = nodes[p["args"][0].as_str().unwrap()];
+                (to.0 - at.0).hypot(to.1 - at.1) / 0.5
+            }
+            "Turn" => p["args"][2].as_f64().unwrap() / 90.0,
+            _ => 0.0,
+        };
+        assert!((estimate(leaf) - expected).abs() < 0.051, "{p}");
+        leaf_seconds.push((leaf.id(), expected));
         assert_eq!(leaf.attribute("name"), Some(text(p).as_str()));
         let id = leaf.tag_name().name();
         let ports = declared
@@ -176,6 +201,22 @@ fn check_bt(xml: &str, plan: &Value, nodes: &BTreeMap<String, (f64, f64)>, start
             }
             other => assert_eq!(id, other),
         }
+    }
+    // A sequence's estimate is its leaves' in all.
+    for n in trees[0]
+        .descendants()
+        .filter(|n| n.is_element() && n.has_tag_name("Sequence"))
+    {
+        let sum: f64 = leaf_seconds
+            .iter()
+            .filter(|(id, _)| n.descendants().any(|d| d.id() == *id))
+            .map(|l| l.1)
+            .sum();
+        assert!(
+            (estimate(&n) - sum).abs() < 0.051,
+            "{:?}",
+            n.attribute("name")
+        );
     }
 }
 

@@ -6,11 +6,14 @@
 //! facing the way the robot arrives); a turn is nav2's `Spin` by its angle in radians
 //! (counter-clockwise positive); every other primitive is an action of its own name, its
 //! arguments as ports `arg1`, `arg2`, …. `TreeNodesModel` declares every action and its
-//! ports, so that an editor such as Groot2 loads the file.
+//! ports, so that an editor such as Groot2 loads the file. Before each node, a comment
+//! gives its estimated duration (`<!-- estimated 4.2 s -->`, from `--speed` and
+//! `--turn-rate`; a sequence's is the sum of its parts'): BehaviorTree.CPP refuses a port
+//! its node does not declare, and nav2's nodes declare none for it.
 
 use super::{Motion, PlanNode, Step};
 use quick_xml::Writer;
-use quick_xml::events::{BytesEnd, BytesStart, Event};
+use quick_xml::events::{BytesEnd, BytesStart, BytesText, Event};
 use std::collections::BTreeMap;
 
 /// The frame the poses are in.
@@ -55,7 +58,19 @@ pub fn behavior_tree_xml(tree: &PlanNode<'_>, steps: &[Step<'_>]) -> String {
     text
 }
 
+/// The estimated seconds of `node`: its primitives' in all.
+fn seconds(node: &PlanNode<'_>, steps: &[Step<'_>]) -> f64 {
+    match node {
+        PlanNode::Step { children, .. } => children.iter().map(|c| seconds(c, steps)).sum(),
+        PlanNode::Primitive(i) => steps[*i].seconds,
+    }
+}
+
 fn write_node(w: &mut Xml, node: &PlanNode<'_>, steps: &[Step<'_>]) {
+    w.event(Event::Comment(BytesText::new(&format!(
+        " estimated {:.1} s ",
+        seconds(node, steps)
+    ))));
     match node {
         PlanNode::Step {
             action, children, ..

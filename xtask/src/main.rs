@@ -11,8 +11,11 @@
 //!   and the world `hipawo world build` makes of it, as SVG (default `docs/images/`), with
 //!   a line of figures per map.
 //! - `cargo xtask reproduce-experiments [--quick] [--out DIR]`: the paper's Figures 9 and
-//!   11 and Table 1 from real runs, and the sweep continued past the paper; CSV, SVG and
-//!   PNG plots and a report checking each claim (default `target/experiments/`).
+//!   11 and Table 1 from real runs, and the sweep continued past the paper, under the
+//!   paper's orderings of the world's facts (`world`, `shuffled` by ten seeds) and ours
+//!   (`route`); CSV, SVG and PNG plots and a report checking each claim under each
+//!   (default `target/experiments/`). Run twice into one folder, the second report
+//!   compares every expansion count with the first's.
 //! - `cargo xtask fuzz [--seconds N] [--target T]`: runs each cargo-fuzz target of
 //!   `fuzz/` for N seconds (default 20) from its regression corpus, on the stable
 //!   toolchain (no sanitizer); fails on a crash. Needs `cargo install cargo-fuzz`.

@@ -23,7 +23,7 @@ use std::fmt;
 use world_model::synthetic::SplitMix64;
 
 /// How the world's facts order a planner's choices.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum FactOrder {
     /// The shortest route first.
     #[default]

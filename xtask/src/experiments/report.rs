@@ -495,9 +495,16 @@ fn figure_11(
         && let (Some(a), Some(b)) = (first, last)
     {
         let (growing, of) = seeds_growing(rows, a.0, b.0);
+        let mut at_last = seed_ratios(rows, b.0);
+        at_last.sort_by(f64::total_cmp);
         let _ = write!(
             r,
-            "Seed by seed, the ratio is larger at the last point than at the first for {growing} of {of} seeds. "
+            "Seed by seed, the ratio is larger at the last point than at the first for {growing} of {of} seeds; at the last point the seeds' ratios are {}. A seed whose order sends a search the wrong way where the robot's state has changed since it passed (on the way back, after the object is found) is not stopped by the loop check: CA's one search then walks the serpentine's L0 nodes to the end before it backtracks, HiPAWO's sub-search only one space's. CA's expansions fall into two groups by seed (the range column), and the median moves between them from point to point. ",
+            at_last
+                .iter()
+                .map(|x| format!("{x:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     let linear = |p: &str| loglog_slope(f11, c, p).is_some_and(|x| x <= ABOUT_LINEAR);
@@ -546,6 +553,26 @@ fn seeds_growing(rows: &[Row], first: usize, last: usize) -> (usize, usize) {
         })
         .count();
     (growing, seeds.len())
+}
+
+/// Under `shuffled`, CA / HiPAWO at `nodes` for each seed where both found a plan.
+fn seed_ratios(rows: &[Row], nodes: usize) -> Vec<f64> {
+    let found = |pl: &str, seed: FactOrder| {
+        rows.iter()
+            .find(|x| {
+                x.planner == pl && x.ordering == seed && x.nodes == nodes && x.status == "found"
+            })
+            .map(|x| x.expansions as f64)
+    };
+    let seeds: BTreeSet<FactOrder> = rows
+        .iter()
+        .filter(|x| matches!(x.ordering, FactOrder::Shuffled(_)))
+        .map(|x| x.ordering)
+        .collect();
+    seeds
+        .into_iter()
+        .filter_map(|seed| Some(found("ca", seed)? / found("hipawo", seed)?))
+        .collect()
 }
 
 /// Each planner's expansions at the sweeps' last points under the paper's orderings,

@@ -10,6 +10,9 @@
 //! - `cargo xtask world-pictures [--out DIR]`: the GVD and node graph of each shared map,
 //!   and the world `hipawo world build` makes of it, as SVG (default `docs/images/`), with
 //!   a line of figures per map.
+//! - `cargo xtask graph-quality [--shortcut-length M]`: the node graph of every shared map (furnished or not)
+//!   and scene against the map's free space: coverage, stretch, nodes and dead ends per
+//!   room, short spurs, stranded nodes (`world_abstraction::quality`).
 //! - `cargo xtask reproduce-experiments [--quick] [--out DIR]`: the paper's Figures 9 and
 //!   11 and Table 1 from real runs, and the sweep continued past the paper, under the
 //!   paper's orderings of the world's facts (`world`, `shuffled` by ten seeds) and ours
@@ -26,6 +29,7 @@
 mod architecture;
 mod crates_alone;
 mod experiments;
+mod graph_quality;
 
 use aec_planner::{Config, Outcome, Planner};
 use hipawo_benches::rooms_chain;
@@ -62,6 +66,13 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some("graph-quality") => match graph_quality::graph_quality(&args[1..]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask graph-quality: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Some("reproduce-experiments") => match experiments::reproduce(&args[1..]) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -118,7 +129,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | repair-case --rooms AxB --out DIR | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
+                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | graph-quality [--shortcut-length M] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | repair-case --rooms AxB --out DIR | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
             );
             ExitCode::from(2)
         }

@@ -247,6 +247,10 @@ struct BuildArgs {
     /// Robot radius, metres.
     #[arg(long, default_value_t = 0.2)]
     robot_radius: f64,
+    /// Longest straight shortcut between two nodes of one room, metres (0: the GVD's
+    /// edges only).
+    #[arg(long, default_value_t = 6.0)]
+    shortcut_length: f64,
 }
 
 #[derive(clap::Args)]
@@ -459,8 +463,15 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
     if grid.free_count() == 0 {
         return Err(input(format!("{}: no free cell", input_path.display())));
     }
+    if !(args.shortcut_length >= 0.0 && args.shortcut_length.is_finite()) {
+        return Err(input(format!(
+            "--shortcut-length {}: give a length in metres, 0 or more",
+            args.shortcut_length
+        )));
+    }
     let params = GvdParams {
         robot_radius: args.robot_radius,
+        shortcut_length: args.shortcut_length,
         ..GvdParams::default()
     };
     let built = build::build_world(
@@ -493,6 +504,23 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
         built.world.nodes.len(),
         built.world.edges.len()
     );
+    let cut_off = built.cut_off();
+    if !cut_off.is_empty() {
+        let nodes: usize = cut_off.iter().map(|c| c.0).sum();
+        let mut rooms: Vec<String> = cut_off.iter().flat_map(|c| c.1.clone()).collect();
+        rooms.sort();
+        rooms.dedup();
+        eprintln!(
+            "{}: {nodes} nodes in {} of the node graph cannot be reached from its largest (in rooms {}): no plan leads between them and the rest",
+            args.out.display(),
+            if cut_off.len() == 1 {
+                "1 piece".to_owned()
+            } else {
+                format!("{} pieces", cut_off.len())
+            },
+            rooms.join(", ")
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

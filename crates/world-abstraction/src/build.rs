@@ -33,6 +33,57 @@ pub struct BuiltWorld {
     pub space_of_cell: Vec<u16>,
 }
 
+impl BuiltWorld {
+    /// The pieces of the node graph other than the largest: for each, its nodes and the
+    /// rooms they are in (a robot in one piece cannot be planned into another).
+    pub fn cut_off(&self) -> Vec<(usize, Vec<String>)> {
+        let n = self.graph.node_count();
+        let mut piece = vec![usize::MAX; n];
+        let mut sizes = Vec::new();
+        for start in self.graph.node_indices() {
+            if piece[start.index()] != usize::MAX {
+                continue;
+            }
+            let id = sizes.len();
+            let mut stack = vec![start];
+            piece[start.index()] = id;
+            let mut size = 0;
+            while let Some(v) = stack.pop() {
+                size += 1;
+                for m in self.graph.neighbors(v) {
+                    if piece[m.index()] == usize::MAX {
+                        piece[m.index()] = id;
+                        stack.push(m);
+                    }
+                }
+            }
+            sizes.push(size);
+        }
+        let Some(largest) = (0..sizes.len()).max_by_key(|&i| (sizes[i], std::cmp::Reverse(i)))
+        else {
+            return Vec::new();
+        };
+        let room_of = |i: usize| {
+            let space = &self.world.nodes[i].space;
+            self.world
+                .spaces
+                .iter()
+                .find(|s| &s.name == space)
+                .map_or_else(String::new, |s| s.room.clone())
+        };
+        (0..sizes.len())
+            .filter(|&p| p != largest)
+            .map(|p| {
+                let mut rooms: Vec<String> =
+                    (0..n).filter(|&i| piece[i] == p).map(room_of).collect();
+                rooms.sort();
+                rooms.dedup();
+                (sizes[p], rooms)
+            })
+            .collect()
+    }
+}
+
 /// Why a world cannot be built.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum BuildError {
@@ -62,7 +113,7 @@ pub fn build_world(
 ) -> Result<BuiltWorld, BuildError> {
     let field = DistanceField::of_free_space(grid);
     let raw = gvd::skeleton(&field, grid.resolution, gvd_params);
-    let (graph, skeleton) = topology_of(grid, &field, &raw, gvd_params);
+    let (mut graph, skeleton) = topology_of(grid, &field, &raw, gvd_params);
     if graph.node_count() == 0 {
         return Err(BuildError::Map(format!(
             "no place in the map has room for a robot of radius {} m",
@@ -70,6 +121,7 @@ pub fn build_world(
         )));
     }
     let (labels, _) = segment_rooms(grid, &field, &skeleton, seg_params);
+    crate::shortcuts::add_shortcuts(&mut graph, &field, &labels, grid.resolution, gvd_params);
     let empty = Semantics::default();
     let sem = semantics.unwrap_or(&empty);
     let places = Places::assign(&graph, &labels, sem)?;

@@ -22,6 +22,9 @@ pub struct GvdParams {
     pub spur_factor: f64,
     /// Two closest obstacle cells at least this many cells apart make a GVD cell.
     pub min_site_separation: f64,
+    /// Longest straight shortcut between two nodes of one room, metres (0: none;
+    /// [`crate::shortcuts`]).
+    pub shortcut_length: f64,
 }
 
 impl Default for GvdParams {
@@ -31,6 +34,7 @@ impl Default for GvdParams {
             node_spacing: 1.0,
             spur_factor: 1.5,
             min_site_separation: 3.0,
+            shortcut_length: 6.0,
         }
     }
 }

@@ -302,3 +302,37 @@ fn one_connected_graph_per_free_region_on_real_maps() {
         );
     }
 }
+
+#[test]
+fn shortcuts_keep_the_robot_radius_too() {
+    // Two halls with pillars and an L-shaped room, joined by doors: the world
+    // `hipawo world build` makes, with its shortcuts, checked edge by edge.
+    let grid = scene(
+        260,
+        140,
+        &[
+            (5, 5, 120, 135),
+            (125, 5, 255, 60),
+            (125, 60, 180, 135),
+            (120, 20, 125, 40),
+            (150, 60, 170, 65),
+        ],
+        &[(40, 40, 60, 60), (70, 90, 85, 110), (200, 20, 215, 35)],
+    );
+    let p = GvdParams::default();
+    let built = world_abstraction::build::build_world(
+        &grid,
+        &p,
+        &world_abstraction::segmentation::SegmentationParams::default(),
+        None,
+    )
+    .unwrap();
+    let gvd_only = node_graph(&grid, &p);
+    assert!(
+        built.graph.edge_count() > gvd_only.edge_count(),
+        "{} edges, the GVD's {}",
+        built.graph.edge_count(),
+        gvd_only.edge_count()
+    );
+    assert_clear(&grid, &built.graph, p.robot_radius);
+}

@@ -1,0 +1,222 @@
+//! Straight shortcuts in the node graph. The GVD runs along the middle of the free space,
+//! so a route along it zigzags across an open room and follows every bend of a corridor.
+//! Two nodes of one room that see each other with the robot's clearance, at most
+//! [`GvdParams::shortcut_length`] apart, whose way along the graph is longer than
+//! [`SHORTCUT_SAVING`] times the straight segment, are joined by that segment: the
+//! robot drives it as it drives any edge (Turn, then Goto). Pairs are taken shortest
+//! first, each against the graph with the shortcuts added before it, so a shortcut that
+//! an earlier one makes redundant is not added.
+
+use crate::distance::DistanceField;
+use crate::gvd::GvdParams;
+use crate::labels::Labels;
+use crate::topology::{NavEdge, NodeGraph, segment_clearance};
+use petgraph::graph::NodeIndex;
+use petgraph::visit::EdgeRef;
+use std::cmp::Reverse;
+use std::collections::{BTreeMap, BinaryHeap};
+
+/// A shortcut is added when the way along the graph is longer than this factor times the
+/// straight segment.
+pub const SHORTCUT_SAVING: f64 = 1.1;
+
+/// Adds the shortcuts of `graph` (nodes in the rooms `labels` gives, the free space's
+/// distance field `field`, metres per cell `resolution`); returns how many.
+pub fn add_shortcuts(
+    graph: &mut NodeGraph,
+    field: &DistanceField,
+    labels: &Labels,
+    resolution: f64,
+    params: &GvdParams,
+) -> usize {
+    if params.shortcut_length <= 0.0 {
+        return 0;
+    }
+    let mut rooms: BTreeMap<u32, Vec<NodeIndex>> = BTreeMap::new();
+    for n in graph.node_indices() {
+        let (x, y) = graph[n].cell;
+        rooms.entry(labels.get(x, y)).or_default().push(n);
+    }
+    // Candidate pairs of each room, shortest first: those whose way along the GVD's
+    // graph is too long (shortcuts only shorten ways, so the others never qualify) and
+    // whose segment keeps the robot's clearance.
+    let mut search = Search::new(graph.node_count());
+    let mut pairs: Vec<(f64, NodeIndex, NodeIndex)> = Vec::new();
+    for nodes in rooms.values() {
+        for (i, &a) in nodes.iter().enumerate() {
+            search.run(graph, a, None, params.shortcut_length * SHORTCUT_SAVING);
+            for &b in &nodes[i + 1..] {
+                let d = (graph[a].x - graph[b].x).hypot(graph[a].y - graph[b].y);
+                if d <= params.shortcut_length && search.dist[b.index()] > d * SHORTCUT_SAVING {
+                    pairs.push((d, a, b));
+                }
+            }
+        }
+    }
+    pairs.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
+    let mut added = 0;
+    for (d, a, b) in pairs {
+        let limit = d * SHORTCUT_SAVING;
+        search.run(graph, a, Some(b), limit);
+        if search.dist[b.index()] <= limit {
+            continue;
+        }
+        let clearance = segment_clearance(field, graph[a].cell, graph[b].cell) * resolution;
+        if clearance < params.robot_radius {
+            continue;
+        }
+        let (dx, dy) = (graph[b].x - graph[a].x, graph[b].y - graph[a].y);
+        graph.add_edge(
+            a,
+            b,
+            NavEdge {
+                length: d,
+                bearing: dy.atan2(dx).to_degrees().rem_euclid(360.0),
+                clearance,
+            },
+        );
+        added += 1;
+    }
+    added
+}
+
+/// A Dijkstra search bounded by a distance, reusing its arrays.
+struct Search {
+    dist: Vec<f64>,
+    touched: Vec<usize>,
+    heap: BinaryHeap<Reverse<(u64, usize)>>,
+}
+
+impl Search {
+    fn new(nodes: usize) -> Search {
+        Search {
+            dist: vec![f64::INFINITY; nodes],
+            touched: Vec::new(),
+            heap: BinaryHeap::new(),
+        }
+    }
+
+    /// Distances along `graph` from `from`, up to `limit` metres (infinite beyond); with
+    /// `until`, an A* search toward it (the straight line is a lower bound of any way,
+    /// every edge being a straight segment) that stops once it is settled or cannot be
+    /// reached within `limit`.
+    fn run(&mut self, graph: &NodeGraph, from: NodeIndex, until: Option<NodeIndex>, limit: f64) {
+        for t in self.touched.drain(..) {
+            self.dist[t] = f64::INFINITY;
+        }
+        self.heap.clear();
+        let h = |n: usize| {
+            until.map_or(0.0, |u| {
+                let (p, q) = (&graph[NodeIndex::new(n)], &graph[u]);
+                (p.x - q.x).hypot(p.y - q.y)
+            })
+        };
+        self.dist[from.index()] = 0.0;
+        self.touched.push(from.index());
+        self.heap
+            .push(Reverse((h(from.index()).to_bits(), from.index())));
+        while let Some(Reverse((f, n))) = self.heap.pop() {
+            let d = self.dist[n];
+            if f64::from_bits(f) > d + h(n) + 1e-9 {
+                continue;
+            }
+            if until.is_some_and(|u| u.index() == n) {
+                return;
+            }
+            for e in graph.edges(NodeIndex::new(n)) {
+                let m = e.target().index();
+                let nd = d + e.weight().length;
+                if nd < self.dist[m] && nd + h(m) <= limit {
+                    if self.dist[m].is_infinite() {
+                        self.touched.push(m);
+                    }
+                    self.dist[m] = nd;
+                    // Non-negative floats order as their bits.
+                    self.heap.push(Reverse(((nd + h(m)).to_bits(), m)));
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::occupancy::OccupancyGrid;
+    use crate::topology::node_graph;
+
+    #[test]
+    fn nodes_of_a_room_in_sight_of_each_other_are_never_far_apart_along_the_graph() {
+        // An L-shaped hall and a square room with a pillar, 5 cm cells.
+        let grid = OccupancyGrid::from_fn(200, 160, |x, y| {
+            let wall = x == 0 || y == 0 || x == 199 || y == 159;
+            let l_cut = x > 80 && x < 140 && y > 60;
+            let pillar = (150..170).contains(&x) && (20..40).contains(&y);
+            wall || l_cut || pillar
+        });
+        let field = DistanceField::of_free_space(&grid);
+        let params = GvdParams::default();
+        let mut graph = node_graph(&grid, &params);
+        let before = graph.edge_count();
+        let labels = Labels::from_vec(
+            grid.width(),
+            grid.height(),
+            vec![1; grid.width() * grid.height()],
+        );
+        let added = add_shortcuts(&mut graph, &field, &labels, grid.resolution, &params);
+        assert!(added > 0 && graph.edge_count() == before + added);
+        let mut search = Search::new(graph.node_count());
+        for e in graph.edge_indices().skip(before) {
+            let w = &graph[e];
+            assert!(w.length <= params.shortcut_length && w.clearance >= params.robot_radius);
+        }
+        for a in graph.node_indices() {
+            search.run(&graph, a, None, f64::INFINITY);
+            for b in graph.node_indices() {
+                let d = (graph[a].x - graph[b].x).hypot(graph[a].y - graph[b].y);
+                let clear =
+                    segment_clearance(&field, graph[a].cell, graph[b].cell) * grid.resolution;
+                if a != b && d <= params.shortcut_length && clear >= params.robot_radius {
+                    assert!(
+                        search.dist[b.index()] <= d * SHORTCUT_SAVING + 1e-9,
+                        "{a:?} {b:?}: {} along the graph, {d} straight",
+                        search.dist[b.index()]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn no_shortcut_joins_two_rooms_or_is_made_when_they_are_off() {
+        let grid = OccupancyGrid::from_fn(200, 100, |x, y| x == 0 || y == 0 || x == 199 || y == 99);
+        let field = DistanceField::of_free_space(&grid);
+        let params = GvdParams::default();
+        let base = node_graph(&grid, &params);
+        // Each node its own room: no pair shares one.
+        let mut raw = vec![0; grid.width() * grid.height()];
+        for (i, n) in base.node_weights().enumerate() {
+            raw[n.cell.1 * grid.width() + n.cell.0] = i as u32 + 1;
+        }
+        let rooms = Labels::from_vec(grid.width(), grid.height(), raw);
+        let mut graph = base.clone();
+        assert_eq!(
+            add_shortcuts(&mut graph, &field, &rooms, grid.resolution, &params),
+            0
+        );
+        let off = GvdParams {
+            shortcut_length: 0.0,
+            ..params
+        };
+        let one = Labels::from_vec(
+            grid.width(),
+            grid.height(),
+            vec![1; grid.width() * grid.height()],
+        );
+        assert_eq!(
+            add_shortcuts(&mut graph, &field, &one, grid.resolution, &off),
+            0
+        );
+        assert_eq!(graph.edge_count(), base.edge_count());
+    }
+}

@@ -364,7 +364,50 @@ fn check_dot(dot: &str, plan: &Value) -> Vec<String> {
         let want = format!("{}. {}  (", i + 1, text(p));
         assert!(labels.values().any(|l| l.starts_with(&want)), "{want}");
     }
+    graphviz_renders(dot);
     labels.into_values().collect()
+}
+
+/// Where Graphviz is installed (`.ci/run` installs it where it can), `dot -Tsvg` renders
+/// the file without a complaint into well-formed SVG.
+fn graphviz_renders(dot: &str) {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let Ok(mut child) = Command::new("dot")
+        .arg("-Tsvg")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+    else {
+        eprintln!("Graphviz's `dot` is not installed: the DOT file is checked by its shape only");
+        return;
+    };
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(dot.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let complaint = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && complaint.trim().is_empty(),
+        "dot: {complaint}"
+    );
+    let svg = String::from_utf8(out.stdout).unwrap();
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(&svg, options)
+        .expect("Graphviz writes well-formed SVG");
+    // One drawn node per node of the file.
+    let drawn = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("node"))
+        .count();
+    assert_eq!(drawn, dot.matches(" [label=\"").count());
 }
 
 fn unescape(s: &str) -> String {

@@ -38,29 +38,8 @@ impl BuiltWorld {
     /// rooms they are in (a robot in one piece cannot be planned into another).
     pub fn cut_off(&self) -> Vec<(usize, Vec<String>)> {
         let n = self.graph.node_count();
-        let mut piece = vec![usize::MAX; n];
-        let mut sizes = Vec::new();
-        for start in self.graph.node_indices() {
-            if piece[start.index()] != usize::MAX {
-                continue;
-            }
-            let id = sizes.len();
-            let mut stack = vec![start];
-            piece[start.index()] = id;
-            let mut size = 0;
-            while let Some(v) = stack.pop() {
-                size += 1;
-                for m in self.graph.neighbors(v) {
-                    if piece[m.index()] == usize::MAX {
-                        piece[m.index()] = id;
-                        stack.push(m);
-                    }
-                }
-            }
-            sizes.push(size);
-        }
-        let Some(largest) = (0..sizes.len()).max_by_key(|&i| (sizes[i], std::cmp::Reverse(i)))
-        else {
+        let (piece, sizes) = crate::topology::pieces(&self.graph);
+        let Some(largest) = crate::topology::largest_piece(&sizes) else {
             return Vec::new();
         };
         let room_of = |i: usize| {

@@ -396,6 +396,35 @@ pub fn decode_image(
     Ok(grid)
 }
 
+/// The cells of the straight line from cell `a` to cell `b`, both included, in order
+/// (Bresenham).
+pub fn line_cells(a: (i64, i64), b: (i64, i64)) -> impl Iterator<Item = (i64, i64)> {
+    let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
+    let (sx, sy) = ((b.0 - a.0).signum(), (b.1 - a.1).signum());
+    let (mut x, mut y, mut err) = (a.0, a.1, dx + dy);
+    let mut done = false;
+    std::iter::from_fn(move || {
+        if done {
+            return None;
+        }
+        let cell = (x, y);
+        if cell == b {
+            done = true;
+        } else {
+            let e2 = 2 * err;
+            if e2 >= dy {
+                err += dy;
+                x += sx;
+            }
+            if e2 <= dx {
+                err += dx;
+                y += sy;
+            }
+        }
+        Some(cell)
+    })
+}
+
 /// The 4-neighbours of cell `(x, y)` inside a `width × height` grid, in the order left,
 /// right, down, up.
 pub fn neighbours4(

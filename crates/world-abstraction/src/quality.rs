@@ -186,26 +186,8 @@ impl Free {
     /// Whether the segment from cell `a` to cell `b` keeps the robot's clearance, checked
     /// cell by cell (Bresenham).
     fn sees(&self, a: (i64, i64), b: (i64, i64)) -> bool {
-        let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
-        let (sx, sy) = ((b.0 - a.0).signum(), (b.1 - a.1).signum());
-        let (mut x, mut y, mut err) = (a.0, a.1, dx + dy);
-        loop {
-            if !self.fit[y as usize * self.width + x as usize] {
-                return false;
-            }
-            if (x, y) == b {
-                return true;
-            }
-            let e2 = 2 * err;
-            if e2 >= dy {
-                err += dy;
-                x += sx;
-            }
-            if e2 <= dx {
-                err += dx;
-                y += sy;
-            }
-        }
+        crate::occupancy::line_cells(a, b)
+            .all(|(x, y)| self.fit[y as usize * self.width + x as usize])
     }
 
     /// Length in metres between two cells' centres.
@@ -478,28 +460,8 @@ fn short_spurs(graph: &NodeGraph) -> usize {
 /// Nodes outside the graph's largest connected component, and of those the ones whose
 /// piece of the free space holds none of the largest component's nodes.
 fn stranded(graph: &NodeGraph, free: &Free) -> (usize, usize) {
-    let mut component = vec![usize::MAX; graph.node_count()];
-    let mut sizes = Vec::new();
-    for start in graph.node_indices() {
-        if component[start.index()] != usize::MAX {
-            continue;
-        }
-        let id = sizes.len();
-        let mut stack = vec![start];
-        component[start.index()] = id;
-        let mut size = 0;
-        while let Some(n) = stack.pop() {
-            size += 1;
-            for m in graph.neighbors(n) {
-                if component[m.index()] == usize::MAX {
-                    component[m.index()] = id;
-                    stack.push(m);
-                }
-            }
-        }
-        sizes.push(size);
-    }
-    let Some(largest) = (0..sizes.len()).max_by_key(|&i| (sizes[i], Reverse(i))) else {
+    let (component, sizes) = crate::topology::pieces(graph);
+    let Some(largest) = crate::topology::largest_piece(&sizes) else {
         return (0, 0);
     };
     let piece_of = |n: NodeIndex| {

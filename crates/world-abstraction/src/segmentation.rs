@@ -367,30 +367,15 @@ const SIDE_ANGLE: f64 = 120.0;
 
 /// Cells of the straight line from `a` to `b` (Bresenham), clipped to the grid.
 fn raster(a: (i32, i32), b: (i32, i32), w: usize, h: usize, out: &mut Vec<usize>) {
-    let (mut x, mut y) = a;
-    let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
-    let (sx, sy) = (
-        if a.0 < b.0 { 1 } else { -1 },
-        if a.1 < b.1 { 1 } else { -1 },
+    let (a, b) = (
+        (i64::from(a.0), i64::from(a.1)),
+        (i64::from(b.0), i64::from(b.1)),
     );
-    let mut err = dx + dy;
-    loop {
-        if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
-            out.push(y as usize * w + x as usize);
-        }
-        if (x, y) == b {
-            break;
-        }
-        let e2 = 2 * err;
-        if e2 >= dy {
-            err += dy;
-            x += sx;
-        }
-        if e2 <= dx {
-            err += dx;
-            y += sy;
-        }
-    }
+    out.extend(
+        crate::occupancy::line_cells(a, b)
+            .filter(|&(x, y)| x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h)
+            .map(|(x, y)| y as usize * w + x as usize),
+    );
 }
 
 /// Segments the grid's free space into rooms; `skeleton` is the pruned GVD

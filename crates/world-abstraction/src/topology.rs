@@ -62,6 +62,38 @@ pub fn node_graph(grid: &OccupancyGrid, params: &GvdParams) -> NodeGraph {
     topology_of(grid, &field, &skeleton, params).0
 }
 
+/// Each node's connected piece of `graph` (numbered from 0 in node order), and each
+/// piece's size.
+pub fn pieces(graph: &NodeGraph) -> (Vec<usize>, Vec<usize>) {
+    let mut piece = vec![usize::MAX; graph.node_count()];
+    let mut sizes = Vec::new();
+    for start in graph.node_indices() {
+        if piece[start.index()] != usize::MAX {
+            continue;
+        }
+        let id = sizes.len();
+        let mut stack = vec![start];
+        piece[start.index()] = id;
+        let mut size = 0;
+        while let Some(v) = stack.pop() {
+            size += 1;
+            for m in graph.neighbors(v) {
+                if piece[m.index()] == usize::MAX {
+                    piece[m.index()] = id;
+                    stack.push(m);
+                }
+            }
+        }
+        sizes.push(size);
+    }
+    (piece, sizes)
+}
+
+/// The largest of the pieces whose sizes are `sizes` (the first of equals).
+pub fn largest_piece(sizes: &[usize]) -> Option<usize> {
+    (0..sizes.len()).max_by_key(|&i| (sizes[i], std::cmp::Reverse(i)))
+}
+
 /// The skeleton's cells that survive spur pruning: the GVD the node graph is built on.
 pub fn pruned_skeleton(skeleton: &CellSet, field: &DistanceField, params: &GvdParams) -> CellSet {
     pruned(skeleton, field, params).cells(skeleton.width(), skeleton.height())

@@ -527,29 +527,34 @@ fn figure_11(
     );
 }
 
-/// Under `shuffled`: for how many seeds CA / HiPAWO is larger at `last` nodes than at
-/// `first`, of how many seeds.
-fn seeds_growing(rows: &[Row], first: usize, last: usize) -> (usize, usize) {
-    let seeds: BTreeSet<String> = rows
-        .iter()
-        .filter(|x| super::condition(x.ordering) == "shuffled")
-        .map(|x| x.ordering.to_string())
-        .collect();
-    let exp = |seed: &str, pl: &str, n: usize| {
+/// The seeds of `shuffled` in `rows`, ascending.
+fn shuffled_seeds(rows: &[Row]) -> BTreeSet<FactOrder> {
+    rows.iter()
+        .filter(|x| matches!(x.ordering, FactOrder::Shuffled(_)))
+        .map(|x| x.ordering)
+        .collect()
+}
+
+/// CA / HiPAWO expansions under `seed` at `nodes`, if both found a plan there.
+fn seed_ratio(rows: &[Row], seed: FactOrder, nodes: usize) -> Option<f64> {
+    let found = |pl: &str| {
         rows.iter()
             .find(|x| {
-                x.planner == pl
-                    && x.ordering.to_string() == seed
-                    && x.nodes == n
-                    && x.status == "found"
+                x.planner == pl && x.ordering == seed && x.nodes == nodes && x.status == "found"
             })
             .map(|x| x.expansions as f64)
     };
+    Some(found("ca")? / found("hipawo")?)
+}
+
+/// Under `shuffled`: for how many seeds CA / HiPAWO is larger at `last` nodes than at
+/// `first`, of how many seeds.
+fn seeds_growing(rows: &[Row], first: usize, last: usize) -> (usize, usize) {
+    let seeds = shuffled_seeds(rows);
     let growing = seeds
         .iter()
-        .filter(|seed| {
-            let ratio = |n| Some(exp(seed, "ca", n)? / exp(seed, "hipawo", n)?);
-            matches!((ratio(first), ratio(last)), (Some(a), Some(b)) if b > a)
+        .filter(|&&seed| {
+            matches!((seed_ratio(rows, seed, first), seed_ratio(rows, seed, last)), (Some(a), Some(b)) if b > a)
         })
         .count();
     (growing, seeds.len())
@@ -557,21 +562,9 @@ fn seeds_growing(rows: &[Row], first: usize, last: usize) -> (usize, usize) {
 
 /// Under `shuffled`, CA / HiPAWO at `nodes` for each seed where both found a plan.
 fn seed_ratios(rows: &[Row], nodes: usize) -> Vec<f64> {
-    let found = |pl: &str, seed: FactOrder| {
-        rows.iter()
-            .find(|x| {
-                x.planner == pl && x.ordering == seed && x.nodes == nodes && x.status == "found"
-            })
-            .map(|x| x.expansions as f64)
-    };
-    let seeds: BTreeSet<FactOrder> = rows
-        .iter()
-        .filter(|x| matches!(x.ordering, FactOrder::Shuffled(_)))
-        .map(|x| x.ordering)
-        .collect();
-    seeds
+    shuffled_seeds(rows)
         .into_iter()
-        .filter_map(|seed| Some(found("ca", seed)? / found("hipawo", seed)?))
+        .filter_map(|seed| seed_ratio(rows, seed, nodes))
         .collect()
 }
 

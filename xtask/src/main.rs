@@ -23,8 +23,10 @@
 //!   `fuzz/` for N seconds (default 20) from its regression corpus, on the stable
 //!   toolchain (no sanitizer); fails on a crash. Needs `cargo install cargo-fuzz`.
 //! - `cargo xtask gen-world --out W.ron [--seed S] [--rooms 3x2] [--room-nodes 4x4]
-//!   [--spaces 2] [--objects 3] [--isolated 0]`: a generated building
-//!   (`world_model::synthetic`) as a world file.
+//!   [--spaces 2] [--objects 3] [--isolated 0] [--floors 1]`: a generated building
+//!   (`world_model::synthetic`) as a world file; with `--family F --nodes N` instead, a
+//!   building of one of the families (`lattice`, `patches`, `corridors`, `halls`,
+//!   `floors`) of about N nodes.
 
 mod architecture;
 mod crates_alone;
@@ -129,7 +131,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | graph-quality [--shortcut-length M] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | repair-case --rooms AxB --out DIR | gen-world --out W.ron [--seed S] [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F]"
+                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | graph-quality [--shortcut-length M] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | repair-case --rooms AxB --out DIR | gen-world --out W.ron [--seed S] ([--family lattice|patches|corridors|halls|floors] [--nodes N] | [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F])"
             );
             ExitCode::from(2)
         }
@@ -420,7 +422,6 @@ fn per_room(rows: &[(usize, usize, u64, f64)], i: usize) -> String {
     format!("×{:.2}", (s as f64 / ps as f64).powf(1.0 / (n - pn) as f64))
 }
 
-/// `gen-world`: writes a generated building.
 /// The repair benchmark's task as files, for `hipawo repair` and `hipawo plan` on the
 /// whole process: DIR/world.hwb, DIR/plan.json, DIR/changes.json; prints the commands.
 fn repair_case(args: &[String]) -> Result<(), String> {
@@ -486,6 +487,15 @@ fn gen_world(args: &[String]) -> Result<(), String> {
         })
     };
     let out = value("--out")?.ok_or("--out W.ron is required")?;
+    let family = value("--family")?
+        .map(|f| f.parse::<world_model::synthetic::Family>())
+        .transpose()?;
+    let nodes = value("--nodes")?
+        .map(|v| {
+            v.parse::<usize>()
+                .map_err(|_| format!("--nodes {v}: not a number"))
+        })
+        .transpose()?;
     let d = BuildingParams::default();
     let p = BuildingParams {
         rooms: pair("--rooms", d.rooms)?,
@@ -497,7 +507,14 @@ fn gen_world(args: &[String]) -> Result<(), String> {
         seed: number("--seed", d.seed)?,
         ..d
     };
-    let world = building(&p);
+    let world = match (family, nodes) {
+        (None, None) => building(&p),
+        (family, nodes) => world_model::synthetic::family_building(
+            family.unwrap_or(world_model::synthetic::Family::Lattice),
+            nodes.unwrap_or(1_600),
+            p.seed,
+        ),
+    };
     world_model::world::save_world(&world, std::path::Path::new(&out))
         .map_err(|e| e.to_string())?;
     eprintln!(

@@ -3,8 +3,20 @@
 //! tests, benchmarks and experiments at any size; the same parameters and seed give the
 //! same world on every machine (the generator has its own fixed pseudo-random sequence,
 //! SplitMix64, rather than a library's, whose streams may change between versions).
+//!
+//! [`building`] draws rooms of one lattice each; [`family_building`] draws a building of
+//! any [`Family`] (patch rooms, corridors with small rooms, open halls, floors) sized by
+//! its number of nodes.
 
 use crate::world::{Floor, Node, Object, Robot, Space, World};
+
+mod corridors;
+mod family;
+mod halls;
+mod patches;
+mod sketch;
+
+pub use family::{Family, family_building};
 
 /// Shape of a generated building.
 #[derive(Clone, Debug)]

@@ -310,8 +310,11 @@ pub fn save_world(world: &World, path: &Path) -> Result<(), WorldError> {
     // The text forms end with a newline.
     let text = |t: String| (t + "\n").into_bytes();
     let bytes = match format_of(path)? {
+        // One element a line (`(name: "n1", space: "s1", x: 0.0, y: 0.0),`): as easy to
+        // read and diff as the fully indented form, and several times less whitespace for
+        // a reader to skip.
         Format::Ron => text(
-            ron::ser::to_string_pretty(world, ron::ser::PrettyConfig::default())
+            ron::ser::to_string_pretty(world, ron::ser::PrettyConfig::default().depth_limit(2))
                 .map_err(|e| whole(e.to_string()))?,
         ),
         Format::Json => {

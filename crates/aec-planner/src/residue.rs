@@ -72,8 +72,12 @@ pub struct GroundEffects {
     pub terminates: SmallVec<[Term; 2]>,
     /// Ground fluents it initiates.
     pub initiates: SmallVec<[Term; 2]>,
-    /// Some effect axiom's fluent is not fixed by the action: check pairs one by one.
+    /// Some effect axiom's fluent is not fixed by the action: check pairs of links of
+    /// such a fluent (see [`GroundEffects::open_for`]) one by one.
     pub open: bool,
+    /// The functors (with arities) of the fluents of the axioms that are not fixed by
+    /// the action; `None` among them for a fluent that has none.
+    pub open_functors: SmallVec<[Option<(ec_logic::Sym, usize)>; 1]>,
     /// The numbers of `terminates`, as ground terms of the search (see [`Event::term_id`]).
     pub terminates_ids: SmallVec<[u32; 2]>,
     /// The numbers of `initiates`.
@@ -81,6 +85,28 @@ pub struct GroundEffects {
     /// [`id_mask`] of `terminates_ids` and of `initiates_ids`, made once per action for
     /// [`Event::masks`].
     pub masks: [u64; 2],
+}
+
+impl GroundEffects {
+    /// Whether the event's effects on fluents of this functor are not all known (an
+    /// effect axiom about them leaves the fluent open): pairs with such links are checked
+    /// one by one; for other fluents, the lists and masks are exact.
+    pub fn open_for(&self, functor: Option<(ec_logic::Sym, usize)>) -> bool {
+        self.open
+            && (functor.is_none()
+                || self
+                    .open_functors
+                    .iter()
+                    .any(|f| f.is_none() || *f == functor))
+    }
+
+    /// Whether the effects may initiate (`initiates`) or terminate the ground fluent
+    /// numbered `id` (exact for a fluent they are not [open](Self::open_for) for, up to
+    /// the masks' collisions).
+    #[inline]
+    pub fn may_touch(&self, initiates: bool, id: u32) -> bool {
+        self.masks[initiates as usize] >> (id % 64) & 1 == 1
+    }
 }
 
 /// A term of a loop-check key: a ground term by its number among the search's ground

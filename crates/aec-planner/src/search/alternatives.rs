@@ -112,7 +112,7 @@ impl<'a> Search<'a> {
                 }
             }
             // A ground event's effects are known: skip it unless one may match.
-            if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open) {
+            if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open_for(q.functor)) {
                 let (list, ids) = if q.positive {
                     (&fx.initiates, &fx.initiates_ids)
                 } else {

@@ -42,6 +42,7 @@ impl<'a> Search<'a> {
             let ax = &self.theory.effects[ax_id];
             if !self.determined[ax_id] {
                 out.open = true;
+                out.open_functors.push(ax.fluent.functor());
                 continue;
             }
             env.reset(ax.nvars);
@@ -85,37 +86,38 @@ impl<'a> Search<'a> {
     }
 
     /// [`Self::check_pair`] of event `e` with every link, in order (a new event); a pair
-    /// of a ground event with known effects and a ground link is decided here.
+    /// of a ground event whose effects on the link's fluent are known and a ground link is
+    /// decided here.
     pub(super) fn check_event(&mut self, e: EventId) {
         let ev = &self.residue.events[e as usize];
         if ev.kind == ActionKind::Compound && self.residue.is_refined(e) {
             return;
         }
         let at = ev.end;
-        // Whether the event is ground with known effects, found at the first link it could
-        // affect (as the pair checks would: grounding it proves its effects' conditions).
-        let mut closed = None;
+        // The event's effects once it is ground, found at the first link it could affect
+        // (as the pair checks would: grounding it proves its effects' conditions).
+        let mut known: Option<Option<Rc<GroundEffects>>> = None;
         for l in 0..self.residue.links.len() as LinkId {
             let link = &self.residue.links[l as usize];
             if at == link.from || at == link.to {
                 continue;
             }
-            let closed = *closed.get_or_insert_with(|| {
-                self.ground_event(e)
-                    && self.residue.events[e as usize]
-                        .effects
-                        .as_ref()
-                        .is_some_and(|fx| !fx.open)
-            });
-            if !closed {
+            let fx = known
+                .get_or_insert_with(|| {
+                    if self.ground_event(e) {
+                        self.residue.events[e as usize].effects.clone()
+                    } else {
+                        None
+                    }
+                })
+                .clone();
+            let link = &self.residue.links[l as usize];
+            let Some(fx) = fx.filter(|fx| !fx.open_for(link.fluent.functor())) else {
                 self.check_pair(e, l);
                 continue;
-            }
-            let link = &self.residue.links[l as usize];
+            };
             // A ground link the event's effects do not touch: settled by the masks.
-            if link.ground
-                && !self.residue.events[e as usize].may_touch(!link.positive, link.term_id)
-            {
+            if link.ground && !fx.may_touch(!link.positive, link.term_id) {
                 continue;
             }
             if self.ground_link(l) {
@@ -147,7 +149,8 @@ impl<'a> Search<'a> {
             {
                 continue;
             }
-            if ground && ev.ground && ev.effects.as_ref().is_some_and(|fx| !fx.open) {
+            let functor = self.residue.links[l as usize].fluent.functor();
+            if ground && ev.ground && ev.effects.as_ref().is_some_and(|fx| !fx.open_for(functor)) {
                 self.check_ground_pair(e, l);
             } else {
                 self.check_pair(e, l);
@@ -155,22 +158,23 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// [`Self::check_pair`] for a ground event whose effects are known and a ground link
-    /// (neither ending where the other begins or ends, the event not a refined compound).
+    /// [`Self::check_pair`] for a ground event whose effects on the link's fluent are known
+    /// and a ground link (neither ending where the other begins or ends, the event not a
+    /// refined compound).
     pub(super) fn check_ground_pair(&mut self, e: EventId, l: LinkId) {
         if self.closed_threat(e, l) == Threat::Yes {
             self.pending.push(Goal::Resolve(e, l));
         }
     }
 
-    /// [`Self::threat`] of a ground event whose effects are known and a ground link: a
-    /// threat when the event terminates (initiates) the link's fluent and is not ordered
-    /// outside its interval.
+    /// [`Self::threat`] of a ground event whose effects on the link's fluent are known and
+    /// a ground link: a threat when the event terminates (initiates) the link's fluent and
+    /// is not ordered outside its interval.
     pub(super) fn closed_threat(&self, e: EventId, l: LinkId) -> Threat {
         let ev = &self.residue.events[e as usize];
         let link = &self.residue.links[l as usize];
         let effects = ev.effects.as_ref().expect("known effects");
-        if !ev.may_touch(!link.positive, link.term_id) {
+        if !effects.may_touch(!link.positive, link.term_id) {
             return Threat::No;
         }
         let list = if link.positive {
@@ -224,7 +228,11 @@ impl<'a> Search<'a> {
     pub(super) fn ground_threat(&mut self, e: EventId, l: LinkId) -> Threat {
         let ev = &self.residue.events[e as usize];
         let link = &self.residue.links[l as usize];
-        if ev.effects.as_ref().is_some_and(|fx| !fx.open) {
+        if ev
+            .effects
+            .as_ref()
+            .is_some_and(|fx| !fx.open_for(link.fluent.functor()))
+        {
             return self.closed_threat(e, l);
         }
         let key = (ev.term_id, link.term_id, link.positive);

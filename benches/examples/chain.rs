@@ -1,5 +1,6 @@
 //! Runs the chain benchmark's planning problem a number of times, for profilers
-//! (`perf record`, `valgrind --tool=callgrind`): deterministic work, no timing harness.
+//! (`perf record`, `valgrind --tool=callgrind`) and for `benches/peers/aec-prolog.sh`:
+//! deterministic work; each plan timed, the minimum and median printed.
 //!
 //! `cargo run --release -p hipawo-benches --example chain -- N flat|compound [REPS]`
 
@@ -25,14 +26,22 @@ fn main() -> ExitCode {
     let d = rooms_chain(n, compound);
     let planner = Planner::new(&d.theory, Config::default());
     let mut steps = 0;
+    let mut times = Vec::with_capacity(reps);
     for _ in 0..reps {
+        let started = std::time::Instant::now();
         let (outcome, stats) = planner.plan(&d.problem);
+        times.push(started.elapsed().as_secs_f64() * 1e6);
         if !matches!(outcome, Outcome::Found(_)) {
             eprintln!("chain: no plan for N = {n}");
             return ExitCode::from(1);
         }
         steps = stats.resolution_steps;
     }
-    println!("N = {n} {kind}: {steps} resolution steps per plan, {reps} plans");
+    times.sort_by(f64::total_cmp);
+    println!(
+        "N = {n} {kind}: {steps} resolution steps per plan, {reps} plans, min {:.1} us, median {:.1} us",
+        times[0],
+        times[times.len() / 2]
+    );
     ExitCode::SUCCESS
 }

@@ -100,6 +100,22 @@ impl GroundEffects {
                     .any(|f| f.is_none() || *f == functor))
     }
 
+    /// [`Self::open_for`] the functor of `fluent`, comparing names before arities (an
+    /// arity is behind the arguments' pointer; most fluents differ by name).
+    #[inline]
+    pub fn open_for_term(&self, fluent: &Term) -> bool {
+        if !self.open {
+            return false;
+        }
+        let name = match fluent {
+            Term::App(f, _) | Term::Sym(f) => *f,
+            _ => return true,
+        };
+        self.open_functors
+            .iter()
+            .any(|o| o.is_none_or(|(f, _)| f == name) && (o.is_none() || *o == fluent.functor()))
+    }
+
     /// Whether the effects may initiate (`initiates`) or terminate the ground fluent
     /// numbered `id` (exact for a fluent they are not [open](Self::open_for) for, up to
     /// the masks' collisions).
@@ -178,8 +194,9 @@ struct Closure {
     bits: Vec<u64>,
     /// `(index in bits, old value)` of each word changed, in order.
     saved: Vec<(usize, u64)>,
-    /// The row of the later point, while it is added to the others.
-    scratch: Vec<u64>,
+    /// The words of the later point's row that are not zero (by their place in the
+    /// row), while it is added to the others.
+    scratch: Vec<(usize, u64)>,
 }
 
 impl Default for Closure {
@@ -250,16 +267,23 @@ impl Closure {
             }
             return self.saved.len() - before;
         }
+        // The later point's row and its own bit, as its words that are not zero: a point
+        // with few points after it (the usual new event) is one word, so an ordering
+        // costs one word per earlier point rather than a whole row.
         self.scratch.clear();
-        self.scratch
-            .extend_from_slice(&self.bits[bi * w..(bi + 1) * w]);
-        self.scratch[bi / 64] |= 1 << (bi % 64);
+        let row = &self.bits[bi * w..(bi + 1) * w];
+        self.scratch.extend(
+            row.iter()
+                .enumerate()
+                .map(|(k, &bits)| (k, bits | u64::from(k == bi / 64) << (bi % 64)))
+                .filter(|&(_, bits)| bits != 0),
+        );
         let before = self.saved.len();
         for x in 0..self.rows() {
             if x != a && self.bits[x * w + a / 64] >> (a % 64) & 1 == 0 {
                 continue;
             }
-            for (k, &add) in self.scratch.iter().enumerate() {
+            for &(k, add) in &self.scratch {
                 let i = x * w + k;
                 let old = self.bits[i];
                 if old | add != old {

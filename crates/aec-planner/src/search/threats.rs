@@ -112,7 +112,7 @@ impl<'a> Search<'a> {
                 })
                 .clone();
             let link = &self.residue.links[l as usize];
-            let Some(fx) = fx.filter(|fx| !fx.open_for(link.fluent.functor())) else {
+            let Some(fx) = fx.filter(|fx| !fx.open_for_term(&link.fluent)) else {
                 self.check_pair(e, l);
                 continue;
             };
@@ -149,8 +149,14 @@ impl<'a> Search<'a> {
             {
                 continue;
             }
-            let functor = self.residue.links[l as usize].fluent.functor();
-            if ground && ev.ground && ev.effects.as_ref().is_some_and(|fx| !fx.open_for(functor)) {
+            let fluent = &self.residue.links[l as usize].fluent;
+            if ground
+                && ev.ground
+                && ev
+                    .effects
+                    .as_ref()
+                    .is_some_and(|fx| !fx.open_for_term(fluent))
+            {
                 self.check_ground_pair(e, l);
             } else {
                 self.check_pair(e, l);
@@ -231,7 +237,7 @@ impl<'a> Search<'a> {
         if ev
             .effects
             .as_ref()
-            .is_some_and(|fx| !fx.open_for(link.fluent.functor()))
+            .is_some_and(|fx| !fx.open_for_term(&link.fluent))
         {
             return self.closed_threat(e, l);
         }

@@ -517,9 +517,12 @@ fn gen_world(args: &[String]) -> Result<(), String> {
     };
     world_model::world::save_world(&world, std::path::Path::new(&out))
         .map_err(|e| e.to_string())?;
+    let floors = match world.floors.len() {
+        0 | 1 => String::new(),
+        n => format!("{n} floors, "),
+    };
     eprintln!(
-        "{out}: {} floors, {} rooms, {} spaces, {} nodes, {} edges",
-        world.floors.len().max(1),
+        "{out}: {floors}{} rooms, {} spaces, {} nodes, {} edges",
         world.rooms.len(),
         world.spaces.len(),
         world.nodes.len(),

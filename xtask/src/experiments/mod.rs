@@ -97,7 +97,7 @@ pub fn reproduce(args: &[String]) -> Result<(), String> {
             seed_reps: 2,
             seeds: (1..=10).collect(),
             timeout: Duration::from_secs(10),
-            beyond_hops: vec![25, 50, 100, 200, 400, 800, 1600],
+            beyond_hops: vec![25, 50, 100, 200, 400, 800, 1600, 3200, 6400],
         }
     };
     let started = Instant::now();

@@ -311,11 +311,15 @@ fn rank_correlation(v: &[f64]) -> f64 {
 /// The least-squares slope of log(expansions) against log(nodes) over the points where
 /// `planner` found a plan (1: linear growth).
 fn loglog_slope(s: &Summary, c: &str, planner: &str) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = s
-        .get(&(c, planner))?
+    let found: Vec<&Cell> = s.get(&(c, planner))?.iter().filter(|x| x.found()).collect();
+    fitted_slope(&found, |x| x.expansions_median() as f64)
+}
+
+/// The least-squares slope of log(`value`) against log(nodes) over `cells`.
+fn fitted_slope(cells: &[&Cell], value: impl Fn(&Cell) -> f64) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = cells
         .iter()
-        .filter(|x| x.found())
-        .map(|x| ((x.nodes as f64).ln(), (x.expansions_median() as f64).ln()))
+        .map(|x| ((x.nodes as f64).ln(), value(x).ln()))
         .collect();
     if pts.len() < 2 {
         return None;
@@ -719,11 +723,17 @@ fn past_the_paper(r: &mut String, fb: &Summary, seeds: usize) {
                 Some(p) => format!("the budget first runs out at {} nodes navigated.", p.nodes),
                 None => {
                     let last = &cells[cells.len() - 1];
+                    // The last three doublings: the last four points.
+                    let tail: Vec<&Cell> = cells.iter().rev().take(4).rev().collect();
                     format!(
-                        "found every point, the last ({} nodes navigated) in {:.1} ms and {} expansions.",
+                        "found every point, the last ({} nodes navigated) in {:.1} ms and {} expansions; log–log slope over the last three doublings ({} to {} nodes navigated): expansions {}, time {}.",
                         last.nodes,
                         last.ms_median(),
-                        last.expansions_median()
+                        last.expansions_median(),
+                        tail[0].nodes,
+                        last.nodes,
+                        slope_text(fitted_slope(&tail, |x| x.expansions_median() as f64)),
+                        slope_text(fitted_slope(&tail, Cell::ms_median)),
                     )
                 }
             };

@@ -11,7 +11,9 @@
 //! - `hipawo world build|show|convert|apply|export`: world files from maps, as JSON, in
 //!   another form, with a change set applied, for other stacks (nav2's route graph).
 //! - `hipawo render --world W [--plan P.json] [--map M.yaml|--scene S.ron] --out F.svg`
-//!   draws a world and a plan's path, over the map it came from if given.
+//!   draws a world and a plan's path, over the map it came from if given; `hipawo view
+//!   --world W [--plan P.json] [--map M.yaml|--scene S.ron] --out F.html` writes the
+//!   same as a page to pan, zoom and select the plan's steps in.
 //! - `hipawo export-pddl --world W --goal G --out DIR` writes the task as flat PDDL and HDDL.
 
 use aec_planner::{Abduce, Config, Outcome, Planner, Stats};
@@ -36,6 +38,7 @@ macro_rules! out {
 mod acting;
 mod dump;
 mod inputs;
+mod pictures;
 mod plan_command;
 mod shipped;
 
@@ -81,7 +84,10 @@ enum Command {
     #[command(subcommand)]
     World(WorldCommand),
     /// Draw a world file (and a plan's path on it) as SVG.
-    Render(RenderArgs),
+    Render(pictures::RenderArgs),
+    /// Write a world (and a plan) as one self-contained HTML page: the world's levels over
+    /// its map, the plan's tree beside it; select a step to see its part of the route.
+    View(pictures::ViewArgs),
     /// Check a plan of any domain on a world: exit 0 only if every primitive is
     /// executable (motion by its geometry, the rest by the domain's L0 theory) and the
     /// goal holds at its end.
@@ -131,29 +137,6 @@ struct ValidateArgs {
     /// the plan has no `done`).
     #[arg(long)]
     changes: Option<PathBuf>,
-}
-
-#[derive(clap::Args)]
-struct RenderArgs {
-    /// The world file.
-    #[arg(long)]
-    world: PathBuf,
-    /// A change set applied to the world as it is read.
-    #[arg(long)]
-    changes: Option<PathBuf>,
-    /// A plan JSON (as `hipawo plan --format json` writes): its Goto primitives are drawn
-    /// as the robot's path from its start.
-    #[arg(long)]
-    plan: Option<PathBuf>,
-    /// Draw the world over this map (ROS map_server YAML), in the map's frame.
-    #[arg(long, conflicts_with = "scene")]
-    map: Option<PathBuf>,
-    /// Or over this obstacle scene (RON), rasterised.
-    #[arg(long)]
-    scene: Option<PathBuf>,
-    /// The SVG to write.
-    #[arg(long)]
-    out: PathBuf,
 }
 
 #[derive(Subcommand)]
@@ -321,7 +304,8 @@ fn main() -> ExitCode {
         Command::World(WorldCommand::Convert(args)) => world_convert(&args),
         Command::World(WorldCommand::Apply(args)) => world_apply(&args),
         Command::World(WorldCommand::Export(args)) => world_export(&args),
-        Command::Render(args) => render(&args),
+        Command::Render(args) => pictures::render(&args),
+        Command::View(args) => pictures::view(&args),
         Command::Validate(args) => validate(&args),
         Command::Repair(args) => acting::repair_command(&args),
         Command::Simulate(args) => acting::simulate_command(&args),
@@ -336,7 +320,7 @@ fn main() -> ExitCode {
 }
 
 /// A failure with this message.
-fn input(message: impl Into<String>) -> Failure {
+pub(crate) fn input(message: impl Into<String>) -> Failure {
     Failure::Input(message.into())
 }
 
@@ -580,24 +564,6 @@ fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {
             Ok(ExitCode::from(1))
         }
     }
-}
-
-fn render(args: &RenderArgs) -> Result<ExitCode, Failure> {
-    let world = inputs::world(Some(&args.world), args.changes.as_deref())?;
-    let path = match &args.plan {
-        Some(p) => PlanFile::load(p)?
-            .route(&world, &jah_domain::Roles::default().goto)
-            .map_err(|e| input(format!("{}: {e}", p.display())))?,
-        None => Vec::new(),
-    };
-    let grid = match (&args.map, &args.scene) {
-        (Some(m), _) => Some(world_abstraction::occupancy::load_map(m)?),
-        (None, Some(sc)) => Some(world_abstraction::scene::load_scene(sc)?),
-        (None, None) => None,
-    };
-    let svg = world_abstraction::picture::world_file_svg_over(&world, &path, grid.as_ref());
-    file_error::writing::write_atomically(&args.out, svg.as_bytes())?;
-    Ok(ExitCode::SUCCESS)
 }
 
 fn world_show(args: &ShowArgs) -> Result<ExitCode, Failure> {

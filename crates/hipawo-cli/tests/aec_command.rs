@@ -282,10 +282,11 @@ fn render_draws_a_world_and_a_plan_path() {
         .next()
         .unwrap();
     assert_eq!(points.split(' ').count(), 3, "start, n2, n3: {points}");
+    let picture = svg.split("class=\"legend\"").next().unwrap();
     assert_eq!(
-        svg.matches("<circle").count(),
+        picture.matches("<circle").count(),
         4,
-        "three nodes and the robot"
+        "three nodes and the robot (the legend aside)"
     );
     // A plan that goes to a node the world does not have.
     std::fs::write(
@@ -330,8 +331,8 @@ fn render_draws_a_world_and_a_plan_path() {
     let svg = std::fs::read_to_string(&out3).unwrap();
     assert_eq!(svg.matches("<image").count(), 1);
     // The scene (3 m) is wider than the nodes (1 m): the picture spans the scene.
-    let number = |tag: &str, name: &str| -> f64 {
-        let element = svg.split(tag).nth(1).unwrap();
+    let number = |tag: &str, k: usize, name: &str| -> f64 {
+        let element = svg.split(tag).nth(k).unwrap();
         let key = format!("{name}=\"");
         element
             .split(key.as_str())
@@ -343,11 +344,12 @@ fn render_draws_a_world_and_a_plan_path() {
             .parse()
             .unwrap()
     };
-    let width = number("<image", "width");
-    let (x1, x2) = (number("<line", "x1"), number("<line", "x2"));
+    let width = number("<image", 1, "width");
+    // Nodes n1 (0, 0) and n2 (1, 0), 1 m apart.
+    let (x1, x2) = (number("<circle", 1, "cx"), number("<circle", 2, "cx"));
     assert!(
         (width / (x2 - x1).abs() - 3.0).abs() < 0.01,
-        "{width} vs the 1 m edge {x1}..{x2}"
+        "{width} vs the 1 m between n1 and n2 {x1}..{x2}"
     );
     // A map that is not there: exit 2, no picture.
     let out4 = dir.join("r4.svg");

@@ -1,12 +1,16 @@
 //! Pictures of a world model as SVG: the occupancy map (embedded as a PNG), the GVD
-//! skeleton, and the navigation graph.
+//! skeleton, and the navigation graph; a world file at one of its levels, with a plan's
+//! route on top ([`WorldPicture`], in `world_file`).
 
 use crate::gvd::CellSet;
 use crate::occupancy::OccupancyGrid;
 use crate::topology::{NodeGraph, NodeKind};
 use base64::Engine as _;
-use quick_xml::escape::escape;
 use std::fmt::Write as _;
+
+mod world_file;
+
+pub use world_file::{Level, Mark, WorldPicture, map_image};
 
 /// The map as a PNG: free cells white, occupied black, unknown grey; image row 0 at the top.
 pub fn map_png(grid: &OccupancyGrid) -> Vec<u8> {
@@ -92,7 +96,7 @@ fn svg_over_map(grid: &OccupancyGrid) -> String {
 }
 
 /// Colours of spaces, by index.
-const PALETTE: [&str; 10] = [
+pub(crate) const PALETTE: [&str; 10] = [
     "#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#46f0f0", "#f032e6", "#bcf60c",
     "#008080", "#9a6324",
 ];
@@ -200,155 +204,8 @@ pub fn world_svg(grid: &OccupancyGrid, built: &crate::build::BuiltWorld) -> Stri
     s
 }
 
-/// An SVG of a world file alone (no map): edges, nodes coloured by space with their names,
-/// entry nodes ringed, objects, the robot's start and heading, and — if given — a path
-/// through nodes (by index), drawn on top.
-pub fn world_file_svg(world: &world_model::world::CheckedWorld, path: &[usize]) -> String {
-    world_file_svg_over(world, path, None)
-}
-
-/// The same picture over an occupancy map (drawn in the world's frame: the map's origin
-/// and resolution place it; a map's yaw is not drawn).
-pub fn world_file_svg_over(
-    world: &world_model::world::CheckedWorld,
-    path: &[usize],
-    map: Option<&OccupancyGrid>,
-) -> String {
-    let w = world.world();
-    let frame = Frame::around(w, map);
-    let (width, height) = (frame.width, frame.height);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.1} {height:.1}" font-family="sans-serif" font-size="10">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    if let Some(g) = map {
-        frame.draw_map(&mut s, g);
-    }
-    let at = |i: usize| frame.point(w.nodes[i].x, w.nodes[i].y);
-    let _ = write!(s, r##"<g stroke="#999" stroke-width="1.5">"##);
-    for (a, b) in &w.edges {
-        let (ia, ib) = (
-            world.node(a).expect("checked"),
-            world.node(b).expect("checked"),
-        );
-        let ((ax, ay), (bx, by)) = (at(ia), at(ib));
-        let _ = write!(
-            s,
-            r#"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}"/>"#
-        );
-    }
-    let _ = writeln!(s, "</g>");
-    if path.len() > 1 {
-        let points: Vec<String> = path
-            .iter()
-            .map(|&i| {
-                let (x, y) = at(i);
-                format!("{x:.1},{y:.1}")
-            })
-            .collect();
-        let _ = writeln!(
-            s,
-            r##"<polyline class="plan" fill="none" stroke="#d62728" stroke-width="4" stroke-opacity="0.7" stroke-linejoin="round" points="{}"/>"##,
-            points.join(" ")
-        );
-    }
-    draw_nodes(&mut s, world, &frame);
-    for o in &w.objects {
-        let (x, y) = at(world.node(&o.node).expect("checked"));
-        let _ = write!(
-            s,
-            r##"<path d="M{:.1} {:.1}l6 6l-6 6l-6 -6z" fill="#ffbf00" stroke="black"/><text x="{:.1}" y="{:.1}" font-weight="bold">{}</text>"##,
-            x,
-            y - 18.0,
-            x + 8.0,
-            y - 10.0,
-            escape(&o.name)
-        );
-    }
-    let (rx, ry) = at(world.node(&w.robot.node).expect("checked"));
-    let (hs, hc) = w.robot.heading.to_radians().sin_cos();
-    let _ = writeln!(
-        s,
-        r#"<line x1="{rx:.1}" y1="{ry:.1}" x2="{:.1}" y2="{:.1}" stroke="black" stroke-width="3"/><circle cx="{rx:.1}" cy="{ry:.1}" r="8" fill="none" stroke="black" stroke-width="2"/>"#,
-        rx + 20.0 * hc,
-        ry - 20.0 * hs
-    );
-    let _ = writeln!(s, "</svg>");
-    s
-}
-
-/// The picture's frame: the world's nodes and the map (when drawn under them), at most
-/// 1000 pixels across and 100 pixels a metre, with a margin.
-struct Frame {
-    x0: f64,
-    y0: f64,
-    scale: f64,
-    margin: f64,
-    width: f64,
-    height: f64,
-}
-
-impl Frame {
-    fn around(w: &world_model::world::World, map: Option<&OccupancyGrid>) -> Frame {
-        let (mut x0, mut y0, mut x1, mut y1) = (
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for n in &w.nodes {
-            x0 = x0.min(n.x);
-            y0 = y0.min(n.y);
-            x1 = x1.max(n.x);
-            y1 = y1.max(n.y);
-        }
-        if let Some((mx0, my0, mx1, my1)) = map.map(map_extent) {
-            x0 = x0.min(mx0);
-            y0 = y0.min(my0);
-            x1 = x1.max(mx1);
-            y1 = y1.max(my1);
-        }
-        let span = (x1 - x0).max(y1 - y0).max(1.0);
-        let scale = (1000.0 / span).min(100.0);
-        let margin = 40.0;
-        Frame {
-            x0,
-            y0,
-            scale,
-            margin,
-            width: (x1 - x0) * scale + 2.0 * margin,
-            height: (y1 - y0) * scale + 2.0 * margin,
-        }
-    }
-
-    /// The picture's coordinates of a point, metres.
-    fn point(&self, x: f64, y: f64) -> (f64, f64) {
-        (
-            self.margin + (x - self.x0) * self.scale,
-            self.height - self.margin - (y - self.y0) * self.scale,
-        )
-    }
-
-    /// The map as an embedded PNG, faded.
-    fn draw_map(&self, s: &mut String, g: &OccupancyGrid) {
-        let (mx0, _, mx1, my1) = map_extent(g);
-        let png = base64::engine::general_purpose::STANDARD.encode(map_png(g));
-        let (ix, iy) = self.point(mx0, my1);
-        let (iw, ih) = (
-            (mx1 - mx0) * self.scale,
-            g.height() as f64 * g.resolution * self.scale,
-        );
-        let _ = writeln!(
-            s,
-            r#"<image x="{ix:.1}" y="{iy:.1}" width="{iw:.1}" height="{ih:.1}" opacity="0.6" preserveAspectRatio="none" image-rendering="pixelated" href="data:image/png;base64,{png}"/>"#
-        );
-    }
-}
-
 /// The map's extent, metres: lower left and upper right corners.
-fn map_extent(g: &OccupancyGrid) -> (f64, f64, f64, f64) {
+pub(crate) fn map_extent(g: &OccupancyGrid) -> (f64, f64, f64, f64) {
     let (ox, oy) = (g.origin[0], g.origin[1]);
     (
         ox,
@@ -356,27 +213,4 @@ fn map_extent(g: &OccupancyGrid) -> (f64, f64, f64, f64) {
         ox + g.width() as f64 * g.resolution,
         oy + g.height() as f64 * g.resolution,
     )
-}
-
-/// Every node, coloured by its space and ringed when it is an entry node, with its name.
-fn draw_nodes(s: &mut String, world: &world_model::world::CheckedWorld, frame: &Frame) {
-    for (i, n) in world.world().nodes.iter().enumerate() {
-        let space = world.space(&n.space).unwrap_or(0);
-        let (x, y) = frame.point(n.x, n.y);
-        let stroke = if world.is_entry(i) {
-            r#" stroke="black" stroke-width="2""#
-        } else {
-            ""
-        };
-        let _ = write!(
-            s,
-            r#"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="{}"{stroke}><title>{} ({})</title></circle><text x="{:.1}" y="{:.1}">{}</text>"#,
-            PALETTE[space % PALETTE.len()],
-            escape(&n.name),
-            escape(&n.space),
-            x + 6.0,
-            y - 6.0,
-            escape(&n.name)
-        );
-    }
 }

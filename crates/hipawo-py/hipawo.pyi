@@ -65,6 +65,14 @@ class World:
         timeout_ms: int = 10000,
     ) -> Plan:
         """The plan repaired after its first `done` primitives when `changes` became true."""
+    def view(
+        self,
+        plan: Optional[Plan] = None,
+        map_yaml: Optional[str] = None,
+        out: Optional[str] = None,
+    ) -> str:
+        """The viewer's page of this world (and of `plan`, over the map if given): one
+        self-contained HTML file, as `hipawo view` writes it; written to `out` if given."""
     def to_dict(self) -> dict[str, Any]: ...
     def save(self, path: str) -> None: ...
 

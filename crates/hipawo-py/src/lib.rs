@@ -309,6 +309,34 @@ impl World {
         })
     }
 
+    /// The viewer's page of this world (and of `plan`, over the map `map_yaml` if given):
+    /// one self-contained HTML file, as `hipawo view` writes it. Written to `out` if
+    /// given; the page's text is returned either way.
+    #[pyo3(signature = (plan = None, map_yaml = None, out = None))]
+    fn view(&self, plan: Option<&Plan>, map_yaml: Option<&str>, out: Option<&str>) -> PyResult<String> {
+        use world_abstraction::picture::map_image;
+        let grid = map_yaml
+            .map(|m| world_abstraction::occupancy::load_map(Path::new(m)))
+            .transpose()
+            .map_err(file_error)?;
+        let map = grid.as_ref().map(map_image).map(|(png, origin, size)| {
+            hipawo_refine::viewer::MapImage { png, origin, size }
+        });
+        let goto = jah_domain::Roles::default().goto;
+        let html = hipawo_refine::viewer::view_html(
+            &self.world,
+            plan.map(|p| &p.file),
+            map.as_ref(),
+            &goto,
+        )
+        .map_err(request_error)?;
+        if let Some(out) = out {
+            file_error::writing::write_atomically(Path::new(out), html.as_bytes())
+                .map_err(file_error)?;
+        }
+        Ok(html)
+    }
+
     /// The world file's content as a dict (the fields of the RON form).
     fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let text = serde_json::to_string(self.world.world()).expect("a world serializes");

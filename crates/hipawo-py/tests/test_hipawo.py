@@ -111,3 +111,19 @@ def test_planning_releases_the_interpreter():
     for t in threads:
         t.join()
     assert results == ["found"] * 4
+
+
+def test_the_viewer_page_as_the_command_writes_it(tmp_path):
+    world = hipawo.build_world(HOUSE)
+    far = world.to_dict()["nodes"][-1]["name"]
+    plan = world.plan(f"At({far})")
+    out = tmp_path / "view.html"
+    html = world.view(plan, map_yaml=HOUSE, out=str(out))
+    assert out.read_text() == html
+    start = html.index('<script type="application/json" id="data">')
+    body = html[html.index(">", start) + 1:html.index("</script>", start)]
+    data = json.loads(body)
+    assert len(data["nodes"]["name"]) == world.node_count
+    assert data["map"]["png"] and data["plan"]["primitives"][-1].startswith(f"Goto({far}")
+    with pytest.raises(hipawo.InputError, match="nomap.yaml"):
+        world.view(map_yaml=str(tmp_path / "nomap.yaml"))

@@ -9,7 +9,9 @@
 //! [`validation`] checks a plan of any domain on a world; [`repair`] carries a begun plan
 //! on when the world changes, refining again only the sub-trees the change breaks.
 //! [`pddl`] writes the same task as flat PDDL for other planners, [`hddl`] as HDDL (the
-//! world's hierarchy as compound tasks) for HTN planners.
+//! world's hierarchy as compound tasks) for HTN planners. [`executors`] writes plans for
+//! behaviour-tree executors and nav2; [`viewer`] writes a world and a plan as one
+//! self-contained HTML page.
 //!
 //! ```
 //! use hipawo_refine::{Limits, PlannerKind, Status, parse_goal, plan};
@@ -86,6 +88,7 @@ pub mod state;
 pub mod subproblem;
 pub mod tree;
 pub mod validation;
+pub mod viewer;
 
 pub use goal::{Goal, GoalError, parse_goal};
 pub use plan_file::PlanFile;

@@ -551,6 +551,21 @@ impl PlanFile {
         Ok(path)
     }
 
+    /// The node the robot is at after each primitive, by [`Self::route`]: the node of the
+    /// last motion primitive `goto` up to it (the start before the first).
+    pub fn positions(&self, world: &CheckedWorld, goto: &str) -> Result<Vec<usize>, String> {
+        let route = self.route(world, goto)?;
+        let mut k = 0;
+        Ok(self
+            .primitives
+            .iter()
+            .map(|p| {
+                k += usize::from(p.action == goto);
+                route[k]
+            })
+            .collect())
+    }
+
     /// The JSON text, pretty-printed.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a plan file serializes")

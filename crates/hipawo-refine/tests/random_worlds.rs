@@ -226,3 +226,30 @@ fn buildings_of_floors_plan_valid_and_near_shortest_with_four_levels() {
         ratios[ratios.len() - 1]
     );
 }
+
+#[test]
+fn every_family_of_buildings_plans_valid_and_near_shortest() {
+    use world_model::synthetic::{Family, family_building};
+    let h = domain();
+    let mut ratios = Vec::new();
+    for family in Family::ALL {
+        for seed in 1..=4u64 {
+            let nodes = if seed == 4 { 1_600 } else { 400 };
+            let world = check_world(family_building(family, nodes, seed), "generated").unwrap();
+            let d = shortest_from_start(&world);
+            let cup = world.node(&world.world().objects[0].node).unwrap();
+            let model = WorldModel::new(world.clone());
+            let goal = parse_goal("Reported(cup)", &model).unwrap();
+            let r = plan(&h, &model, &goal, PlannerKind::Hipawo, &Limits::default()).unwrap();
+            ratios.push(round_trip_ratio(&h, &model, &r, d[cup], seed));
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    eprintln!(
+        "{} buildings of every family: distance / shortest median {median:.4}, max {:.4}",
+        ratios.len(),
+        ratios[ratios.len() - 1]
+    );
+    assert!(median <= 1.02, "median {median}");
+}

@@ -8,6 +8,7 @@
 //!   and compound; prints a Markdown table of deterministic resolution steps beside the
 //!   median wall time, and the growth per room compared with formula (8).
 //! - `cargo xtask world-pictures [--out DIR]`: the GVD and node graph of each shared map,
+//!   its world at each level and a plan on it as `hipawo render` draws them,
 //!   and the world `hipawo world build` makes of it, as SVG (default `docs/images/`), with
 //!   a line of figures per map.
 //! - `cargo xtask graph-quality [--shortcut-length M]`: the node graph of every shared map (furnished or not)
@@ -323,12 +324,86 @@ fn world_pictures(out: &std::path::Path) -> Result<(), String> {
                 picture::world_svg(&grid, &built),
             ),
         ] {
-            let path = out.join(file);
-            let tmp = path.with_extension("svg.tmp");
-            std::fs::write(&tmp, svg).map_err(|e| format!("{}: {e}", tmp.display()))?;
-            std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+            write_picture(&out.join(file), &svg)?;
+        }
+        level_pictures(name, &grid, &built, out)?;
+    }
+    Ok(())
+}
+
+fn write_picture(path: &std::path::Path, svg: &str) -> Result<(), String> {
+    let tmp = path.with_extension("svg.tmp");
+    std::fs::write(&tmp, svg).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The built world of map `name` as `hipawo render` draws it at each level
+/// (`levels-NAME-LEVEL.svg`), and with a plan on it: the navigation domain's `At` the node
+/// farthest from the start along the graph (`plan-NAME.svg`).
+fn level_pictures(
+    name: &str,
+    grid: &world_abstraction::occupancy::OccupancyGrid,
+    built: &world_abstraction::build::BuiltWorld,
+    out: &std::path::Path,
+) -> Result<(), String> {
+    use world_abstraction::picture::{Level, WorldPicture};
+    let world =
+        world_model::world::check_world(built.world.clone(), name).map_err(|e| e.to_string())?;
+    let mut picture = WorldPicture::new(&world);
+    picture.map = Some(grid);
+    for (level, file) in [
+        (Level::Rooms, "rooms"),
+        (Level::Spaces, "spaces"),
+        (Level::Nodes, "nodes"),
+    ] {
+        picture.level = level;
+        write_picture(
+            &out.join(format!("levels-{name}-{file}.svg")),
+            &picture.svg(),
+        )?;
+    }
+    // The goal: the reachable node with the most edges between it and the start.
+    let start = world.robot_node as usize;
+    let mut hops = vec![usize::MAX; world.adjacency.len()];
+    hops[start] = 0;
+    let mut queue = std::collections::VecDeque::from([start]);
+    while let Some(a) = queue.pop_front() {
+        for &b in &world.adjacency[a] {
+            if hops[b] == usize::MAX {
+                hops[b] = hops[a] + 1;
+                queue.push_back(b);
+            }
         }
     }
+    let far = (0..hops.len())
+        .filter(|&i| hops[i] != usize::MAX)
+        .max_by_key(|&i| hops[i])
+        .unwrap_or(start);
+    let h =
+        jah_domain::load_hierarchy(&hipawo_benches::experiments::repo().join("domains/navigation"))
+            .map_err(|e| e.to_string())?;
+    let model = jah_domain::WorldModel::new(world.clone());
+    let goal = hipawo_refine::parse_goal(&format!("At({})", world.world().nodes[far].name), &model)
+        .map_err(|e| e.to_string())?;
+    let report = hipawo_refine::plan(
+        &h,
+        &model,
+        &goal,
+        hipawo_refine::PlannerKind::Hipawo,
+        &hipawo_refine::Limits::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    let plan = hipawo_refine::plan_file::PlanFile::of_report(&report, "navigation");
+    let goto = jah_domain::Roles::default().goto;
+    picture.level = Level::Rooms;
+    picture.route = plan.route(&world, &goto)?;
+    write_picture(&out.join(format!("plan-{name}.svg")), &picture.svg())?;
+    eprintln!(
+        "{name}: At({}) planned, {} primitives, {} status",
+        world.world().nodes[far].name,
+        plan.primitives.len(),
+        plan.status
+    );
     Ok(())
 }
 

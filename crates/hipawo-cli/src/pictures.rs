@@ -22,16 +22,18 @@ pub(crate) enum LevelArg {
     Nodes,
 }
 
+/// What a picture shows: the world, a plan on it, the map under it.
 #[derive(clap::Args)]
-pub(crate) struct RenderArgs {
+pub(crate) struct Shown {
     /// The world file.
     #[arg(long)]
     world: PathBuf,
     /// A change set applied to the world as it is read.
     #[arg(long)]
     changes: Option<PathBuf>,
-    /// A plan JSON (as `hipawo plan --format json` writes): its route is drawn on top,
-    /// from its start, with its goal sites and every `RecgObject` and `Speak` marked.
+    /// A plan JSON (as `hipawo plan --format json` writes): its route is drawn on top, from
+    /// its start, with its goal sites and every `RecgObject` and `Speak` marked (and in
+    /// `view`, its tree beside the picture).
     #[arg(long)]
     plan: Option<PathBuf>,
     /// Draw the world over this map (ROS map_server YAML), in the map's frame.
@@ -40,6 +42,12 @@ pub(crate) struct RenderArgs {
     /// Or over this obstacle scene (RON), rasterised.
     #[arg(long)]
     scene: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub(crate) struct RenderArgs {
+    #[command(flatten)]
+    shown: Shown,
     /// The level of the abstraction to draw.
     #[arg(long, value_enum, default_value = "nodes")]
     level: LevelArg,
@@ -50,22 +58,8 @@ pub(crate) struct RenderArgs {
 
 #[derive(clap::Args)]
 pub(crate) struct ViewArgs {
-    /// The world file.
-    #[arg(long)]
-    world: PathBuf,
-    /// A change set applied to the world as it is read.
-    #[arg(long)]
-    changes: Option<PathBuf>,
-    /// A plan JSON (as `hipawo plan --format json` writes): its tree beside the picture,
-    /// its route on it.
-    #[arg(long)]
-    plan: Option<PathBuf>,
-    /// Draw the world over this map (ROS map_server YAML), in the map's frame.
-    #[arg(long, conflicts_with = "scene")]
-    map: Option<PathBuf>,
-    /// Or over this obstacle scene (RON), rasterised.
-    #[arg(long)]
-    scene: Option<PathBuf>,
+    #[command(flatten)]
+    shown: Shown,
     /// The HTML file to write.
     #[arg(long)]
     out: PathBuf,
@@ -77,14 +71,11 @@ fn goto() -> String {
 }
 
 /// The world, the plan if given, and the map or scene if given.
-fn read(
-    world: &std::path::Path,
-    changes: Option<&std::path::Path>,
-    plan: Option<&std::path::Path>,
-    (map, scene): (Option<&std::path::Path>, Option<&std::path::Path>),
-) -> Result<(CheckedWorld, Option<PlanFile>, Option<OccupancyGrid>), Failure> {
-    let world = inputs::world(Some(world), changes)?;
-    let plan = plan
+fn read(shown: &Shown) -> Result<(CheckedWorld, Option<PlanFile>, Option<OccupancyGrid>), Failure> {
+    let world = inputs::world(Some(&shown.world), shown.changes.as_deref())?;
+    let plan = shown
+        .plan
+        .as_deref()
         .map(|p| {
             let plan = PlanFile::load(p)?;
             // A plan whose moves the world lacks is named here, with the file.
@@ -93,7 +84,7 @@ fn read(
             Ok::<_, Failure>(plan)
         })
         .transpose()?;
-    let grid = match (map, scene) {
+    let grid = match (&shown.map, &shown.scene) {
         (Some(m), _) => Some(world_abstraction::occupancy::load_map(m)?),
         (None, Some(sc)) => Some(world_abstraction::scene::load_scene(sc)?),
         (None, None) => None,
@@ -102,12 +93,7 @@ fn read(
 }
 
 pub(crate) fn render(args: &RenderArgs) -> Result<ExitCode, Failure> {
-    let (world, plan, grid) = read(
-        &args.world,
-        args.changes.as_deref(),
-        args.plan.as_deref(),
-        (args.map.as_deref(), args.scene.as_deref()),
-    )?;
+    let (world, plan, grid) = read(&args.shown)?;
     let goto = goto();
     let mut picture = WorldPicture::new(&world);
     picture.level = match args.level {
@@ -136,12 +122,7 @@ pub(crate) fn render(args: &RenderArgs) -> Result<ExitCode, Failure> {
 }
 
 pub(crate) fn view(args: &ViewArgs) -> Result<ExitCode, Failure> {
-    let (world, plan, grid) = read(
-        &args.world,
-        args.changes.as_deref(),
-        args.plan.as_deref(),
-        (args.map.as_deref(), args.scene.as_deref()),
-    )?;
+    let (world, plan, grid) = read(&args.shown)?;
     let map = grid.as_ref().map(world_abstraction::picture::map_image);
     let map = map.map(|(png, origin, size)| hipawo_refine::viewer::MapImage { png, origin, size });
     let html = hipawo_refine::viewer::view_html(&world, plan.as_ref(), map.as_ref(), &goto())

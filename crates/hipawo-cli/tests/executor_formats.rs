@@ -4,22 +4,12 @@
 
 mod common;
 
-use common::{hipawo, repo};
+use common::{hipawo, repo, stdout};
 
 use serde::Deserialize;
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::process::Command;
-
-fn stdout(args: &[&str]) -> String {
-    let out = hipawo(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
 
 /// A world whose names need escaping in XML, YAML and DOT.
 const AWKWARD: &str = r#"(

@@ -4,19 +4,10 @@
 
 mod common;
 
-use common::{hipawo, repo};
+use common::{hipawo, repo, stdout as ok};
 use serde_json::Value;
 
-fn ok(args: &[&str]) -> String {
-    let out = hipawo(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
+/// A file of this test binary's own in the temporary folder.
 fn temp(name: &str) -> String {
     std::env::temp_dir()
         .join(format!("hipawo-pictures-{}-{name}", std::process::id()))

@@ -14,6 +14,17 @@ pub fn hipawo(args: &[&str]) -> Output {
         .expect("runs")
 }
 
+/// What `hipawo` printed to stdout for `args`; the run must succeed.
+pub fn stdout(args: &[&str]) -> String {
+    let out = hipawo(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
 /// The path of `rel` in the repository.
 pub fn repo(rel: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))

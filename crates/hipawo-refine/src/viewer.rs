@@ -38,8 +38,9 @@ pub fn view_html(
     goto: &str,
 ) -> Result<String, String> {
     let data = view_data(world, plan, map, goto)?;
-    // The data sits in a script element: "</" would end it early.
-    let text = data.to_string().replace("</", "<\\/");
+    // The data sits in a script element, where `</script>` or `<!--` in a name would
+    // end or change it: every `<` (only ever inside a JSON string) as its escape.
+    let text = data.to_string().replace('<', "\\u003c");
     Ok(PAGE.replace("/*DATA*/", &text))
 }
 

@@ -52,17 +52,11 @@ fn view_data(
     goto: &str,
 ) -> Result<Value, String> {
     let w = world.world();
-    let mut edges = Vec::with_capacity(2 * w.edges.len());
-    for (a, next) in world.adjacency.iter().enumerate() {
-        for &b in next.iter().filter(|&&b| b > a) {
-            edges.push(a as u32);
-            edges.push(b as u32);
-        }
-    }
-    let entry: Vec<u32> = (0..w.nodes.len())
-        .filter(|&i| world.is_entry(i))
-        .map(|i| i as u32)
+    let edges: Vec<u32> = world
+        .node_pairs()
+        .flat_map(|(a, b)| [a as u32, b as u32])
         .collect();
+    let entry = world.entry_nodes();
     let round = |v: f64| (v * 1000.0).round() / 1000.0;
     let map = map.map(|m| {
         use base64::Engine as _;

@@ -246,6 +246,14 @@ impl CheckedWorld {
         self.adjacency[i].iter().any(|&j| self.node_space[j] != s)
     }
 
+    /// Each edge once, as its nodes' indices (the lower first), in node order.
+    pub fn node_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.adjacency
+            .iter()
+            .enumerate()
+            .flat_map(|(a, next)| next.iter().filter(move |&&b| b > a).map(move |&b| (a, b)))
+    }
+
     /// The entry nodes, in node order.
     pub fn entry_nodes(&self) -> Vec<usize> {
         (0..self.read.nodes.len())

@@ -102,16 +102,14 @@ impl<'a> WorldPicture<'a> {
     /// The edges by kind: inside a space, between spaces of a room, between rooms (doors).
     fn edges(&self) -> [Vec<(usize, usize)>; 3] {
         let (world, mut kinds) = (self.world, [Vec::new(), Vec::new(), Vec::new()]);
-        for (a, next) in world.adjacency.iter().enumerate() {
-            for &b in next.iter().filter(|&&b| b > a) {
-                let (sa, sb) = (world.node_space[a], world.node_space[b]);
-                let kind = if world.space_room[sa as usize] != world.space_room[sb as usize] {
-                    2
-                } else {
-                    usize::from(sa != sb)
-                };
-                kinds[kind].push((a, b));
-            }
+        for (a, b) in world.node_pairs() {
+            let (sa, sb) = (world.node_space[a], world.node_space[b]);
+            let kind = if world.space_room[sa as usize] != world.space_room[sb as usize] {
+                2
+            } else {
+                usize::from(sa != sb)
+            };
+            kinds[kind].push((a, b));
         }
         kinds
     }
@@ -436,10 +434,7 @@ impl Sizes {
     fn of(world: &CheckedWorld, frame: &Frame) -> Sizes {
         let w = world.world();
         let mut lengths: Vec<f64> = world
-            .adjacency
-            .iter()
-            .enumerate()
-            .flat_map(|(a, next)| next.iter().filter(move |&&b| b > a).map(move |&b| (a, b)))
+            .node_pairs()
             .map(|(a, b)| (w.nodes[a].x - w.nodes[b].x).hypot(w.nodes[a].y - w.nodes[b].y))
             .collect();
         lengths.sort_by(f64::total_cmp);

@@ -9,6 +9,7 @@
 //! its number of nodes.
 
 use crate::world::{Floor, Node, Object, Robot, Space, World};
+use sketch::find;
 
 mod corridors;
 mod family;
@@ -86,6 +87,14 @@ impl SplitMix64 {
     pub fn unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
+    /// Shuffles `items` (Fisher–Yates, from the last item down).
+    pub fn shuffle<T>(&mut self, items: &mut [T]) {
+        for i in (1..items.len()).rev() {
+            let j = self.below(i + 1);
+            items.swap(i, j);
+        }
+    }
+
     /// Uniform in 0..n (n > 0).
     pub fn below(&mut self, n: usize) -> usize {
         (self.next_u64() % n as u64) as usize
@@ -271,18 +280,8 @@ impl Plan<'_> {
                 walls.push((r, r + rx, false));
             }
         }
-        for i in (1..walls.len()).rev() {
-            let j = rng.below(i + 1);
-            walls.swap(i, j);
-        }
+        rng.shuffle(&mut walls);
         let mut parent: Vec<usize> = (0..rx * ry).collect();
-        fn find(parent: &mut [usize], mut a: usize) -> usize {
-            while parent[a] != a {
-                parent[a] = parent[parent[a]];
-                a = parent[a];
-            }
-            a
-        }
         let mut isolated = vec![false; rx * ry];
         for _ in 0..p.isolated_rooms.min(rx * ry) {
             isolated[rng.below(rx * ry)] = true;

@@ -84,26 +84,11 @@ impl Sketch {
         &mut self,
         space: usize,
         origin: (f64, f64),
-        (nx, ny): (usize, usize),
+        size: (usize, usize),
         spacing: f64,
         jitter: f64,
     ) -> Vec<usize> {
-        let mut ids = Vec::with_capacity(nx * ny);
-        for j in 0..ny {
-            for i in 0..nx {
-                let x = origin.0 + i as f64 * spacing + (self.rng.unit() * 2.0 - 1.0) * jitter;
-                let y = origin.1 + j as f64 * spacing + (self.rng.unit() * 2.0 - 1.0) * jitter;
-                let id = self.node(space, x, y);
-                if i > 0 {
-                    self.edge(ids[j * nx + i - 1], id, true);
-                }
-                if j > 0 {
-                    self.edge(ids[(j - 1) * nx + i], id, true);
-                }
-                ids.push(id);
-            }
-        }
-        ids
+        self.grid(origin, size, spacing, jitter, |_, _| space)
     }
 
     /// Room `room` as blocks: `bx × by` spaces of `w × h` lattice nodes each, `spacing`
@@ -119,21 +104,36 @@ impl Sketch {
         spacing: f64,
         jitter: f64,
     ) -> Vec<usize> {
-        let (nx, ny) = (bx * w, by * h);
         let spaces: Vec<usize> = (0..bx * by).map(|_| self.space(room)).collect();
+        let size = (bx * w, by * h);
+        self.grid(origin, size, spacing, jitter, |i, j| {
+            spaces[(j / h) * bx + i / w]
+        })
+    }
+
+    /// A jittered lattice of `nx × ny` nodes, node `(i, j)` in space `space_of(i, j)`,
+    /// every lattice neighbour joined (an inner edge when both are in one space); the node
+    /// indices row by row.
+    fn grid(
+        &mut self,
+        origin: (f64, f64),
+        (nx, ny): (usize, usize),
+        spacing: f64,
+        jitter: f64,
+        space_of: impl Fn(usize, usize) -> usize,
+    ) -> Vec<usize> {
         let mut ids = Vec::with_capacity(nx * ny);
-        let block = |i: usize, j: usize| (j / h) * bx + i / w;
         for j in 0..ny {
             for i in 0..nx {
                 let x = origin.0 + i as f64 * spacing + (self.rng.unit() * 2.0 - 1.0) * jitter;
                 let y = origin.1 + j as f64 * spacing + (self.rng.unit() * 2.0 - 1.0) * jitter;
-                let id = self.node(spaces[block(i, j)], x, y);
+                let id = self.node(space_of(i, j), x, y);
                 if i > 0 {
-                    let inner = block(i - 1, j) == block(i, j);
+                    let inner = space_of(i - 1, j) == space_of(i, j);
                     self.edge(ids[j * nx + i - 1], id, inner);
                 }
                 if j > 0 {
-                    let inner = block(i, j - 1) == block(i, j);
+                    let inner = space_of(i, j - 1) == space_of(i, j);
                     self.edge(ids[(j - 1) * nx + i], id, inner);
                 }
                 ids.push(id);
@@ -169,10 +169,7 @@ impl Sketch {
     /// others are dropped with the probability that removes `share` of all of them.
     pub(crate) fn drop_inner_edges(&mut self, share: f64) {
         let mut order: Vec<usize> = (0..self.edges.len()).filter(|&e| self.edges[e].2).collect();
-        for i in (1..order.len()).rev() {
-            let j = self.rng.below(i + 1);
-            order.swap(i, j);
-        }
+        self.rng.shuffle(&mut order);
         let mut parent: Vec<usize> = (0..self.nodes.len()).collect();
         let mut spare = Vec::new();
         for e in order.iter().copied() {

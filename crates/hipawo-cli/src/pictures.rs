@@ -70,8 +70,16 @@ fn goto() -> String {
     jah_domain::Roles::default().goto
 }
 
-/// The world, the plan if given, and the map or scene if given.
-fn read(shown: &Shown) -> Result<(CheckedWorld, Option<PlanFile>, Option<OccupancyGrid>), Failure> {
+/// What a picture draws: the world, the plan if given with its route, and the map or
+/// scene if given.
+type Read = (
+    CheckedWorld,
+    Option<(PlanFile, Vec<usize>)>,
+    Option<OccupancyGrid>,
+);
+
+/// The world, the plan if given with its route, and the map or scene if given.
+fn read(shown: &Shown) -> Result<Read, Failure> {
     let world = inputs::world(Some(&shown.world), shown.changes.as_deref())?;
     let plan = shown
         .plan
@@ -79,9 +87,10 @@ fn read(shown: &Shown) -> Result<(CheckedWorld, Option<PlanFile>, Option<Occupan
         .map(|p| {
             let plan = PlanFile::load(p)?;
             // A plan whose moves the world lacks is named here, with the file.
-            plan.route(&world, &goto())
+            let route = plan
+                .route(&world, &goto())
                 .map_err(|e| input(format!("{}: {e}", p.display())))?;
-            Ok::<_, Failure>(plan)
+            Ok::<_, Failure>((plan, route))
         })
         .transpose()?;
     let grid = match (&shown.map, &shown.scene) {
@@ -102,9 +111,9 @@ pub(crate) fn render(args: &RenderArgs) -> Result<ExitCode, Failure> {
         LevelArg::Nodes => Level::Nodes,
     };
     picture.map = grid.as_ref();
-    if let Some(plan) = &plan {
-        picture.route = plan.route(&world, &goto).map_err(input)?;
-        let at = plan.positions(&world, &goto).map_err(input)?;
+    if let Some((plan, route)) = plan {
+        let at = plan.positions(&route, &goto);
+        picture.route = route;
         picture.marks = plan
             .primitives
             .iter()
@@ -125,8 +134,9 @@ pub(crate) fn view(args: &ViewArgs) -> Result<ExitCode, Failure> {
     let (world, plan, grid) = read(&args.shown)?;
     let map = grid.as_ref().map(world_abstraction::picture::map_image);
     let map = map.map(|(png, origin, size)| hipawo_refine::viewer::MapImage { png, origin, size });
-    let html = hipawo_refine::viewer::view_html(&world, plan.as_ref(), map.as_ref(), &goto())
-        .map_err(input)?;
+    let plan = plan.as_ref().map(|(p, _)| p);
+    let html =
+        hipawo_refine::viewer::view_html(&world, plan, map.as_ref(), &goto()).map_err(input)?;
     file_error::writing::write_atomically(&args.out, html.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }

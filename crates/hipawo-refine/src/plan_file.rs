@@ -551,19 +551,18 @@ impl PlanFile {
         Ok(path)
     }
 
-    /// The node the robot is at after each primitive, by [`Self::route`]: the node of the
-    /// last motion primitive `goto` up to it (the start before the first).
-    pub fn positions(&self, world: &CheckedWorld, goto: &str) -> Result<Vec<usize>, String> {
-        let route = self.route(world, goto)?;
+    /// The node the robot is at after each primitive, on its `route` (as [`Self::route`]
+    /// gives it): the node of the last motion primitive `goto` up to it (the start before
+    /// the first).
+    pub fn positions(&self, route: &[usize], goto: &str) -> Vec<usize> {
         let mut k = 0;
-        Ok(self
-            .primitives
+        self.primitives
             .iter()
             .map(|p| {
                 k += usize::from(p.action == goto);
                 route[k]
             })
-            .collect())
+            .collect()
     }
 
     /// The JSON text, pretty-printed.

@@ -89,8 +89,8 @@ fn view_data(
 /// The plan as the page shows it: its primitives, the node the robot is at after each
 /// (`at`, from the start `start`), and its tree with each step's range of primitives.
 fn plan_data(world: &CheckedWorld, plan: &PlanFile, goto: &str) -> Result<Value, String> {
-    let start = plan.route(world, goto)?[0];
-    let at = plan.positions(world, goto)?;
+    let route = plan.route(world, goto)?;
+    let (start, at) = (route[0], plan.positions(&route, goto));
     let texts: Vec<String> = plan
         .primitives
         .iter()

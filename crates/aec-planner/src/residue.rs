@@ -40,23 +40,52 @@ pub struct Event {
     pub term_id: u32,
     /// Once ground: the fluents it terminates and initiates, computed once.
     pub effects: Option<Rc<GroundEffects>>,
-    /// Once ground with effects that are not open: the [`id_mask`]s of the fluents it
-    /// terminates and initiates; else every bit set (any link may be threatened).
+    /// Once ground: the [`id_mask`]s of the fluents it terminates and initiates (of the
+    /// effects it knows: see `open_names`); else every bit set (any link may be
+    /// threatened).
     pub masks: [u64; 2],
+    /// Once ground: the [`name_bit`]s of the fluents whose effects it does not know (its
+    /// [`GroundEffects::open_functors`]); else every bit set.
+    pub open_names: u64,
+    /// Once ground: the [`name_bit`]s of the fluents it terminates and of those it
+    /// initiates (of the effects it knows); else every bit set.
+    pub names: [u64; 2],
 }
 
 impl Event {
+    /// Whether the event may initiate (`initiates`) or terminate a fluent whose
+    /// [`name_bit`] is `name`: `false` only for a ground event none of whose known effects
+    /// has that name and that is not open for fluents of that name.
+    #[inline]
+    pub fn may_touch_name(&self, initiates: bool, name: u64) -> bool {
+        (self.names[initiates as usize] | self.open_names) & name != 0
+    }
+
     /// Whether the event may initiate (`initiates`) or terminate the ground fluent numbered
-    /// `id`: `false` only for a ground event whose known effects do not include it, which
+    /// `id` whose [`name_bit`] is `name`: `false` only for a ground event whose known
+    /// effects do not include it and that is not open for fluents of that name, which
     /// settles most threat checks at one test.
     #[inline]
-    pub fn may_touch(&self, initiates: bool, id: u32) -> bool {
-        self.masks[initiates as usize] >> (id % 64) & 1 == 1
+    pub fn may_touch(&self, initiates: bool, id: u32, name: u64) -> bool {
+        self.masks[initiates as usize] >> (id % 64) & 1 == 1 || self.open_names & name != 0
     }
 }
 
 /// [`Event::masks`] of an event whose effects are not known.
 pub const ANY_FLUENT: [u64; 2] = [!0, !0];
+
+/// [`Event::open_names`] of an event whose effects are not known.
+pub const ANY_NAME: u64 = !0;
+
+/// A fluent's name (its functor's symbol) as one bit of a word (symbol number modulo
+/// 64), every bit for a variable: two fluents whose bits differ have different names.
+#[inline]
+pub fn name_bit(fluent: &Term) -> u64 {
+    match fluent {
+        Term::App(f, _) | Term::Sym(f) => 1 << (f.index() % 64),
+        _ => ANY_NAME,
+    }
+}
 
 /// A set of ground-term numbers as the bits of one word (number modulo 64): a number
 /// whose bit is clear is not in the set.
@@ -85,6 +114,11 @@ pub struct GroundEffects {
     /// [`id_mask`] of `terminates_ids` and of `initiates_ids`, made once per action for
     /// [`Event::masks`].
     pub masks: [u64; 2],
+    /// The [`name_bit`]s of `open_functors` (every bit for `None`), for
+    /// [`Event::open_names`].
+    pub open_names: u64,
+    /// The [`name_bit`]s of `terminates` and of `initiates`, for [`Event::names`].
+    pub names: [u64; 2],
 }
 
 impl GroundEffects {
@@ -411,6 +445,8 @@ impl Residue {
                         ev.ground = false;
                         ev.effects = None;
                         ev.masks = ANY_FLUENT;
+                        ev.open_names = ANY_NAME;
+                        ev.names = ANY_FLUENT;
                     }
                 }
                 Change::GroundFluent(l) => {
@@ -534,9 +570,9 @@ impl Residue {
         let ev = &mut self.events[e as usize];
         ev.ground = true;
         ev.term_id = term_id;
-        if !effects.open {
-            ev.masks = effects.masks;
-        }
+        ev.masks = effects.masks;
+        ev.open_names = effects.open_names;
+        ev.names = effects.names;
         ev.effects = Some(effects);
         self.log.push(Change::Ground(e));
     }

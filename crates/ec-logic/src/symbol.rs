@@ -122,6 +122,12 @@ impl Sym {
         names.reserve(additional);
     }
 
+    /// The symbol's number: names are numbered from 0 in the order they are interned
+    /// (equal symbols, equal numbers).
+    pub fn index(self) -> u32 {
+        self.0
+    }
+
     /// The name this symbol stands for.
     pub fn as_str(self) -> &'static str {
         interner().read().unwrap_or_else(|e| e.into_inner()).names[self.0 as usize]

@@ -96,10 +96,15 @@ impl<'a> Search<'a> {
             .map(|&ax| (ax, self.theory.effects[ax].action.functor()))
             .collect();
         self.work += self.residue.events.len() as u64;
+        let name = name_bit(q.fluent);
         for e in (0..self.residue.events.len() as EventId).rev() {
             let ev = &self.residue.events[e as usize];
+            if !ev.may_touch_name(q.positive, name) {
+                // A ground event with no effect on fluents of that name.
+                continue;
+            }
             if let Some(id) = q.ground
-                && !ev.may_touch(q.positive, id)
+                && !ev.may_touch(q.positive, id, name)
             {
                 // A ground event whose effects do not include the fluent.
                 continue;

@@ -247,6 +247,8 @@ impl<'a> Search<'a> {
             term_id: 0,
             effects: None,
             masks: ANY_FLUENT,
+            open_names: ANY_NAME,
+            names: ANY_FLUENT,
         })
     }
 

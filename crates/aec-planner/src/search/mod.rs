@@ -26,8 +26,8 @@
 
 use crate::plan::{Budget, Outcome, Plan, PlanEvent, Stats};
 use crate::residue::{
-    ANY_FLUENT, END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue, ResidueMark,
-    id_mask,
+    ANY_FLUENT, ANY_NAME, END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue,
+    ResidueMark, id_mask, name_bit,
 };
 use ec_logic::bindings::Mark;
 use ec_logic::statics::{Flow, StaticGoal, StaticLimits};

@@ -43,6 +43,7 @@ impl<'a> Search<'a> {
             if !self.determined[ax_id] {
                 out.open = true;
                 out.open_functors.push(ax.fluent.functor());
+                out.open_names |= name_bit(&ax.fluent);
                 continue;
             }
             env.reset(ax.nvars);
@@ -69,6 +70,8 @@ impl<'a> Search<'a> {
         }
         self.env = env;
         out.masks = [id_mask(&out.terminates_ids), id_mask(&out.initiates_ids)];
+        let names = |fs: &[Term]| fs.iter().fold(0, |m, f| m | name_bit(f));
+        out.names = [names(&out.terminates), names(&out.initiates)];
         out
     }
 
@@ -102,17 +105,24 @@ impl<'a> Search<'a> {
             if at == link.from || at == link.to {
                 continue;
             }
-            let fx = known
-                .get_or_insert_with(|| {
-                    if self.ground_event(e) {
-                        self.residue.events[e as usize].effects.clone()
-                    } else {
-                        None
-                    }
-                })
-                .clone();
+            let fx = known.get_or_insert_with(|| {
+                if self.ground_event(e) {
+                    self.residue.events[e as usize].effects.clone()
+                } else {
+                    None
+                }
+            });
             let link = &self.residue.links[l as usize];
-            let Some(fx) = fx.filter(|fx| !fx.open_for_term(&link.fluent)) else {
+            // A ground link the event's known effects do not touch, of a fluent it is not
+            // open for: settled by the masks and the name bits.
+            if let Some(fx) = fx
+                && link.ground
+                && !fx.may_touch(!link.positive, link.term_id)
+                && fx.open_names & name_bit(&link.fluent) == 0
+            {
+                continue;
+            }
+            let Some(fx) = fx.as_ref().filter(|fx| !fx.open_for_term(&link.fluent)) else {
                 self.check_pair(e, l);
                 continue;
             };
@@ -136,11 +146,12 @@ impl<'a> Search<'a> {
         let ground = self.ground_link(l);
         let link = &self.residue.links[l as usize];
         let (from, to, id, positive) = (link.from, link.to, link.term_id, link.positive);
+        let name = name_bit(&link.fluent);
         for e in 0..self.residue.events.len() as EventId {
             let ev = &self.residue.events[e as usize];
-            // A closed event whose effects do not touch the ground link: settled by the
-            // masks alone (most pairs).
-            if ground && !ev.may_touch(!positive, id) {
+            // A ground event whose known effects do not touch the ground link, and that is
+            // not open for its fluent: settled by the masks alone (most pairs).
+            if ground && !ev.may_touch(!positive, id, name) {
                 continue;
             }
             if ev.end == from

@@ -9,7 +9,9 @@
 use crate::term::Term;
 use crate::theory::ClauseError;
 
-/// Parses `text` as one ground atom.
+/// Parses `text` as one ground atom. An atom of no arguments is the same whether written
+/// `Charged` or `Charged()`: a functor applied to nothing, as a theory's clauses have a
+/// fluent, action or predicate of no arguments.
 pub fn parse_ground_atom(text: &str) -> Result<Term, ClauseError> {
     let mut p = Parser { text, at: 0 };
     p.blank();
@@ -18,7 +20,10 @@ pub fn parse_ground_atom(text: &str) -> Result<Term, ClauseError> {
     if p.at < text.len() {
         return Err(p.error("expected the end of the atom"));
     }
-    Ok(t)
+    Ok(match t {
+        Term::Sym(name) => Term::App(name, crate::Args::from_exact(std::iter::empty())),
+        t => t,
+    })
 }
 
 /// Splits `text` at its top-level commas (those outside parentheses and quotes), with
@@ -159,8 +164,10 @@ mod tests {
         let t = parse_ground_atom("At(s3#2, 'Big Room', -4, K(x.1))").unwrap();
         assert_eq!(t.args().len(), 4);
         assert_eq!(t.args()[2], Term::Int(-4));
-        assert_eq!(parse_ground_atom("Done").unwrap(), Term::sym("Done"));
+        // An atom of no arguments is one term, with or without its parentheses.
+        assert_eq!(parse_ground_atom("Done").unwrap(), Term::app("Done", []));
         assert_eq!(parse_ground_atom("Done()").unwrap().to_string(), "Done()");
+        assert_eq!(parse_ground_atom("done").unwrap().to_string(), "done()");
     }
 
     #[test]

@@ -20,7 +20,10 @@ fn plan_and_validate(world: &str, args: &[&str], extra: &[&str]) -> Value {
     let out = hipawo(&all);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
     let v = json(&out);
-    let file = fresh_dir("tasks", "validate").join(format!("{}.json", args.join("_").len()));
+    // A folder per call: tests run at once.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let file = fresh_dir("tasks", &format!("validate-{call}")).join("plan.json");
     std::fs::write(&file, &out.stdout).unwrap();
     let mut check = vec![
         "validate",
@@ -346,5 +349,110 @@ fn every_command_that_reads_a_world_applies_a_change_set() {
                 !written[0].contains("(adjacent n5 n7)") && written[1].contains("(adjacent n5 n7)")
             );
         }
+    }
+}
+
+/// A user's domain whose goal takes no arguments: go to a charger and dock. Each level
+/// writes its fluents of no arguments its own way (`Charged()`, `docked`, `docked()`).
+fn charging_domain(dir: &std::path::Path) {
+    let nav = |level: &str| repo(&format!("domains/navigation/{level}.ron"));
+    let files = [
+        (
+            "hierarchy.ron",
+            format!(
+                r#"(name: "charge", description: "Dock at a charger: Charged.",
+    levels: [
+        (world: rooms, theories: ["{}", "rooms.ron"]),
+        (world: spaces, theories: ["{}", "spaces.ron"]),
+        (world: nodes, theories: ["{}", "nodes.ron"]),
+    ],
+    goals: ["Charged"])"#,
+                nav("rooms"),
+                nav("spaces"),
+                nav("nodes")
+            ),
+        ),
+        (
+            "rooms.ron",
+            r#"(name: "charge-L2", description: "", fluents: ["Charged"],
+    primitives: ["DockInRoom(room)"], compounds: ["Charge"], statics: ["ChargerRoom(room)"],
+    axioms: [
+        "Happens(Charge(), T1, T3) <- ChargerRoom(R), Happens(TravelRooms(R), T1, T2), T2 < T3, Happens(DockInRoom(R), T3)",
+        "Initiates(Charge(), Charged(), T)",
+        "Initiates(DockInRoom(R), Charged(), T) <- HoldsAt(AtRoom(R), T), ChargerRoom(R)",
+    ])"#
+            .into(),
+        ),
+        (
+            "spaces.ron",
+            r#"(name: "charge-L1", description: "", fluents: ["Charged"],
+    primitives: ["DockInSpace(space)"], compounds: ["DockInRoom(room)"],
+    statics: ["ChargerSpace(space)", "InRoom(space, room)"],
+    axioms: [
+        "Happens(DockInRoom(R), T1, T3) <- ChargerSpace(S), InRoom(S, R), Happens(TravelSpaces(S), T1, T2), T2 < T3, Happens(DockInSpace(S), T3)",
+        "Initiates(DockInSpace(S), Charged(), T) <- HoldsAt(AtSpace(S), T), ChargerSpace(S)",
+    ])"#
+            .into(),
+        ),
+        (
+            "nodes.ron",
+            r#"(name: "charge-L0", description: "", fluents: ["Charged", "docked"],
+    primitives: ["Dock", "Charge2"], compounds: ["DockInSpace(space)"],
+    statics: ["Charger(node)", "InSpace(node, space)"],
+    axioms: [
+        "Happens(DockInSpace(S), T1, T4) <- Charger(N), InSpace(N, S), Happens(TravelTo(N), T1, T2), T2 < T3, Happens(Dock(), T3), T3 < T4, Happens(Charge2(), T4)",
+        "Initiates(Dock(), docked, T) <- HoldsAt(AtNode(N), T), Charger(N)",
+        "Initiates(Charge2(), Charged(), T) <- HoldsAt(docked(), T)",
+    ])"#
+            .into(),
+        ),
+    ];
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+}
+
+#[test]
+fn a_fluent_of_no_arguments_is_one_fluent_however_written() {
+    let dir = fresh_dir("tasks", "charging");
+    charging_domain(&dir);
+    let house = std::fs::read_to_string(repo("domains/worlds/house.ron")).unwrap();
+    let world = dir.join("house.ron");
+    std::fs::write(
+        &world,
+        house.replace(
+            "    robot: (node: \"h3\", heading: 0.0),",
+            "    robot: (node: \"h3\", heading: 0.0),\n    facts: [\"Charger(l4)\", \"ChargerSpace(living-east)\", \"ChargerRoom(living)\"],",
+        ),
+    )
+    .unwrap();
+    let (world, domain) = (world.to_str().unwrap(), dir.to_str().unwrap());
+    let mut plans = Vec::new();
+    for goal in ["Charged", "Charged()"] {
+        let v = plan_and_validate(world, &["--domain", domain, "--goal", goal], &[]);
+        assert_eq!(v["status"], "found", "{goal}: {v}");
+        let actions: Vec<String> = v["primitives"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["action"].as_str().unwrap().to_owned())
+            .collect();
+        // To l4 in the living room's east space, then dock and charge there.
+        assert_eq!(
+            actions[actions.len() - 2..],
+            ["Dock".to_owned(), "Charge2".to_owned()],
+            "{goal}: {v}"
+        );
+        plans.push(v["primitives"].clone());
+    }
+    assert_eq!(plans[0], plans[1]);
+    // Already charged: nothing to do, whichever way the fluent is written.
+    for holds in ["Charged", "Charged()"] {
+        let v = plan_and_validate(
+            world,
+            &["--domain", domain, "--goal", "Charged", "--holds", holds],
+            &[],
+        );
+        assert_eq!(v["primitives"], serde_json::json!([]), "{holds}: {v}");
     }
 }

@@ -294,6 +294,11 @@ impl<'t> Compiler<'t> {
         };
         let sym = Sym::new(name);
         match self.theory.kind_of(sym, arity) {
+            // A fluent, action or predicate of no arguments is one term however written
+            // (`found`, `Found()`): a functor applied to nothing.
+            Some(k) if want.contains(&k) && arity == 0 => {
+                Ok(Term::App(sym, crate::Args::from_exact(std::iter::empty())))
+            }
             Some(k) if want.contains(&k) => self.term(t),
             Some(k) => err(
                 t.span,

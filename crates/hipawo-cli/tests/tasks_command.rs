@@ -140,6 +140,34 @@ fn impossible_tasks_end_with_exit_1_and_no_plan() {
     let v = json(&out);
     assert_eq!(v["status"], "no_plan");
     assert_eq!(v["primitives"], serde_json::json!([]));
+    // A fluent and its negation: no state has both, whichever planner (at once, not when
+    // a budget runs out).
+    for planner in ["hipawo", "hp", "ca", "flat"] {
+        let out = hipawo(&[
+            "plan",
+            "--world",
+            &repo("domains/worlds/house.ron"),
+            "--domain",
+            "inspect",
+            "--goal",
+            "Inspected(cup), not Inspected(book), not Inspected(cup)",
+            "--planner",
+            planner,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{planner}: {}", text(&out));
+        let v = json(&out);
+        assert_eq!(v["status"], "no_plan", "{planner}: {v}");
+        assert_eq!(v["stats"]["expansions"], 0, "{planner}: {v}");
+        assert!(
+            v["reason"]
+                .as_str()
+                .unwrap()
+                .contains("`Inspected(cup)` and `not Inspected(cup)`"),
+            "{planner}: {v}"
+        );
+    }
     // One object wanted at two places: the budget ends it.
     let out = hipawo(&[
         "plan",

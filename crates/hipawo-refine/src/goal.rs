@@ -33,6 +33,17 @@ impl Goal {
     pub fn all_sites(&self) -> Vec<u32> {
         self.sites.iter().flatten().copied().collect()
     }
+
+    /// Two literals no state satisfies together, a fluent and its negation (the goal's
+    /// literals are ground): their places in the goal, the first such pair.
+    pub fn contradiction(&self) -> Option<(usize, usize)> {
+        let l = &self.literals;
+        (0..l.len()).find_map(|i| {
+            (i + 1..l.len())
+                .find(|&j| l[i].positive != l[j].positive && l[i].fluent == l[j].fluent)
+                .map(|j| (i, j))
+        })
+    }
 }
 
 /// Why a goal is not one.

@@ -292,9 +292,18 @@ fn plan_inner(
     if let Some(w) = watcher {
         run.watcher = Some(w);
     }
-    let result = match planner {
-        PlannerKind::Hipawo | PlannerKind::Hp => run.hierarchical(state),
-        PlannerKind::Ca | PlannerKind::Flat => run.single_level(state),
+    let result = match (goal.contradiction(), planner) {
+        (Some((i, j)), _) => Err(Fail {
+            proved: true,
+            stop: false,
+            budget: None,
+            reason: format!(
+                "the goal asks for `{}` and `{}`: no state has both",
+                goal.literal_texts[i], goal.literal_texts[j]
+            ),
+        }),
+        (None, PlannerKind::Hipawo | PlannerKind::Hp) => run.hierarchical(state),
+        (None, PlannerKind::Ca | PlannerKind::Flat) => run.single_level(state),
     };
     let mut stats = run.stats;
     stats.wall_ms = started.elapsed().as_secs_f64() * 1000.0;

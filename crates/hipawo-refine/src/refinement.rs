@@ -371,7 +371,7 @@ impl Run<'_> {
                 stop: false,
                 budget: None,
                 reason: format!(
-                    "no sequence of level L{}'s primitive actions makes `{}{}` hold from the start, even ignoring what actions undo (relaxed reachability)",
+                    "no sequence of level L{}'s primitive actions makes `{}{}` hold from the robot's state, even ignoring what actions undo (relaxed reachability)",
                     s.level,
                     if lit.positive { "" } else { "not " },
                     crate::goal::written(&lit.fluent)

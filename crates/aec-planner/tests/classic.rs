@@ -465,3 +465,28 @@ fn refused_plans_give_the_next_ones_until_none_is_left() {
         replay(&d.theory, &d.problem.initially, &actions, &d.problem.goal).expect("valid");
     }
 }
+
+#[test]
+fn names_of_no_arguments_are_one_term_however_written() {
+    // `lit` and `lit()`, `powered` and `powered()`: each one fluent, one fact; a bare
+    // static fact of no arguments heads its own clause.
+    let d = load_str(
+        r#"(
+    fluents: ["lit", "Warm()"],
+    primitives: ["flip", "Heat()"],
+    statics: ["powered"],
+    axioms: [
+        "powered",
+        "Initiates(flip(), lit, T) <- powered()",
+        "Initiates(Heat(), Warm(), T) <- HoldsAt(lit(), T), powered",
+    ],
+    goal: ["Warm()", "lit"],
+)"#,
+        Path::new("zero.ron"),
+        "zero",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let (plan, _) = solve(&d);
+    let names: Vec<String> = plan.primitives().iter().map(|a| a.to_string()).collect();
+    assert_eq!(names, ["flip()", "Heat()"]);
+}

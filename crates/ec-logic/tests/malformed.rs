@@ -304,3 +304,15 @@ fn a_task_must_be_a_ground_declared_action() {
     assert_eq!(d.problem.tasks.len(), 1);
     assert!(d.problem.goal.is_empty());
 }
+
+#[test]
+fn a_goal_that_is_a_variable_is_refused() {
+    // Upper-case and bare, `Arrived` is a variable: as a goal it would ask for any fluent.
+    expect(
+        "goal: [\"At(r2)\"]",
+        "goal: [\"Arrived\"]",
+        14,
+        13,
+        "not the variable `Arrived` (a fluent of no arguments is written `Arrived()`)",
+    );
+}

@@ -134,6 +134,12 @@ impl Theory {
             return err(head.span, "a clause head must be an atom, not a comparison");
         };
         let AstTermKind::App(name, args) = &h.kind else {
+            // A static fact of no arguments may be written bare (`powered`).
+            if let AstTermKind::Const(name) = &h.kind
+                && self.kind_of(Sym::new(name), 0) == Some(NameKind::Static)
+            {
+                return c.static_clause(h, &ast.body).map(Compiled::Static);
+            }
             return err(
                 h.span,
                 "a clause head must be an atom such as `Initiates(A, F, T)`",

@@ -404,6 +404,14 @@ impl Theory {
             AstTermKind::App(name, args) if name == "HoldsAt" && args.len() == 2 => &args[0],
             _ => t,
         };
+        if let AstTermKind::Var(name) = &fluent_ast.kind {
+            return err(
+                fluent_ast.span,
+                format!(
+                    "a goal is a fluent, not the variable `{name}` (a fluent of no arguments is written `{name}()`)"
+                ),
+            );
+        }
         let mut c = Compiler::new(self);
         let fluent = c.fluent(fluent_ast)?;
         Ok((

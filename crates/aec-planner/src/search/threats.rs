@@ -122,12 +122,10 @@ impl<'a> Search<'a> {
             {
                 continue;
             }
-            let Some(fx) = fx.as_ref().filter(|fx| !fx.open_for_term(&link.fluent)) else {
+            // (A pair whose name bit only collides with an open name is settled by
+            // `closed_threat`'s own mask test.)
+            if fx.as_ref().is_none_or(|fx| fx.open_for_term(&link.fluent)) {
                 self.check_pair(e, l);
-                continue;
-            };
-            // A ground link the event's effects do not touch: settled by the masks.
-            if link.ground && !fx.may_touch(!link.positive, link.term_id) {
                 continue;
             }
             if self.ground_link(l) {

@@ -488,6 +488,17 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
         built.world.nodes.len(),
         built.world.edges.len()
     );
+    if built.bridges > 0 {
+        eprintln!(
+            "{}: {} laid where the robot fits through a gap the GVD leaves out",
+            args.out.display(),
+            if built.bridges == 1 {
+                "1 bridge".to_owned()
+            } else {
+                format!("{} bridges", built.bridges)
+            }
+        );
+    }
     let cut_off = built.cut_off();
     if !cut_off.is_empty() {
         let nodes: usize = cut_off.iter().map(|c| c.0).sum();
@@ -495,7 +506,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
         rooms.sort();
         rooms.dedup();
         eprintln!(
-            "{}: {nodes} nodes in {} of the node graph cannot be reached from its largest (in rooms {}): no plan leads between them and the rest",
+            "{}: {nodes} nodes in {} of the node graph cannot be reached from its largest (in rooms {}): the free space at the robot's radius does not join them, and no plan leads between them and the rest",
             args.out.display(),
             if cut_off.len() == 1 {
                 "1 piece".to_owned()

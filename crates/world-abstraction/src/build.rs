@@ -31,11 +31,14 @@ pub struct BuiltWorld {
     pub rooms: Labels,
     /// Space id (1-based, as in `--labels`) of every cell, 0 elsewhere.
     pub space_of_cell: Vec<u16>,
+    /// Bridges laid through gaps the GVD leaves out ([`crate::bridges`]).
+    pub bridges: usize,
 }
 
 impl BuiltWorld {
     /// The pieces of the node graph other than the largest: for each, its nodes and the
-    /// rooms they are in (a robot in one piece cannot be planned into another).
+    /// rooms they are in (a robot in one piece cannot be planned into another). After the
+    /// bridges, these are pieces the free space at the robot's radius keeps apart.
     pub fn cut_off(&self) -> Vec<(usize, Vec<String>)> {
         let n = self.graph.node_count();
         let (piece, sizes) = crate::topology::pieces(&self.graph);
@@ -100,6 +103,7 @@ pub fn build_world(
         )));
     }
     let (labels, _) = segment_rooms(grid, &field, &skeleton, seg_params);
+    let bridges = crate::bridges::add_bridges(&mut graph, grid, &field, gvd_params.robot_radius);
     crate::shortcuts::add_shortcuts(&mut graph, &field, &labels, grid.resolution, gvd_params);
     let empty = Semantics::default();
     let sem = semantics.unwrap_or(&empty);
@@ -111,6 +115,7 @@ pub fn build_world(
         skeleton,
         rooms: labels,
         space_of_cell,
+        bridges,
     })
 }
 

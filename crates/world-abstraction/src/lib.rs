@@ -7,10 +7,12 @@
 //! robot radius as clearance; [`topology`] the L0 node graph (junctions, dead ends, nodes
 //! along long edges; edges with length, bearing and clearance); [`segmentation`] rooms by
 //! Voronoi critical points, regions of alike width ([`thickness`]) and openings in walls
-//! ([`wall_ends`]), into [`labels`], scored against a ground truth by [`scoring`]; [`semantics`] spaces and objects from a named-regions file;
-//! [`build`] the world model with entry nodes, as a `world_model::world::World`;
-//! [`picture`] SVG and PNG pictures. The world file and its forms are the
-//! `world-model` crate's.
+//! ([`wall_ends`]), into [`labels`], scored against a ground truth by [`scoring`];
+//! [`bridges`] join the graph's pieces where the robot fits through a gap the GVD leaves
+//! out, and [`shortcuts`] add straight edges within a room; [`semantics`] spaces and
+//! objects from a named-regions file; [`build`] the world model with entry nodes, as a
+//! `world_model::world::World`; [`quality`] a graph measured against its map; [`picture`]
+//! SVG and PNG pictures. The world file and its forms are the `world-model` crate's.
 //!
 //! ```
 //! use world_abstraction::build::build_world;
@@ -54,6 +56,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod bridges;
 pub mod build;
 pub mod distance;
 pub mod gvd;

@@ -54,30 +54,65 @@ pub fn add_shortcuts(
         }
     }
     pairs.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.cmp(&q.1)).then(p.2.cmp(&q.2)));
+    // A pair whose shortcut would leave a spur waits: a later shortcut may end the spur
+    // (join its dead end) and let it through, so the pairs left waiting are tried again,
+    // in the same order, until a round adds none.
     let mut added = 0;
-    for (d, a, b) in pairs {
-        let limit = d * SHORTCUT_SAVING;
-        search.run(graph, a, Some(b), limit);
-        if search.dist[b.index()] <= limit {
-            continue;
+    loop {
+        let mut waiting = Vec::new();
+        let before = added;
+        for (d, a, b) in pairs {
+            let limit = d * SHORTCUT_SAVING;
+            search.run(graph, a, Some(b), limit);
+            if search.dist[b.index()] <= limit {
+                continue;
+            }
+            let clearance = segment_clearance(field, graph[a].cell, graph[b].cell) * resolution;
+            if clearance < params.robot_radius {
+                continue;
+            }
+            if leaves_spur(graph, a) || leaves_spur(graph, b) {
+                waiting.push((d, a, b));
+                continue;
+            }
+            let (dx, dy) = (graph[b].x - graph[a].x, graph[b].y - graph[a].y);
+            graph.add_edge(
+                a,
+                b,
+                NavEdge {
+                    length: d,
+                    bearing: dy.atan2(dx).to_degrees().rem_euclid(360.0),
+                    clearance,
+                },
+            );
+            added += 1;
         }
-        let clearance = segment_clearance(field, graph[a].cell, graph[b].cell) * resolution;
-        if clearance < params.robot_radius {
-            continue;
+        if added == before || waiting.is_empty() {
+            return added;
         }
-        let (dx, dy) = (graph[b].x - graph[a].x, graph[b].y - graph[a].y);
-        graph.add_edge(
-            a,
-            b,
-            NavEdge {
-                length: d,
-                bearing: dy.atan2(dx).to_degrees().rem_euclid(360.0),
-                clearance,
-            },
-        );
-        added += 1;
+        pairs = waiting;
     }
-    added
+}
+
+/// Whether a shortcut at `n` would leave a spur: `n` is a waypoint of a dead-end branch,
+/// and the rest of the branch beyond it is shorter than its clearance — the branch the
+/// GVD's spur pruning would have cut had `n` been a junction.
+fn leaves_spur(graph: &NodeGraph, n: NodeIndex) -> bool {
+    if graph.neighbors(n).count() != 2 {
+        return false;
+    }
+    graph.neighbors(n).any(|first| {
+        let (mut prev, mut at) = (n, first);
+        let mut length = graph.find_edge(n, first).map_or(0.0, |e| graph[e].length);
+        while graph.neighbors(at).count() == 2 && at != n {
+            let Some(e) = graph.edges(at).find(|e| e.target() != prev) else {
+                break;
+            };
+            length += e.weight().length;
+            (prev, at) = (at, e.target());
+        }
+        graph.neighbors(at).count() == 1 && length < graph[n].clearance
+    })
 }
 
 /// A Dijkstra search bounded by a distance, reusing its arrays.
@@ -176,7 +211,10 @@ mod tests {
                 let d = (graph[a].x - graph[b].x).hypot(graph[a].y - graph[b].y);
                 let clear =
                     segment_clearance(&field, graph[a].cell, graph[b].cell) * grid.resolution;
-                if a != b && d <= params.shortcut_length && clear >= params.robot_radius {
+                // A pair one of whose nodes would be left a spur's junction is the
+                // exception.
+                let spur = leaves_spur(&graph, a) || leaves_spur(&graph, b);
+                if a != b && d <= params.shortcut_length && clear >= params.robot_radius && !spur {
                     assert!(
                         search.dist[b.index()] <= d * SHORTCUT_SAVING + 1e-9,
                         "{a:?} {b:?}: {} along the graph, {d} straight",

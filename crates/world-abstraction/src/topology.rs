@@ -158,10 +158,10 @@ fn pruned(skeleton: &CellSet, field: &DistanceField, params: &GvdParams) -> Skel
 /// From the distance between a cell's centre and its nearest obstacle cell's centre to a
 /// lower bound on the clearance of any point of the cell: half a cell's diagonal for the
 /// point, half a diagonal for the obstacle's square.
-const CELL_MARGIN: f64 = std::f64::consts::SQRT_2;
+pub(crate) const CELL_MARGIN: f64 = std::f64::consts::SQRT_2;
 
 /// From a cell centre's distance to a lower bound on the centre's own clearance.
-const CENTRE_MARGIN: f64 = std::f64::consts::FRAC_1_SQRT_2;
+pub(crate) const CENTRE_MARGIN: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 /// A lower bound on the clearance (cells) of the straight segment between two cell centres.
 pub fn segment_clearance(field: &DistanceField, a: (usize, usize), b: (usize, usize)) -> f64 {

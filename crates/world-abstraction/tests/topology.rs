@@ -207,6 +207,60 @@ fn real_maps_give_clear_graphs() {
     }
 }
 
+/// The graphs `world build` makes of the shared maps, furnished or not: no dead-end branch
+/// shorter than the clearance at its junction (shortcuts make none), and no node outside
+/// the largest piece of the graph but where the free space at the robot's radius is
+/// itself apart (bridges join the rest).
+#[test]
+fn built_graphs_have_no_spurs_and_no_stranded_nodes_where_the_robot_fits() {
+    use world_abstraction::build::build_world;
+    use world_abstraction::distance::DistanceField;
+    use world_abstraction::occupancy::{Mode, load_image};
+    use world_abstraction::quality::{QualityParams, measure};
+    use world_abstraction::segmentation::SegmentationParams;
+    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps");
+    for (name, furnished) in [
+        ("ipa_lab_ipa", Some("lab_ipa_furnitures.png")),
+        ("ipa_lab_intel", Some("lab_intel_furnitures.png")),
+        ("ipa_freiburg79", Some("Freiburg79_scan_furnitures.png")),
+        ("aws_small_house", None),
+    ] {
+        let plain = load_map(&maps.join(name).join("map.yaml")).unwrap();
+        let mut grids = vec![(name.to_owned(), plain.clone())];
+        if let Some(f) = furnished {
+            let mut furn = load_image(
+                &maps.join(name).join(f),
+                Mode::Trinary,
+                false,
+                0.0197,
+                0.0197,
+            )
+            .unwrap();
+            furn.resolution = plain.resolution;
+            furn.origin = plain.origin;
+            grids.push((format!("{name} (furnished)"), furn));
+        }
+        for (label, grid) in grids {
+            let params = GvdParams::default();
+            let built = build_world(&grid, &params, &SegmentationParams::default(), None).unwrap();
+            let field = DistanceField::of_free_space(&grid);
+            let q = measure(
+                &grid,
+                &field,
+                &built.graph,
+                &QualityParams {
+                    robot_radius: params.robot_radius,
+                    sources: 0,
+                    coverage_samples: 0,
+                    ..QualityParams::default()
+                },
+            );
+            assert_eq!(q.short_spurs, 0, "{label}");
+            assert_eq!(q.stranded, q.stranded_apart, "{label}");
+        }
+    }
+}
+
 /// Components (8-connected) of the cells with at least `min_sq` squared clearance, each
 /// given as a representative label per cell (usize::MAX outside).
 fn clear_space_labels(

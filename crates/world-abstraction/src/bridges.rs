@@ -67,7 +67,9 @@ pub fn add_bridges(
                 .filter(|v| joined.find(piece[v.index()]) != root)
                 .map(|v| (cells.index(graph[v].cell), v))
                 .collect();
-            if let Some((path, a, b)) = cells.way(graph, &from, &node_at) {
+            // (A way of one cell would be two nodes in one cell: no segment to lay.)
+            if let Some((path, a, b)) = cells.way(graph, &from, &node_at).filter(|w| w.0.len() > 1)
+            {
                 cells.lay(graph, &path, (a, b));
                 // The bridge's waypoints are of the pieces it joins.
                 piece.resize(graph.node_count(), root);

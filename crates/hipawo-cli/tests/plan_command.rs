@@ -326,6 +326,61 @@ fn from_a_real_map_to_a_valid_plan() {
 }
 
 #[test]
+fn nodes_beyond_a_gap_the_gvd_leaves_out_are_bridged_and_planned_to() {
+    // Round aws_small_house's dining table the robot fits between the legs, but the GVD's
+    // margin leaves its nodes in pieces of their own: the bridges join them, world build
+    // says so, every node is reachable from the start, and a plan leads there.
+    let dir = fresh_dir("plan", "bridged-map");
+    let world = dir.join("world.json");
+    let built = hipawo(&[
+        "world",
+        "build",
+        "--map",
+        &repo("maps/aws_small_house/map.yaml"),
+        "--out",
+        world.to_str().unwrap(),
+    ]);
+    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+    let said = stderr(&built);
+    assert!(said.contains("bridges laid where the robot fits"), "{said}");
+    assert!(!said.contains("cannot be reached"), "{said}");
+    let w: Value = serde_json::from_str(&std::fs::read_to_string(&world).unwrap()).unwrap();
+    let mut adj: std::collections::HashMap<&str, Vec<&str>> = Default::default();
+    for e in w["edges"].as_array().unwrap() {
+        let (a, b) = (e[0].as_str().unwrap(), e[1].as_str().unwrap());
+        adj.entry(a).or_default().push(b);
+        adj.entry(b).or_default().push(a);
+    }
+    let mut seen = std::collections::HashSet::from([w["robot"]["node"].as_str().unwrap()]);
+    let mut stack: Vec<&str> = seen.iter().copied().collect();
+    while let Some(x) = stack.pop() {
+        for &y in adj.get(x).map(Vec::as_slice).unwrap_or(&[]) {
+            if seen.insert(y) {
+                stack.push(y);
+            }
+        }
+    }
+    assert_eq!(seen.len(), w["nodes"].as_array().unwrap().len());
+    // n19 stands by the table.
+    let out = hipawo(&[
+        "plan",
+        "--world",
+        world.to_str().unwrap(),
+        "--goal",
+        "At(n19)",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_validates(
+        world.to_str().unwrap(),
+        &out.stdout,
+        &dir.join("plan.json"),
+        "At(n19)",
+    );
+}
+
+#[test]
 fn one_level_and_goals_without_a_compound_root() {
     // `--levels 1` plans on L0 alone; `Found(cup)` has no compound action that
     // establishes it, so HiPAWO and CA abduce primitives for it too. Each plan validates.

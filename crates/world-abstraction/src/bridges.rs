@@ -9,10 +9,10 @@
 //!
 //! "Where the robot fits" is measured between cell centres, as a costmap inflates its
 //! obstacles and as [`crate::quality`] measures the free space: a cell whose centre is at
-//! least the radius from every occupied cell's centre. That is up to half a cell's
-//! diagonal more than the conservative bound the GVD's nodes and edges keep, so a bridge's
-//! nodes and edges record clearances (lower bounds, as everywhere) that can be that much
-//! below the radius.
+//! least the radius from every occupied cell's centre. That asks less than the
+//! conservative bounds the GVD's nodes and edges keep, so the clearances a bridge records
+//! (lower bounds, as everywhere) can be below the radius: by up to half a cell's diagonal
+//! at its nodes, a cell's diagonal along its edges.
 
 use crate::distance::DistanceField;
 use crate::occupancy::OccupancyGrid;

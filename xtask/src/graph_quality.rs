@@ -1,4 +1,4 @@
-//! `cargo xtask graph-quality [--shortcut-length M]`: the node graph of every shared map (furnished or not) and
+//! `cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes]`: the node graph of every shared map (furnished or not) and
 //! scene measured against the map's free space (`world_abstraction::quality`), one row
 //! each.
 
@@ -49,20 +49,28 @@ fn grids() -> Result<Vec<(String, OccupancyGrid)>, String> {
 }
 
 pub fn graph_quality(args: &[String]) -> Result<(), String> {
-    let usage = "usage: cargo xtask graph-quality [--shortcut-length M]";
-    let gvd = match args {
-        [] => GvdParams::default(),
-        [flag, m] if flag == "--shortcut-length" => GvdParams {
-            shortcut_length: m.parse().map_err(|_| usage.to_owned())?,
-            ..GvdParams::default()
-        },
-        _ => return Err(usage.into()),
-    };
+    let usage = "usage: cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes]";
+    let mut gvd = GvdParams::default();
+    let mut rest = args;
+    while let Some((flag, more)) = rest.split_first() {
+        rest = match (flag.as_str(), more) {
+            ("--shortcut-length", [m, tail @ ..]) => {
+                gvd.shortcut_length = m.parse().map_err(|_| usage.to_owned())?;
+                tail
+            }
+            ("--no-corner-nodes", tail) => {
+                gvd.corner_nodes = false;
+                tail
+            }
+            _ => return Err(usage.into()),
+        };
+    }
     let params = QualityParams::default();
     println!(
-        "Robot radius {} m; shortcuts up to {} m; coverage over {} sampled cells; stretch over {} pairs ({} cells × {} each).\n",
+        "Robot radius {} m; shortcuts up to {} m; corner nodes {}; coverage over {} sampled cells; stretch over {} pairs ({} cells × {} each).\n",
         params.robot_radius,
         gvd.shortcut_length,
+        if gvd.corner_nodes { "on" } else { "off" },
         params.coverage_samples,
         params.sources * params.targets_per_source,
         params.sources,

@@ -232,8 +232,11 @@ struct BuildArgs {
     robot_radius: f64,
     /// Longest straight shortcut between two nodes of one room, metres (0: the GVD's
     /// edges only).
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = 8.0)]
     shortcut_length: f64,
+    /// No nodes beside the obstacles' corners: the GVD's nodes (and bridges) only.
+    #[arg(long)]
+    no_corner_nodes: bool,
 }
 
 #[derive(clap::Args)]
@@ -456,6 +459,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
     let params = GvdParams {
         robot_radius: args.robot_radius,
         shortcut_length: args.shortcut_length,
+        corner_nodes: !args.no_corner_nodes,
         ..GvdParams::default()
     };
     let built = build::build_world(

@@ -104,7 +104,12 @@ pub fn build_world(
     }
     let (labels, _) = segment_rooms(grid, &field, &skeleton, seg_params);
     let bridges = crate::bridges::add_bridges(&mut graph, grid, &field, gvd_params.robot_radius);
+    let gvd_nodes = graph.node_count();
+    if gvd_params.corner_nodes {
+        crate::corners::corner_nodes(&mut graph, grid, &field, &labels, gvd_params.robot_radius);
+    }
     crate::shortcuts::add_shortcuts(&mut graph, &field, &labels, grid.resolution, gvd_params);
+    crate::corners::drop_loose(&mut graph, gvd_nodes);
     let empty = Semantics::default();
     let sem = semantics.unwrap_or(&empty);
     let places = Places::assign(&graph, &labels, sem)?;

@@ -25,6 +25,8 @@ pub struct GvdParams {
     /// Longest straight shortcut between two nodes of one room, metres (0: none;
     /// [`crate::shortcuts`]).
     pub shortcut_length: f64,
+    /// Whether nodes are placed beside the obstacles' corners ([`crate::corners`]).
+    pub corner_nodes: bool,
 }
 
 impl Default for GvdParams {
@@ -34,7 +36,8 @@ impl Default for GvdParams {
             node_spacing: 1.0,
             spur_factor: 1.5,
             min_site_separation: 3.0,
-            shortcut_length: 6.0,
+            shortcut_length: 8.0,
+            corner_nodes: true,
         }
     }
 }

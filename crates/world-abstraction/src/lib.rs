@@ -9,7 +9,8 @@
 //! Voronoi critical points, regions of alike width ([`thickness`]) and openings in walls
 //! ([`wall_ends`]), into [`labels`], scored against a ground truth by [`scoring`];
 //! [`bridges`] join the graph's pieces where the robot fits through a gap the GVD leaves
-//! out, and [`shortcuts`] add straight edges within a room; [`semantics`] spaces and
+//! out, [`corners`] add nodes beside the obstacles' corners and [`shortcuts`] straight
+//! edges within a room; [`semantics`] spaces and
 //! objects from a named-regions file; [`build`] the world model with entry nodes, as a
 //! `world_model::world::World`; [`quality`] a graph measured against its map; [`picture`]
 //! SVG and PNG pictures. The world file and its forms are the `world-model` crate's.
@@ -58,6 +59,7 @@
 
 pub mod bridges;
 pub mod build;
+pub mod corners;
 pub mod distance;
 pub mod gvd;
 pub mod labels;

@@ -18,7 +18,7 @@ use std::collections::{BTreeMap, BinaryHeap};
 
 /// A shortcut is added when the way along the graph is longer than this factor times the
 /// straight segment.
-pub const SHORTCUT_SAVING: f64 = 1.1;
+pub const SHORTCUT_SAVING: f64 = 1.02;
 
 /// Adds the shortcuts of `graph` (nodes in the rooms `labels` gives, the free space's
 /// distance field `field`, metres per cell `resolution`); returns how many.

@@ -33,6 +33,45 @@ fn assert_validates(world: &str, plan_json: &[u8], file: &Path, context: &str) {
     );
 }
 
+/// `hipawo world build` of the shipped map `map` into `dir`: the world file's path, its
+/// JSON, and what the build said on stderr.
+fn built_world(map: &str, dir: &Path) -> (std::path::PathBuf, Value, String) {
+    let world = dir.join("world.json");
+    let built = hipawo(&[
+        "world",
+        "build",
+        "--map",
+        &repo(map),
+        "--out",
+        world.to_str().unwrap(),
+    ]);
+    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+    let w: Value = serde_json::from_str(&std::fs::read_to_string(&world).unwrap()).unwrap();
+    (world, w, stderr(&built))
+}
+
+/// Edges from the robot's start to each node it reaches in world `w`.
+fn hops_from_start(w: &Value) -> std::collections::HashMap<&str, usize> {
+    let mut adj: std::collections::HashMap<&str, Vec<&str>> = Default::default();
+    for e in w["edges"].as_array().unwrap() {
+        let (a, b) = (e[0].as_str().unwrap(), e[1].as_str().unwrap());
+        adj.entry(a).or_default().push(b);
+        adj.entry(b).or_default().push(a);
+    }
+    let start = w["robot"]["node"].as_str().unwrap();
+    let mut hops = std::collections::HashMap::from([(start, 0usize)]);
+    let mut queue = std::collections::VecDeque::from([start]);
+    while let Some(x) = queue.pop_front() {
+        for &y in adj.get(x).map(Vec::as_slice).unwrap_or(&[]) {
+            if !hops.contains_key(y) {
+                hops.insert(y, hops[x] + 1);
+                queue.push_back(y);
+            }
+        }
+    }
+    hops
+}
+
 /// Writes a generated building; returns its path.
 fn generated(name: &str, p: &BuildingParams) -> String {
     let path = fresh_dir("plan", name).join("world.ron");
@@ -269,34 +308,8 @@ fn from_a_real_map_to_a_valid_plan() {
     // A ROS map_server map → world file → plan to the reachable node farthest from the
     // start → validate.
     let dir = fresh_dir("plan", "real-map");
-    let world = dir.join("world.json");
-    let built = hipawo(&[
-        "world",
-        "build",
-        "--map",
-        &repo("maps/ipa_freiburg79/map.yaml"),
-        "--out",
-        world.to_str().unwrap(),
-    ]);
-    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
-    let w: Value = serde_json::from_str(&std::fs::read_to_string(&world).unwrap()).unwrap();
-    let mut adj: std::collections::HashMap<&str, Vec<&str>> = Default::default();
-    for e in w["edges"].as_array().unwrap() {
-        let (a, b) = (e[0].as_str().unwrap(), e[1].as_str().unwrap());
-        adj.entry(a).or_default().push(b);
-        adj.entry(b).or_default().push(a);
-    }
-    let start = w["robot"]["node"].as_str().unwrap();
-    let mut hops = std::collections::HashMap::from([(start, 0usize)]);
-    let mut queue = std::collections::VecDeque::from([start]);
-    while let Some(x) = queue.pop_front() {
-        for &y in adj.get(x).map(Vec::as_slice).unwrap_or(&[]) {
-            if !hops.contains_key(y) {
-                hops.insert(y, hops[x] + 1);
-                queue.push_back(y);
-            }
-        }
-    }
+    let (world, w, _) = built_world("maps/ipa_freiburg79/map.yaml", &dir);
+    let hops = hops_from_start(&w);
     assert!(
         hops.len() * 2 > w["nodes"].as_array().unwrap().len(),
         "the start is in the main piece"
@@ -331,36 +344,13 @@ fn nodes_beyond_a_gap_the_gvd_leaves_out_are_bridged_and_planned_to() {
     // margin leaves its nodes in pieces of their own: the bridges join them, world build
     // says so, every node is reachable from the start, and a plan leads there.
     let dir = fresh_dir("plan", "bridged-map");
-    let world = dir.join("world.json");
-    let built = hipawo(&[
-        "world",
-        "build",
-        "--map",
-        &repo("maps/aws_small_house/map.yaml"),
-        "--out",
-        world.to_str().unwrap(),
-    ]);
-    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
-    let said = stderr(&built);
+    let (world, w, said) = built_world("maps/aws_small_house/map.yaml", &dir);
     assert!(said.contains("bridges laid where the robot fits"), "{said}");
     assert!(!said.contains("cannot be reached"), "{said}");
-    let w: Value = serde_json::from_str(&std::fs::read_to_string(&world).unwrap()).unwrap();
-    let mut adj: std::collections::HashMap<&str, Vec<&str>> = Default::default();
-    for e in w["edges"].as_array().unwrap() {
-        let (a, b) = (e[0].as_str().unwrap(), e[1].as_str().unwrap());
-        adj.entry(a).or_default().push(b);
-        adj.entry(b).or_default().push(a);
-    }
-    let mut seen = std::collections::HashSet::from([w["robot"]["node"].as_str().unwrap()]);
-    let mut stack: Vec<&str> = seen.iter().copied().collect();
-    while let Some(x) = stack.pop() {
-        for &y in adj.get(x).map(Vec::as_slice).unwrap_or(&[]) {
-            if seen.insert(y) {
-                stack.push(y);
-            }
-        }
-    }
-    assert_eq!(seen.len(), w["nodes"].as_array().unwrap().len());
+    assert_eq!(
+        hops_from_start(&w).len(),
+        w["nodes"].as_array().unwrap().len()
+    );
     // n19 stands by the table.
     let out = hipawo(&[
         "plan",

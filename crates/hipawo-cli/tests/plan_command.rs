@@ -50,6 +50,14 @@ fn built_world(map: &str, dir: &Path) -> (std::path::PathBuf, Value, String) {
     (world, w, stderr(&built))
 }
 
+/// `hipawo plan` of `goal` on `world` finds a plan, and `hipawo validate` accepts it.
+fn plans_and_validates(world: &Path, goal: &str, dir: &Path) {
+    let world = world.to_str().unwrap();
+    let out = hipawo(&["plan", "--world", world, "--goal", goal, "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_validates(world, &out.stdout, &dir.join("plan.json"), goal);
+}
+
 /// Edges from the robot's start to each node it reaches in world `w`.
 fn hops_from_start(w: &Value) -> std::collections::HashMap<&str, usize> {
     let mut adj: std::collections::HashMap<&str, Vec<&str>> = Default::default();
@@ -319,23 +327,7 @@ fn from_a_real_map_to_a_valid_plan() {
         .max_by_key(|(n, h)| (**h, std::cmp::Reverse(**n)))
         .unwrap();
     assert!(k >= 10);
-    let goal = format!("At({far})");
-    let out = hipawo(&[
-        "plan",
-        "--world",
-        world.to_str().unwrap(),
-        "--goal",
-        &goal,
-        "--format",
-        "json",
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert_validates(
-        world.to_str().unwrap(),
-        &out.stdout,
-        &dir.join("plan.json"),
-        &goal,
-    );
+    plans_and_validates(&world, &format!("At({far})"), &dir);
 }
 
 #[test]
@@ -352,22 +344,7 @@ fn nodes_beyond_a_gap_the_gvd_leaves_out_are_bridged_and_planned_to() {
         w["nodes"].as_array().unwrap().len()
     );
     // n19 stands by the table.
-    let out = hipawo(&[
-        "plan",
-        "--world",
-        world.to_str().unwrap(),
-        "--goal",
-        "At(n19)",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert_validates(
-        world.to_str().unwrap(),
-        &out.stdout,
-        &dir.join("plan.json"),
-        "At(n19)",
-    );
+    plans_and_validates(&world, "At(n19)", &dir);
 }
 
 #[test]

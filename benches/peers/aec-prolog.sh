@@ -99,8 +99,14 @@ for kind in flat compound; do
     if [ "$kind" = flat ]; then SIZES=$FLAT; else SIZES=$COMPOUND; fi
     for n in $SIZES; do
         : > "$WORK/prolog" ; : > "$WORK/ours"
+        why=""
         for _ in $(seq "$ROUNDS"); do
-            if ! timeout "$TIMEOUT" swipl "$WORK/harness.pl" -- "$WORK/planner.pl" "$n" "$kind" > "$WORK/line"; then
+            status=0
+            timeout "$TIMEOUT" swipl "$WORK/harness.pl" -- "$WORK/planner.pl" "$n" "$kind" > "$WORK/line" || status=$?
+            if [ "$status" -ne 0 ]; then
+                # timeout(1) exits 124 when the time ran out; anything else is the
+                # planner or the harness failing (its message went to stderr).
+                if [ "$status" -eq 124 ]; then why="no plan within $TIMEOUT s"; else why="v1.15 failed (exit $status)"; fi
                 : > "$WORK/prolog"
                 break
             fi
@@ -114,7 +120,7 @@ for kind in flat compound; do
             echo "$line" | pick > "$WORK/ours"
             steps=$(echo "$line" | sed -E 's/.*: ([0-9]+) resolution steps.*/\1/')
             read -r omin omed < <(stats "$WORK/ours")
-            printf '| %s | %s | no plan within %s s | %s / %s | – | %s |\n' "$kind" "$n" "$TIMEOUT" "$omin" "$omed" "$steps"
+            printf '| %s | %s | %s | %s / %s | – | %s |\n' "$kind" "$n" "$why" "$omin" "$omed" "$steps"
             continue
         fi
         read -r pmin pmed < <(stats "$WORK/prolog")

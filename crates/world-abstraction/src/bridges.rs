@@ -19,6 +19,7 @@ use crate::occupancy::OccupancyGrid;
 use crate::topology::{CELL_MARGIN, CENTRE_MARGIN, NavEdge, NavNode, NodeGraph, NodeKind};
 use crate::topology::{largest_piece, pieces, segment_clearance};
 use petgraph::graph::NodeIndex;
+use petgraph::unionfind::UnionFind;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 
@@ -51,20 +52,20 @@ pub fn add_bridges(
         let Some(largest) = largest_piece(&sizes).filter(|_| sizes.len() > 1) else {
             return added;
         };
-        let mut joined = UnionFind::new(sizes.len());
+        let mut joined = UnionFind::<usize>::new(sizes.len());
         let before = added;
         for p in (0..sizes.len()).filter(|&p| p != largest) {
-            let root = joined.find(p);
-            if root == joined.find(largest) {
+            let root = joined.find_mut(p);
+            if root == joined.find_mut(largest) {
                 continue;
             }
             let from: Vec<NodeIndex> = graph
                 .node_indices()
-                .filter(|v| joined.find(piece[v.index()]) == root)
+                .filter(|v| joined.find_mut(piece[v.index()]) == root)
                 .collect();
             let node_at: HashMap<usize, NodeIndex> = graph
                 .node_indices()
-                .filter(|v| joined.find(piece[v.index()]) != root)
+                .filter(|v| joined.find_mut(piece[v.index()]) != root)
                 .map(|v| (cells.index(graph[v].cell), v))
                 .collect();
             // (A way of one cell would be two nodes in one cell: no segment to lay.)
@@ -245,28 +246,6 @@ impl<'a> Cells<'a> {
 
     fn xy(&self, c: usize) -> (usize, usize) {
         (c % self.width, c / self.width)
-    }
-}
-
-/// Union–find over the pieces.
-struct UnionFind(Vec<usize>);
-
-impl UnionFind {
-    fn new(n: usize) -> UnionFind {
-        UnionFind((0..n).collect())
-    }
-
-    fn find(&mut self, mut a: usize) -> usize {
-        while self.0[a] != a {
-            self.0[a] = self.0[self.0[a]];
-            a = self.0[a];
-        }
-        a
-    }
-
-    fn union(&mut self, a: usize, b: usize) {
-        let (a, b) = (self.find(a), self.find(b));
-        self.0[a.max(b)] = a.min(b);
     }
 }
 

@@ -23,18 +23,6 @@ use petgraph::unionfind::UnionFind;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 
-/// The 8 moves of a cell, with their lengths in cells.
-const MOVES: [(i64, i64, f64); 8] = [
-    (-1, 0, 1.0),
-    (1, 0, 1.0),
-    (0, -1, 1.0),
-    (0, 1, 1.0),
-    (-1, -1, std::f64::consts::SQRT_2),
-    (-1, 1, std::f64::consts::SQRT_2),
-    (1, -1, std::f64::consts::SQRT_2),
-    (1, 1, std::f64::consts::SQRT_2),
-];
-
 /// Joins the pieces of `graph` that the free space of `grid` (distance field `field`)
 /// joins at clearance `radius` (metres); returns how many bridges were laid. Rounds: in
 /// each, every piece but the largest (pieces joined earlier in the round as one) is
@@ -127,21 +115,9 @@ impl<'a> Cells<'a> {
         self.grid.is_free(x, y) && self.field.squared(x, y) as f64 >= self.least_squared
     }
 
-    /// The moves from cell `c` to passable cells; a diagonal only when both cells beside
-    /// it are passable.
+    /// The moves from cell `c` to passable cells (no corner cut).
     fn moves(&self, c: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let (x, y) = ((c % self.width) as i64, (c / self.width) as i64);
-        let at = move |dx: i64, dy: i64| {
-            let (nx, ny) = (x + dx, y + dy);
-            (nx >= 0 && ny >= 0 && (nx as usize) < self.width && (ny as usize) < self.height)
-                .then(|| ny as usize * self.width + nx as usize)
-                .filter(|&n| self.passable(n))
-        };
-        MOVES.into_iter().filter_map(move |(dx, dy, step)| {
-            let n = at(dx, dy)?;
-            (dx == 0 || dy == 0 || (at(dx, 0).is_some() && at(0, dy).is_some()))
-                .then_some((n, step))
-        })
+        crate::occupancy::moves8(c, self.width, self.height, |n| self.passable(n))
     }
 
     /// The shortest way through passable cells from a node of `from` (whose cell is

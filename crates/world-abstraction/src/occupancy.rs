@@ -425,6 +425,40 @@ pub fn line_cells(a: (i64, i64), b: (i64, i64)) -> impl Iterator<Item = (i64, i6
     })
 }
 
+/// The 8 moves from cell `c` (row-major in a `width × height` grid) to cells where `ok`
+/// holds, with their lengths in cells; a diagonal only when both cells beside it are ok
+/// (no corner cut). In the order left, right, down, up, then the diagonals.
+pub fn moves8(
+    c: usize,
+    width: usize,
+    height: usize,
+    ok: impl Fn(usize) -> bool,
+) -> impl Iterator<Item = (usize, f64)> {
+    let (x, y) = ((c % width) as i64, (c / width) as i64);
+    let at = move |dx: i64, dy: i64| {
+        let (nx, ny) = (x + dx, y + dy);
+        (nx >= 0 && ny >= 0 && (nx as usize) < width && (ny as usize) < height)
+            .then(|| ny as usize * width + nx as usize)
+            .filter(|&n| ok(n))
+    };
+    const SQRT_2: f64 = std::f64::consts::SQRT_2;
+    [
+        (-1, 0, 1.0),
+        (1, 0, 1.0),
+        (0, -1, 1.0),
+        (0, 1, 1.0),
+        (-1, -1, SQRT_2),
+        (-1, 1, SQRT_2),
+        (1, -1, SQRT_2),
+        (1, 1, SQRT_2),
+    ]
+    .into_iter()
+    .filter_map(move |(dx, dy, step)| {
+        let n = at(dx, dy)?;
+        (dx == 0 || dy == 0 || (at(dx, 0).is_some() && at(0, dy).is_some())).then_some((n, step))
+    })
+}
+
 /// The 4-neighbours of cell `(x, y)` inside a `width × height` grid, in the order left,
 /// right, down, up.
 pub fn neighbours4(

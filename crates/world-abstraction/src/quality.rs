@@ -146,41 +146,10 @@ impl Free {
         ((c % self.width) as i64, (c / self.width) as i64)
     }
 
-    /// The 8 moves from cell `c` to fit cells, with their lengths in cells; a diagonal
-    /// only when both cells beside it are fit.
+    /// The 8 moves from cell `c` to fit cells, with their lengths in cells (no corner
+    /// cut).
     fn moves(&self, c: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let (x, y) = self.xy(c);
-        let ok = move |dx: i64, dy: i64| {
-            let (nx, ny) = (x + dx, y + dy);
-            (nx >= 0 && ny >= 0 && (nx as usize) < self.width && (ny as usize) < self.height)
-                .then(|| ny as usize * self.width + nx as usize)
-                .filter(|&n| self.fit[n])
-        };
-        [
-            (-1, 0),
-            (1, 0),
-            (0, -1),
-            (0, 1),
-            (-1, -1),
-            (-1, 1),
-            (1, -1),
-            (1, 1),
-        ]
-        .into_iter()
-        .filter_map(move |(dx, dy)| {
-            let n = ok(dx, dy)?;
-            if dx != 0 && dy != 0 && (ok(dx, 0).is_none() || ok(0, dy).is_none()) {
-                return None;
-            }
-            Some((
-                n,
-                if dx != 0 && dy != 0 {
-                    std::f64::consts::SQRT_2
-                } else {
-                    1.0
-                },
-            ))
-        })
+        crate::occupancy::moves8(c, self.width, self.height, |n| self.fit[n])
     }
 
     /// Whether the segment from cell `a` to cell `b` keeps the robot's clearance, checked

@@ -408,17 +408,10 @@ fn short_spurs(graph: &NodeGraph) -> usize {
         .node_indices()
         .filter(|&n| graph.neighbors(n).count() == 1)
     {
-        let (mut prev, mut at, mut length) = (start, start, 0.0);
-        loop {
-            let next = graph.edges(at).find(|e| e.target() != prev);
-            let Some(e) = next else { break };
-            length += e.weight().length;
-            prev = at;
-            at = e.target();
-            if graph.neighbors(at).count() != 2 {
-                break;
-            }
-        }
+        let Some(first) = graph.edges(start).find(|e| e.target() != start) else {
+            continue;
+        };
+        let (at, length) = crate::topology::along_waypoints(graph, start, first);
         if graph.neighbors(at).count() >= 3 && length < graph[at].clearance {
             count += 1;
         }

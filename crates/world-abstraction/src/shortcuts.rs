@@ -101,16 +101,8 @@ fn leaves_spur(graph: &NodeGraph, n: NodeIndex) -> bool {
     if graph.neighbors(n).count() != 2 {
         return false;
     }
-    graph.neighbors(n).any(|first| {
-        let (mut prev, mut at) = (n, first);
-        let mut length = graph.find_edge(n, first).map_or(0.0, |e| graph[e].length);
-        while graph.neighbors(at).count() == 2 && at != n {
-            let Some(e) = graph.edges(at).find(|e| e.target() != prev) else {
-                break;
-            };
-            length += e.weight().length;
-            (prev, at) = (at, e.target());
-        }
+    graph.edges(n).any(|first| {
+        let (at, length) = crate::topology::along_waypoints(graph, n, first);
         graph.neighbors(at).count() == 1 && length < graph[n].clearance
     })
 }

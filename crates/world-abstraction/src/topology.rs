@@ -89,6 +89,25 @@ pub fn pieces(graph: &NodeGraph) -> (Vec<usize>, Vec<usize>) {
     (piece, sizes)
 }
 
+/// From node `from` along its edge `first`, on through nodes of two edges: the first node
+/// reached with other than two (or `from` again, round a ring), and the metres walked.
+pub fn along_waypoints(
+    graph: &NodeGraph,
+    from: NodeIndex,
+    first: petgraph::graph::EdgeReference<'_, NavEdge>,
+) -> (NodeIndex, f64) {
+    use petgraph::visit::EdgeRef;
+    let (mut prev, mut at, mut length) = (from, first.target(), first.weight().length);
+    while at != from && graph.neighbors(at).count() == 2 {
+        let Some(e) = graph.edges(at).find(|e| e.target() != prev) else {
+            break;
+        };
+        length += e.weight().length;
+        (prev, at) = (at, e.target());
+    }
+    (at, length)
+}
+
 /// The largest of the pieces whose sizes are `sizes` (the first of equals).
 pub fn largest_piece(sizes: &[usize]) -> Option<usize> {
     (0..sizes.len()).max_by_key(|&i| (sizes[i], std::cmp::Reverse(i)))

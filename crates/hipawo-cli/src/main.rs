@@ -496,11 +496,7 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
         eprintln!(
             "{}: {} laid where the robot fits through a gap the GVD leaves out",
             args.out.display(),
-            if built.bridges == 1 {
-                "1 bridge".to_owned()
-            } else {
-                format!("{} bridges", built.bridges)
-            }
+            counted(built.bridges, "bridge")
         );
     }
     let cut_off = built.cut_off();
@@ -512,15 +508,16 @@ fn world_build(args: &BuildArgs) -> Result<ExitCode, Failure> {
         eprintln!(
             "{}: {nodes} nodes in {} of the node graph cannot be reached from its largest (in rooms {}): the free space at the robot's radius does not join them, and no plan leads between them and the rest",
             args.out.display(),
-            if cut_off.len() == 1 {
-                "1 piece".to_owned()
-            } else {
-                format!("{} pieces", cut_off.len())
-            },
+            counted(cut_off.len(), "piece"),
             rooms.join(", ")
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `n` things: "1 piece", "3 pieces".
+fn counted(n: usize, thing: &str) -> String {
+    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
 }
 
 fn validate(args: &ValidateArgs) -> Result<ExitCode, Failure> {

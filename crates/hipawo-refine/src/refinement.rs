@@ -12,9 +12,9 @@
 //! are planned at once, in whatever order the search finds.
 //!
 //! What `no_plan` proves (besides a goal that asks for a fluent and its negation, answered
-//! before any search: [`Goal::contradiction`]): either relaxed reachability ([`aec_planner::reachability`])
-//! shows that no sequence of the goal level's actions can reach the goal from the start,
-//! or the goal level's search ended with every alternative exhausted, every plan it gave
+//! before any search: [`Goal::contradiction`]): either relaxed reachability
+//! ([`aec_planner::reachability`]) shows that no sequence of the goal level's actions can
+//! reach the goal from the robot's state, or the goal level's search ended with every alternative exhausted, every plan it gave
 //! having failed to refine with every sub-problem's search exhausted as well. A step is
 //! refined from the state the steps before it left: which of their refinements was
 //! chosen is not revisited for a later step's sake (the robot's element, and so the

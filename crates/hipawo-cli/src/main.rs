@@ -230,8 +230,8 @@ struct BuildArgs {
     /// Robot radius, metres.
     #[arg(long, default_value_t = 0.2)]
     robot_radius: f64,
-    /// Longest straight shortcut between two nodes of one room, metres (0: the GVD's
-    /// edges only).
+    /// Longest straight shortcut between two nodes of one room, or of two rooms through
+    /// their door, metres (0: the GVD's edges only).
     #[arg(long, default_value_t = 8.0)]
     shortcut_length: f64,
     /// No nodes beside the obstacles' corners: the GVD's nodes (and bridges) only.

@@ -22,8 +22,8 @@ pub struct GvdParams {
     pub spur_factor: f64,
     /// Two closest obstacle cells at least this many cells apart make a GVD cell.
     pub min_site_separation: f64,
-    /// Longest straight shortcut between two nodes of one room, metres (0: none;
-    /// [`crate::shortcuts`]).
+    /// Longest straight shortcut between two nodes of one room, or of two rooms through
+    /// their door, metres (0: none; [`crate::shortcuts`]).
     pub shortcut_length: f64,
     /// Whether nodes are placed beside the obstacles' corners ([`crate::corners`]).
     pub corner_nodes: bool,

@@ -10,7 +10,7 @@
 //! ([`wall_ends`]), into [`labels`], scored against a ground truth by [`scoring`];
 //! [`bridges`] join the graph's pieces where the robot fits through a gap the GVD leaves
 //! out, [`corners`] add nodes beside the obstacles' corners and [`shortcuts`] straight
-//! edges within a room; [`semantics`] spaces and
+//! edges within a room and through a door; [`semantics`] spaces and
 //! objects from a named-regions file; [`build`] the world model with entry nodes, as a
 //! `world_model::world::World`; [`quality`] a graph measured against its map; [`picture`]
 //! SVG and PNG pictures. The world file and its forms are the `world-model` crate's.

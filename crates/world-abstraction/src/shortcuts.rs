@@ -1,11 +1,13 @@
 //! Straight shortcuts in the node graph. The GVD runs along the middle of the free space,
-//! so a route along it zigzags across an open room and follows every bend of a corridor.
-//! Two nodes of one room that see each other with the robot's clearance, at most
-//! [`GvdParams::shortcut_length`] apart, whose way along the graph is longer than
-//! [`SHORTCUT_SAVING`] times the straight segment, are joined by that segment: the
-//! robot drives it as it drives any edge (Turn, then Goto). Pairs are taken shortest
-//! first, each against the graph with the shortcuts added before it, so a shortcut that
-//! an earlier one makes redundant is not added.
+//! so a route along it zigzags across an open room, follows every bend of a corridor and
+//! goes through a door by the door's own node. Two nodes that see each other with the
+//! robot's clearance, at most [`GvdParams::shortcut_length`] apart, whose way along the
+//! graph is longer than [`SHORTCUT_SAVING`] times the straight segment, are joined by that
+//! segment when they are in one room, or in two rooms the graph joins already and the
+//! segment goes from the one room into the other through no third (a straight way
+//! through their door): the robot drives it as it drives any edge (Turn, then Goto).
+//! Pairs are taken shortest first, each against the graph with the shortcuts added before
+//! it, so a shortcut that an earlier one makes redundant is not added.
 
 use crate::distance::DistanceField;
 use crate::gvd::GvdParams;
@@ -14,7 +16,7 @@ use crate::topology::{NavEdge, NodeGraph, segment_clearance};
 use petgraph::graph::NodeIndex;
 use petgraph::visit::EdgeRef;
 use std::cmp::Reverse;
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::{BTreeSet, BinaryHeap};
 
 /// A shortcut is added when the way along the graph is longer than this factor times the
 /// straight segment.
@@ -32,24 +34,39 @@ pub fn add_shortcuts(
     if params.shortcut_length <= 0.0 {
         return 0;
     }
-    let mut rooms: BTreeMap<u32, Vec<NodeIndex>> = BTreeMap::new();
-    for n in graph.node_indices() {
-        let (x, y) = graph[n].cell;
-        rooms.entry(labels.get(x, y)).or_default().push(n);
-    }
-    // Candidate pairs of each room, shortest first: those whose way along the GVD's
-    // graph is too long (shortcuts only shorten ways, so the others never qualify) and
-    // whose segment keeps the robot's clearance.
+    let room = |n: NodeIndex| labels.get(graph[n].cell.0, graph[n].cell.1);
+    // Rooms the graph joins: an edge between them.
+    let joined: BTreeSet<(u32, u32)> = graph
+        .edge_references()
+        .map(|e| (room(e.source()), room(e.target())))
+        .filter(|(p, q)| p != q)
+        .map(|(p, q)| (p.min(q), p.max(q)))
+        .collect();
+    // Candidate pairs, shortest first: those whose way along the graph before the
+    // shortcuts is too long (shortcuts only shorten ways, so the others never qualify).
     let mut search = Search::new(graph.node_count());
     let mut pairs: Vec<(f64, NodeIndex, NodeIndex)> = Vec::new();
-    for nodes in rooms.values() {
-        for (i, &a) in nodes.iter().enumerate() {
-            search.run(graph, a, None, params.shortcut_length * SHORTCUT_SAVING);
-            for &b in &nodes[i + 1..] {
-                let d = (graph[a].x - graph[b].x).hypot(graph[a].y - graph[b].y);
-                if d <= params.shortcut_length && search.dist[b.index()] > d * SHORTCUT_SAVING {
-                    pairs.push((d, a, b));
-                }
+    let nodes: Vec<NodeIndex> = graph.node_indices().collect();
+    for (i, &a) in nodes.iter().enumerate() {
+        let mut searched = false;
+        for &b in &nodes[i + 1..] {
+            let (dx, dy) = (graph[a].x - graph[b].x, graph[a].y - graph[b].y);
+            let (p, q) = (room(a), room(b));
+            if dx * dx + dy * dy > params.shortcut_length.powi(2)
+                || (p != q && !joined.contains(&(p.min(q), p.max(q))))
+            {
+                continue;
+            }
+            if !searched {
+                search.run(graph, a, None, params.shortcut_length * SHORTCUT_SAVING);
+                searched = true;
+            }
+            let d = (dx * dx + dy * dy).sqrt();
+            if d <= params.shortcut_length
+                && search.dist[b.index()] > d * SHORTCUT_SAVING
+                && (p == q || through_door(labels, graph[a].cell, graph[b].cell))
+            {
+                pairs.push((d, a, b));
             }
         }
     }
@@ -94,6 +111,31 @@ pub fn add_shortcuts(
     }
 }
 
+/// Whether the segment from cell `a` to cell `b` (of two rooms) leaves `a`'s room once,
+/// for `b`'s, through no other room: the cells it crosses are `a`'s room's, then `b`'s,
+/// with cells of no room (a doorway the segmentation left out) anywhere.
+fn through_door(labels: &Labels, a: (usize, usize), b: (usize, usize)) -> bool {
+    let (from, to) = (labels.get(a.0, a.1), labels.get(b.0, b.1));
+    let (dx, dy) = (b.0 as f64 - a.0 as f64, b.1 as f64 - a.1 as f64);
+    // Two samples a cell.
+    let steps = (dx.hypot(dy) * 2.0).ceil().max(1.0) as usize;
+    let mut entered = false;
+    (0..=steps).all(|i| {
+        let t = i as f64 / steps as f64;
+        // Non-negative: rounding half up.
+        let x = (a.0 as f64 + t * dx + 0.5) as usize;
+        let y = (a.1 as f64 + t * dy + 0.5) as usize;
+        match labels.get(x, y) {
+            0 => true,
+            l if l == to => {
+                entered = true;
+                true
+            }
+            l => l == from && !entered,
+        }
+    })
+}
+
 /// Whether a shortcut at `n` would leave a spur: `n` is a waypoint of a dead-end branch,
 /// and the rest of the branch beyond it is shorter than its clearance — the branch the
 /// GVD's spur pruning would have cut had `n` been a junction.
@@ -135,7 +177,7 @@ impl Search {
         let h = |n: usize| {
             until.map_or(0.0, |u| {
                 let (p, q) = (&graph[NodeIndex::new(n)], &graph[u]);
-                (p.x - q.x).hypot(p.y - q.y)
+                ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt()
             })
         };
         self.dist[from.index()] = 0.0;
@@ -218,33 +260,53 @@ mod tests {
     }
 
     #[test]
-    fn no_shortcut_joins_two_rooms_or_is_made_when_they_are_off() {
-        let grid = OccupancyGrid::from_fn(200, 100, |x, y| x == 0 || y == 0 || x == 199 || y == 99);
+    fn shortcuts_join_two_rooms_through_their_door_never_through_a_third_and_none_when_off() {
+        // Three rooms in a row, 5 cm cells: walls at x = 60 and x = 120, each with a
+        // doorway 0.8 m wide, the first low, the second high.
+        let grid = OccupancyGrid::from_fn(180, 100, |x, y| {
+            let outer = x == 0 || y == 0 || x == 179 || y == 99;
+            let first = x == 60 && !(20..36).contains(&y);
+            let second = x == 120 && !(64..80).contains(&y);
+            outer || first || second
+        });
+        let room_of = |x: usize| match x {
+            0..60 => 1,
+            60..120 => 2,
+            _ => 3,
+        };
+        let raw = (0..grid.width() * grid.height())
+            .map(|i| room_of(i % grid.width()))
+            .collect();
+        let rooms = Labels::from_vec(grid.width(), grid.height(), raw);
         let field = DistanceField::of_free_space(&grid);
         let params = GvdParams::default();
         let base = node_graph(&grid, &params);
-        // Each node its own room: no pair shares one.
-        let mut raw = vec![0; grid.width() * grid.height()];
-        for (i, n) in base.node_weights().enumerate() {
-            raw[n.cell.1 * grid.width() + n.cell.0] = i as u32 + 1;
-        }
-        let rooms = Labels::from_vec(grid.width(), grid.height(), raw);
         let mut graph = base.clone();
-        assert_eq!(
-            add_shortcuts(&mut graph, &field, &rooms, grid.resolution, &params),
-            0
+        let added = add_shortcuts(&mut graph, &field, &rooms, grid.resolution, &params);
+        let room = |n: NodeIndex| room_of(graph[n].cell.0);
+        let mut across = 0;
+        for e in graph.edge_indices().skip(base.edge_count()) {
+            let (a, b) = graph.edge_endpoints(e).expect("an edge");
+            let (p, q) = (room(a), room(b));
+            assert!(p.abs_diff(q) <= 1, "{a:?} in room {p}, {b:?} in room {q}");
+            if p != q {
+                across += 1;
+                assert!(through_door(&rooms, graph[a].cell, graph[b].cell));
+            }
+        }
+        assert!(
+            added > 0 && across > 0,
+            "{added} added, {across} between rooms"
         );
+        // A segment from room 1 to room 3 crosses room 2.
+        assert!(!through_door(&rooms, (30, 50), (150, 50)));
         let off = GvdParams {
             shortcut_length: 0.0,
             ..params
         };
-        let one = Labels::from_vec(
-            grid.width(),
-            grid.height(),
-            vec![1; grid.width() * grid.height()],
-        );
+        let mut graph = base.clone();
         assert_eq!(
-            add_shortcuts(&mut graph, &field, &one, grid.resolution, &off),
+            add_shortcuts(&mut graph, &field, &rooms, grid.resolution, &off),
             0
         );
         assert_eq!(graph.edge_count(), base.edge_count());

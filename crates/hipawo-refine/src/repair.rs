@@ -142,8 +142,9 @@ pub fn repair(
     let goal = parse_goal(&plan.goal, after).map_err(|e| RequestError::Goal(e.to_string()))?;
     // The executed part, on the world as it was.
     let start = plan_start(h, before.first, plan)?;
-    // The facts of the spaces the plan passes through are all its primitives read.
-    let nodes = nodes_around(after, &primitives, start.node);
+    // The facts of the spaces a part of the plan passes through are all its primitives
+    // read: the executed part's on the world as it was, the rest's on the world now.
+    let nodes = nodes_around(before.first, &primitives[..done], start.node);
     let mut replay = Replay::around(h, before.first, &start, Some(nodes))?;
     let mut changes = before.then.iter().peekable();
     for (i, p) in primitives[..done].iter().enumerate() {
@@ -156,7 +157,8 @@ pub fn repair(
             ))
         })?;
     }
-    replay.change_world(after)?;
+    let here = replay.task_state().node;
+    replay.change_world_around(after, nodes_around(after, &primitives[done..], here))?;
     let now = replay.task_state();
     let statements = read_world_statements(h, after).map_err(RequestError::World)?;
     let h_after = h.with_facts(&statements.facts);

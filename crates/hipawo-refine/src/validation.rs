@@ -191,6 +191,17 @@ impl<'a> Replay<'a> {
         Ok(())
     }
 
+    /// From here on, the world is `world` (the same world changed) and the theory holds
+    /// the facts of `nodes` (ascending) only.
+    pub fn change_world_around(
+        &mut self,
+        world: &'a WorldModel,
+        nodes: Vec<u32>,
+    ) -> Result<(), RequestError> {
+        self.nodes = Some(nodes);
+        self.change_world(world)
+    }
+
     /// The theory holds the facts of `nodes` too, from `at` on (where the replay goes
     /// back to: the turns the theory knows are those from the robot's pose there).
     pub fn widen(&mut self, nodes: &[u32], at: &Mark) -> Result<(), RequestError> {

@@ -129,7 +129,10 @@ pub fn repair_command(args: &RepairArgs) -> Result<ExitCode, Failure> {
         crate::Format::Json => out!("{}", file.to_json()),
         crate::Format::Text => out!("{}", repair_text(&report, &file).trim_end()),
     }
-    Ok(exit_of(report.status))
+    let status = report.status;
+    // The process ends here: its memory goes back whole, not structure by structure.
+    std::mem::forget((history, hierarchy, report, file));
+    Ok(exit_of(status))
 }
 
 /// `hipawo simulate`.
@@ -236,7 +239,6 @@ pub fn simulate_command(args: &SimulateArgs) -> Result<ExitCode, Failure> {
 pub(crate) struct History {
     first: WorldModel,
     then: Vec<(usize, WorldModel)>,
-    current: CheckedWorld,
     start: (u32, f64),
 }
 
@@ -261,11 +263,15 @@ impl History {
             None => (world.robot_node, world.elements().robot.heading),
         };
         Ok(History {
-            first: WorldModel::new(world.clone()).with_start(start.0, start.1),
+            first: WorldModel::new(world).with_start(start.0, start.1),
             then: Vec::new(),
-            current: world,
             start,
         })
+    }
+
+    /// The world as it is now, after every change so far.
+    fn current(&self) -> &CheckedWorld {
+        self.then.last().map_or(&self.first.world, |(_, m)| &m.world)
     }
 
     /// The world changes by `set` (read from `text` of `file`) after `after` primitives.
@@ -276,8 +282,8 @@ impl History {
         text: &str,
         file: &Path,
     ) -> Result<(), Failure> {
-        self.current = set.apply_to(&self.current, text, file)?;
-        let model = WorldModel::new(self.current.clone()).with_start(self.start.0, self.start.1);
+        let world = set.apply_to(self.current(), text, file)?;
+        let model = WorldModel::new(world).with_start(self.start.0, self.start.1);
         self.then.push((after, model));
         Ok(())
     }
@@ -299,7 +305,7 @@ impl History {
         (done, set, text, file): (usize, &ChangeSet, &str, &Path),
         limits: &Limits,
     ) -> Result<(RepairReport, PlanFile), Failure> {
-        let after = set.apply_to(&self.current, text, file)?;
+        let after = set.apply_to(self.current(), text, file)?;
         let after = WorldModel::new(after).with_start(self.start.0, self.start.1);
         let report = repair(h, (&self.worlds(), &after), plan, done, limits)
             .map_err(|e| Failure::Input(format!("{}: {e}", source.display())))?;
@@ -308,7 +314,6 @@ impl History {
             changes: set.clone(),
         };
         let file_out = PlanFile::of_repair(plan, &report, event);
-        self.current = after.world.clone();
         self.then.push((done, after));
         Ok((report, file_out))
     }

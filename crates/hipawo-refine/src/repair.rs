@@ -714,9 +714,14 @@ fn tree_of_file(
     h: &Hierarchy,
     primitives: &[Term],
 ) -> Result<TreeNode, RequestError> {
-    let tree = node_of_file(t, h);
-    let leaves = tree.leaves();
-    if leaves.len() != primitives.len() || leaves.iter().zip(primitives).any(|(a, b)| *a != b) {
+    let mut leaves = Leaves {
+        primitives,
+        next: 0,
+        text: String::new(),
+    };
+    let tree = node_of_file(t, h, &mut leaves);
+    let ours = tree.leaves();
+    if ours.len() != primitives.len() || ours.iter().zip(primitives).any(|(a, b)| *a != b) {
         return Err(RequestError::State(
             "the plan's tree does not hold its primitives as its leaves, in order".into(),
         ));
@@ -724,15 +729,44 @@ fn tree_of_file(
     Ok(tree)
 }
 
-fn node_of_file(t: &TreeFile, h: &Hierarchy) -> TreeNode {
+/// The plan's primitives, as the tree's leaves are read: a leaf written as the next
+/// primitive is written is that primitive, not read again.
+struct Leaves<'p> {
+    primitives: &'p [Term],
+    next: usize,
+    text: String,
+}
+
+impl Leaves<'_> {
+    /// The next primitive, if `written` is how it is written.
+    fn next_if_written(&mut self, written: &str) -> Option<Term> {
+        use std::fmt::Write;
+        let p = self.primitives.get(self.next)?;
+        self.text.clear();
+        write!(self.text, "{p}").expect("a term is written to a string");
+        (self.text == written).then(|| {
+            self.next += 1;
+            p.clone()
+        })
+    }
+}
+
+fn node_of_file(t: &TreeFile, h: &Hierarchy, leaves: &mut Leaves<'_>) -> TreeNode {
+    let leaf = t.children.is_empty() && t.level == 0;
     // The root may be the goal as the user wrote it (`not F`, several literals): it is
     // shown, not planned with.
-    let action =
-        ec_logic::ground::parse_ground_atom(&t.action).unwrap_or_else(|_| Term::sym(&t.action));
-    let children: Vec<TreeNode> = t.children.iter().map(|c| node_of_file(c, h)).collect();
-    let primitive = children.is_empty()
-        && t.level == 0
-        && h.levels[0].theory.action_kind(&action) == Some(ActionKind::Primitive);
+    let action = leaf
+        .then(|| leaves.next_if_written(&t.action))
+        .flatten()
+        .unwrap_or_else(|| {
+            ec_logic::ground::parse_ground_atom(&t.action).unwrap_or_else(|_| Term::sym(&t.action))
+        });
+    let children: Vec<TreeNode> = t
+        .children
+        .iter()
+        .map(|c| node_of_file(c, h, leaves))
+        .collect();
+    let primitive = leaf && h.levels[0].theory.action_kind(&action) == Some(ActionKind::Primitive);
     TreeNode {
         action,
         level: t.level,

@@ -271,7 +271,9 @@ impl History {
 
     /// The world as it is now, after every change so far.
     fn current(&self) -> &CheckedWorld {
-        self.then.last().map_or(&self.first.world, |(_, m)| &m.world)
+        self.then
+            .last()
+            .map_or(&self.first.world, |(_, m)| &m.world)
     }
 
     /// The world changes by `set` (read from `text` of `file`) after `after` primitives.

@@ -503,6 +503,7 @@ impl<'a> Run<'a> {
             goal_spaces: self.goal.spaces.clone(),
             task_nodes: self.task_nodes.clone(),
             object: self.object,
+            only: None,
         }
     }
 

@@ -380,7 +380,8 @@ pub(crate) struct Mark {
 }
 
 /// The domain's L0 theory with the facts of `nodes` (ascending; every node if `None`),
-/// the robot at `state`.
+/// the robot at `state`: those of the statics its effect axioms read, all that executing
+/// a primitive looks up.
 fn world_theory(
     h: &Hierarchy,
     model: &WorldModel,
@@ -393,6 +394,7 @@ fn world_theory(
         heading: state.heading,
         object: Sym::new(&h.roles.object),
         elements: nodes.map_or(whole.elements.clone(), <[u32]>::to_vec),
+        only: Some(h.levels[0].theory.statics_read_by_effects()),
         ..whole
     };
     jah_domain::update_domain_theory(&h.levels[0].theory, model, &scope)

@@ -70,6 +70,10 @@ pub struct Scope {
     pub object: Sym,
     /// When to give up: generation stops (and returns `None`) once it has passed.
     pub deadline: Option<std::time::Instant>,
+    /// When given, facts of these statics only, of those the theory declares: for a
+    /// theory whose queries read no others (the effects of actions executed one after
+    /// another, [`ec_logic::Theory::statics_read_by_effects`]).
+    pub only: Option<Vec<(Sym, usize)>>,
 }
 
 impl Scope {
@@ -90,6 +94,7 @@ impl Scope {
             task_nodes: Vec::new(),
             object: Sym::new(&crate::roles::Roles::default().object),
             deadline: None,
+            only: None,
         }
     }
 }
@@ -254,7 +259,16 @@ impl<'a> Generation<'a> {
     }
 
     fn wants(&self, name: &str, arity: usize) -> bool {
-        self.theory.kind_of(Sym::new(name), arity) == Some(NameKind::Static)
+        self.wants_sym(Sym::new(name), arity)
+    }
+
+    fn wants_sym(&self, name: Sym, arity: usize) -> bool {
+        self.theory.kind_of(name, arity) == Some(NameKind::Static)
+            && self
+                .scope
+                .only
+                .as_ref()
+                .is_none_or(|only| only.contains(&(name, arity)))
     }
 
     fn term(&self, e: u32) -> Term {
@@ -510,7 +524,7 @@ impl<'a> Generation<'a> {
     fn objects_and_home(&mut self) {
         let lv = self.lv;
         let object = self.scope.object;
-        if self.theory.kind_of(object, 2) == Some(NameKind::Static) {
+        if self.wants_sym(object, 2) {
             for (name, node) in &self.model.object_list {
                 let f = app(
                     object,

@@ -102,6 +102,30 @@ pub struct StaticDb {
 }
 
 impl StaticDb {
+    /// The predicates `roots` and those the bodies of their rules read, transitively:
+    /// every predicate a proof of one of `roots` may look up.
+    pub fn read_from(&self, roots: impl IntoIterator<Item = (Sym, usize)>) -> Vec<(Sym, usize)> {
+        let mut seen = rustc_hash::FxHashSet::default();
+        let mut out = Vec::new();
+        let mut todo: Vec<(Sym, usize)> = roots.into_iter().collect();
+        while let Some(p) = todo.pop() {
+            if !seen.insert(p) {
+                continue;
+            }
+            out.push(p);
+            let Some(pred) = self.preds.get(&p) else {
+                continue;
+            };
+            for clause in pred.clauses.iter().filter(|c| !c.body.is_empty()) {
+                todo.extend(clause.body.iter().filter_map(|l| match l {
+                    Literal::Static { atom, .. } => atom.functor(),
+                    _ => None,
+                }));
+            }
+        }
+        out
+    }
+
     /// Adds a fact or rule.
     pub fn add(&mut self, clause: StaticClause) {
         let Some((f, n)) = clause.head.functor() else {

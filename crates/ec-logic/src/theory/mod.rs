@@ -458,6 +458,17 @@ impl Theory {
         Ok(())
     }
 
+    /// The static predicates the bodies of the effect axioms read, directly or through
+    /// static rules: all that [`crate::narrative::effects`] may look up besides the state.
+    pub fn statics_read_by_effects(&self) -> Vec<(Sym, usize)> {
+        self.statics.read_from(self.effects.iter().flat_map(|ax| {
+            ax.body.iter().filter_map(|l| match l {
+                Literal::Static { atom, .. } => atom.functor(),
+                _ => None,
+            })
+        }))
+    }
+
     /// Effect axioms whose action has `action`'s functor.
     #[inline]
     pub fn effects_of(&self, action: &Term) -> &[usize] {
@@ -563,5 +574,37 @@ impl Theory {
         } else {
             Err(errors)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::domain_file::load_str;
+    use std::path::Path;
+
+    #[test]
+    fn the_statics_effects_read_are_those_of_their_bodies_and_of_the_rules_behind_them() {
+        let text = r#"(
+            fluents: ["At(room)"],
+            primitives: ["Go(from, to)"],
+            statics: ["Open(from, to)", "Next(from, to)", "Locked(from, to)", "Far(from, to)", "Label(room)"],
+            axioms: [
+                "Initiates(Go(X, Y), At(Y), T) <- HoldsAt(At(X), T), Open(X, Y)",
+                "Terminates(Go(X, Y), At(X), T)",
+                "Open(X, Y) <- Next(X, Y), not Locked(X, Y)",
+                "Far(X, Y) <- Next(X, Z), Next(Z, Y)",
+            ],
+            facts: ["Next(r1, r2)", "Label(r1)"],
+        )"#;
+        let d = load_str(text, Path::new("t.ron"), "t").unwrap();
+        let mut read: Vec<String> = d
+            .theory
+            .statics_read_by_effects()
+            .iter()
+            .map(|(name, arity)| format!("{}/{arity}", name.as_str()))
+            .collect();
+        read.sort();
+        // `Far` and `Label` are statics no effect reads.
+        assert_eq!(read, ["Locked/2", "Next/2", "Open/2"]);
     }
 }

@@ -73,6 +73,7 @@ fn node_facts_on_demand_answer_as_stored_ones() {
         deadline: None,
         elements: elements.clone(),
         object: Sym::new("ObjectAt"),
+        only: None,
     };
     let (lazy, generated) = update_domain_theory(base, &model, &scope).unwrap();
     let mut eager = base.clone();
@@ -352,4 +353,40 @@ fn an_order_changes_the_order_of_the_choices_and_nothing_else() {
     assert_ne!(listed_entries, route_entries);
     assert_ne!(one, two);
     assert_eq!((one, one_entries), (again, again_entries));
+}
+
+#[test]
+fn a_scope_limited_to_some_statics_gets_their_facts_only_and_the_same_ones() {
+    let params = BuildingParams {
+        rooms: (2, 2),
+        room_nodes: (4, 3),
+        spaces_per_room: 2,
+        ..BuildingParams::default()
+    };
+    let model = WorldModel::new(check_world(building(&params), "generated").unwrap());
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report");
+    let h = crate::load_hierarchy(&dir).unwrap();
+    let base = &h.levels[0].theory;
+    let whole = Scope::whole_level(&model, WorldLevel::Nodes);
+    let wanted = [(Sym::new("NextNode"), 2), (Sym::new("ObjectAt"), 2)];
+    let only = Scope {
+        only: Some(wanted.to_vec()),
+        ..whole.clone()
+    };
+    let (all, _) = update_domain_theory(base, &model, &whole).unwrap();
+    let (some, _) = update_domain_theory(base, &model, &only).unwrap();
+    let n0 = Some(model.levels[0].terms[0].clone());
+    for (name, arity) in [("NextNode", 2), ("ObjectAt", 2)] {
+        let everyone = answers(&all, name, arity, None);
+        assert!(!everyone.is_empty(), "{name}");
+        assert_eq!(answers(&some, name, arity, None), everyone, "{name}");
+    }
+    assert_eq!(
+        answers(&some, "NextNode", 2, n0.clone()),
+        answers(&all, "NextNode", 2, n0.clone())
+    );
+    for (name, arity) in [("Dist", 3), ("InSpace", 2), ("EntryNode", 3), ("Home", 1)] {
+        assert!(!answers(&all, name, arity, None).is_empty(), "{name}");
+        assert!(answers(&some, name, arity, None).is_empty(), "{name}");
+    }
 }

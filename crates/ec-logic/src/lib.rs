@@ -7,7 +7,7 @@
 //! that defines when a narrative of primitive actions achieves a goal.
 //!
 //! This crate knows nothing of planning, robots, maps or levels: it is the language the
-//! planner ([`aec-planner`]) proves things in.
+//! planner (the `aec-planner` crate) proves things in.
 //!
 //! ```
 //! use ec_logic::{domain_file, narrative};
@@ -32,8 +32,6 @@
 //! // Skipping a step is caught:
 //! assert!(narrative::replay(&d.theory, &d.problem.initially, &plan[1..], &d.problem.goal).is_err());
 //! ```
-//!
-//! [`aec-planner`]: https://docs.rs/aec-planner
 
 #![forbid(unsafe_code)]
 

@@ -33,20 +33,25 @@ fn answers_at(theory: &Theory, name: &str, arity: usize, at: &[(usize, Term)]) -
     out
 }
 
-#[test]
-fn node_facts_on_demand_answer_as_stored_ones() {
-    // A building of 2 × 2 rooms, 2 spaces each, with diagonals: nodes of several
-    // degrees and headings.
+/// A building of 2 × 2 rooms of 4 × 3 nodes, 2 spaces each (`diagonals` the share of
+/// the rooms' diagonal edges kept), and the fetch-report domain.
+fn small_building(diagonals: f64) -> (world_model::world::World, crate::Hierarchy) {
     let params = BuildingParams {
         rooms: (2, 2),
         room_nodes: (4, 3),
         spaces_per_room: 2,
-        diagonals: 0.5,
+        diagonals,
         ..BuildingParams::default()
     };
-    let model = WorldModel::new(check_world(building(&params), "generated").unwrap());
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report");
-    let h = crate::load_hierarchy(&dir).unwrap();
+    (building(&params), crate::load_hierarchy(&dir).unwrap())
+}
+
+#[test]
+fn node_facts_on_demand_answer_as_stored_ones() {
+    // With diagonals: nodes of several degrees and headings.
+    let (world, h) = small_building(0.5);
+    let model = WorldModel::new(check_world(world, "generated").unwrap());
     let base = &h.levels[0].theory;
     // The nodes of two adjacent spaces, the robot in the first facing 30°, two
     // targets (one of them outside: no facts for it), one with a source elsewhere.
@@ -281,16 +286,7 @@ fn reference_node_facts(model: &WorldModel, scope: &Scope) -> Vec<Term> {
 
 #[test]
 fn an_order_changes_the_order_of_the_choices_and_nothing_else() {
-    let params = BuildingParams {
-        rooms: (2, 2),
-        room_nodes: (4, 3),
-        spaces_per_room: 2,
-        diagonals: 0.5,
-        ..BuildingParams::default()
-    };
-    let world = building(&params);
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report");
-    let h = crate::load_hierarchy(&dir).unwrap();
+    let (world, h) = small_building(0.5);
     // The L0 theory (NextNodeToward, EntryNode) over every node, toward the last node.
     let choices = |order: FactOrder| {
         let model =
@@ -357,15 +353,8 @@ fn an_order_changes_the_order_of_the_choices_and_nothing_else() {
 
 #[test]
 fn a_scope_limited_to_some_statics_gets_their_facts_only_and_the_same_ones() {
-    let params = BuildingParams {
-        rooms: (2, 2),
-        room_nodes: (4, 3),
-        spaces_per_room: 2,
-        ..BuildingParams::default()
-    };
-    let model = WorldModel::new(check_world(building(&params), "generated").unwrap());
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../domains/fetch-report");
-    let h = crate::load_hierarchy(&dir).unwrap();
+    let (world, h) = small_building(BuildingParams::default().diagonals);
+    let model = WorldModel::new(check_world(world, "generated").unwrap());
     let base = &h.levels[0].theory;
     let whole = Scope::whole_level(&model, WorldLevel::Nodes);
     let wanted = [(Sym::new("NextNode"), 2), (Sym::new("ObjectAt"), 2)];

@@ -117,10 +117,7 @@ impl StaticDb {
                 continue;
             };
             for clause in pred.clauses.iter().filter(|c| !c.body.is_empty()) {
-                todo.extend(clause.body.iter().filter_map(|l| match l {
-                    Literal::Static { atom, .. } => atom.functor(),
-                    _ => None,
-                }));
+                todo.extend(clause.body.iter().filter_map(Literal::static_predicate));
             }
         }
         out

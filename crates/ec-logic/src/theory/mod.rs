@@ -107,6 +107,14 @@ pub enum Literal {
 }
 
 impl Literal {
+    /// The predicate of a static literal (`None` for any other literal).
+    pub fn static_predicate(&self) -> Option<(Sym, usize)> {
+        match self {
+            Literal::Static { atom, .. } => atom.functor(),
+            _ => None,
+        }
+    }
+
     /// The run-time static goal for a static or comparison literal.
     ///
     /// # Panics
@@ -461,12 +469,11 @@ impl Theory {
     /// The static predicates the bodies of the effect axioms read, directly or through
     /// static rules: all that [`crate::narrative::effects`] may look up besides the state.
     pub fn statics_read_by_effects(&self) -> Vec<(Sym, usize)> {
-        self.statics.read_from(self.effects.iter().flat_map(|ax| {
-            ax.body.iter().filter_map(|l| match l {
-                Literal::Static { atom, .. } => atom.functor(),
-                _ => None,
-            })
-        }))
+        self.statics.read_from(
+            self.effects
+                .iter()
+                .flat_map(|ax| ax.body.iter().filter_map(Literal::static_predicate)),
+        )
     }
 
     /// Effect axioms whose action has `action`'s functor.

@@ -51,8 +51,9 @@ pub fn add_shortcuts(
         let mut searched = false;
         for &b in &nodes[i + 1..] {
             let (dx, dy) = (graph[a].x - graph[b].x, graph[a].y - graph[b].y);
+            let squared = dx * dx + dy * dy;
             let (p, q) = (room(a), room(b));
-            if dx * dx + dy * dy > params.shortcut_length.powi(2)
+            if squared > params.shortcut_length.powi(2)
                 || (p != q && !joined.contains(&(p.min(q), p.max(q))))
             {
                 continue;
@@ -61,7 +62,7 @@ pub fn add_shortcuts(
                 search.run(graph, a, None, params.shortcut_length * SHORTCUT_SAVING);
                 searched = true;
             }
-            let d = (dx * dx + dy * dy).sqrt();
+            let d = squared.sqrt();
             if d <= params.shortcut_length
                 && search.dist[b.index()] > d * SHORTCUT_SAVING
                 && (p == q || through_door(labels, graph[a].cell, graph[b].cell))

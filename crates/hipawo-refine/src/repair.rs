@@ -157,9 +157,8 @@ pub fn repair(
             ))
         })?;
     }
-    let here = replay.task_state().node;
-    replay.change_world_around(after, nodes_around(after, &primitives[done..], here))?;
     let now = replay.task_state();
+    replay.change_world_around(after, nodes_around(after, &primitives[done..], now.node))?;
     let statements = read_world_statements(h, after).map_err(RequestError::World)?;
     let h_after = h.with_facts(&statements.facts);
     let mut repair = Repair {

@@ -3,7 +3,9 @@
 //! "Distance transforms of sampled functions", 2012).
 //!
 //! Obstacles are the cells that are not known to be free, and everything outside the map:
-//! a robot cannot leave the map or drive through unknown space.
+//! a robot cannot leave the map or drive through unknown space. The distances are
+//! between cell centres; [`DistanceField::fits`] and [`DistanceField::square_clearance`]
+//! measure against the obstacle cells' squares where that differs.
 
 use crate::occupancy::OccupancyGrid;
 
@@ -115,6 +117,47 @@ impl DistanceField {
     /// Distance (cells) from cell `(x, y)` to the nearest obstacle.
     pub fn distance(&self, x: usize, y: usize) -> f64 {
         (self.squared(x, y) as f64).sqrt()
+    }
+
+    /// Whether a disc of radius `radius` (cells) round cell `(x, y)`'s centre overlaps no
+    /// obstacle cell's square: where a robot of that radius fits. The distance between
+    /// cell centres decides but within half a cell's diagonal of the radius, where the
+    /// squares nearby are measured.
+    pub fn fits(&self, x: usize, y: usize, radius: f64) -> bool {
+        let d = self.distance(x, y);
+        if d >= radius + std::f64::consts::FRAC_1_SQRT_2 {
+            return true;
+        }
+        // The nearest obstacle centre's square is at most half a cell nearer than its
+        // centre.
+        if d < radius + 0.5 {
+            return false;
+        }
+        self.square_clearance((x as f64, y as f64), radius) >= radius
+    }
+
+    /// The distance (cells) from the point `(x, y)` (in cells, a cell's centre at whole
+    /// numbers) to the nearest obstacle cell's square, the outside of the grid being
+    /// obstacle; where no square is nearer than `least`, a lower bound at least `least`.
+    pub fn square_clearance(&self, (x, y): (f64, f64), least: f64) -> f64 {
+        // A square more than `least + 1` cells from the point's cell along an axis is
+        // farther than `least`.
+        let reach = (least + 1.0).ceil() as i64;
+        let (cx, cy) = (x.round() as i64, y.round() as i64);
+        let (w, h) = (self.width as i64, self.height as i64);
+        let mut squared = f64::INFINITY;
+        for oy in cy - reach..=cy + reach {
+            for ox in cx - reach..=cx + reach {
+                let inside = ox >= 0 && oy >= 0 && ox < w && oy < h;
+                if inside && self.squared(ox as usize, oy as usize) > 0 {
+                    continue;
+                }
+                let dx = ((ox as f64 - x).abs() - 0.5).max(0.0);
+                let dy = ((oy as f64 - y).abs() - 0.5).max(0.0);
+                squared = squared.min(dx * dx + dy * dy);
+            }
+        }
+        squared.sqrt().min(reach as f64)
     }
 
     /// Squared distances of all cells, row-major from the bottom row.
@@ -237,6 +280,66 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Distance from the point `(x, y)` to the nearest obstacle square, the outside's
+    /// nearest squares (the ring round the grid) included.
+    fn brute_square(
+        w: usize,
+        h: usize,
+        obstacle: &dyn Fn(usize, usize) -> bool,
+        (x, y): (f64, f64),
+    ) -> f64 {
+        let mut best = f64::INFINITY;
+        for sy in -1..=h as i64 {
+            for sx in -1..=w as i64 {
+                let outside = sx < 0 || sy < 0 || sx >= w as i64 || sy >= h as i64;
+                if outside || obstacle(sx as usize, sy as usize) {
+                    let dx = ((sx as f64 - x).abs() - 0.5).max(0.0);
+                    let dy = ((sy as f64 - y).abs() - 0.5).max(0.0);
+                    best = best.min(dx.hypot(dy));
+                }
+            }
+        }
+        best
+    }
+
+    proptest! {
+        #[test]
+        fn fit_and_square_clearance_match_brute_force(
+            w in 1usize..18,
+            h in 1usize..18,
+            seed in proptest::collection::vec(any::<bool>(), 324),
+            radius in 0.3f64..5.0,
+            (ox, oy) in (-0.49f64..0.49, -0.49f64..0.49),
+        ) {
+            let obstacle = |x: usize, y: usize| seed[(y * 18 + x) % 324] && (x + 2 * y).is_multiple_of(3);
+            let field = DistanceField::compute(w, h, obstacle);
+            for y in 0..h {
+                for x in 0..w {
+                    let at_centre = brute_square(w, h, &obstacle, (x as f64, y as f64));
+                    prop_assert_eq!(field.fits(x, y, radius), at_centre >= radius, "({}, {})", x, y);
+                    let p = (x as f64 + ox, y as f64 + oy);
+                    let (got, expect) = (field.square_clearance(p, radius), brute_square(w, h, &obstacle, p));
+                    if expect < radius {
+                        prop_assert!((got - expect).abs() < 1e-9, "{:?}: {} against {}", p, got, expect);
+                    } else {
+                        prop_assert!(got >= radius - 1e-9 && got <= expect + 1e-9, "{:?}: {} against {}", p, got, expect);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_cell_beside_an_obstacle_by_the_radius_between_centres_does_not_fit() {
+        // One obstacle cell at (10, 10): 3 cells from its centre, 2.5 from its square.
+        let field = DistanceField::compute(21, 21, |x, y| (x, y) == (10, 10));
+        assert_eq!(field.distance(13, 10), 3.0);
+        assert!(!field.fits(13, 10, 3.0));
+        assert!(field.fits(13, 10, 2.5));
+        // Diagonally, 2.5 cells along each axis from the square: √12.5 ≈ 3.54.
+        assert!(field.fits(13, 13, 3.5) && !field.fits(13, 13, 3.6));
     }
 
     #[test]

@@ -8,11 +8,15 @@
 //! through their door): the robot drives it as it drives any edge (Turn, then Goto).
 //! Pairs are taken shortest first, each against the graph with the shortcuts added before
 //! it, so a shortcut that an earlier one makes redundant is not added.
+//!
+//! "With the robot's clearance": no point of the segment nearer than the robot's radius to
+//! an obstacle cell's square
+//! ([`segment_clearance_at_least`](crate::topology::segment_clearance_at_least)).
 
 use crate::distance::DistanceField;
 use crate::gvd::GvdParams;
 use crate::labels::Labels;
-use crate::topology::{NavEdge, NodeGraph, segment_clearance};
+use crate::topology::{NavEdge, NodeGraph, segment_clearance_at_least};
 use petgraph::graph::NodeIndex;
 use petgraph::visit::EdgeRef;
 use std::cmp::Reverse;
@@ -85,10 +89,12 @@ pub fn add_shortcuts(
             if search.dist[b.index()] <= limit {
                 continue;
             }
-            let clearance = segment_clearance(field, graph[a].cell, graph[b].cell) * resolution;
-            if clearance < params.robot_radius {
+            let least = params.robot_radius / resolution;
+            let Some(clear) =
+                segment_clearance_at_least(field, graph[a].cell, graph[b].cell, least)
+            else {
                 continue;
-            }
+            };
             if leaves_spur(graph, a) || leaves_spur(graph, b) {
                 waiting.push((d, a, b));
                 continue;
@@ -100,7 +106,7 @@ pub fn add_shortcuts(
                 NavEdge {
                     length: d,
                     bearing: dy.atan2(dx).to_degrees().rem_euclid(360.0),
-                    clearance,
+                    clearance: clear * resolution,
                 },
             );
             added += 1;
@@ -244,8 +250,9 @@ mod tests {
             search.run(&graph, a, None, f64::INFINITY);
             for b in graph.node_indices() {
                 let d = (graph[a].x - graph[b].x).hypot(graph[a].y - graph[b].y);
-                let clear =
-                    segment_clearance(&field, graph[a].cell, graph[b].cell) * grid.resolution;
+                let least = params.robot_radius / grid.resolution;
+                let clear = segment_clearance_at_least(&field, graph[a].cell, graph[b].cell, least)
+                    .map_or(0.0, |c| c * grid.resolution);
                 // A pair one of whose nodes would be left a spur's junction is the
                 // exception.
                 let spur = leaves_spur(&graph, a) || leaves_spur(&graph, b);

@@ -198,6 +198,39 @@ pub fn segment_clearance(field: &DistanceField, a: (usize, usize), b: (usize, us
     least
 }
 
+/// The clearance (cells) of the straight segment between two cell centres when it keeps
+/// at least `least` from every obstacle cell's square, `None` when it does not: a lower
+/// bound as [`segment_clearance`]'s, tighter near the obstacles. Where that bound falls
+/// below `least` at a point of the segment (sampled four times a cell), the point's
+/// distance to each obstacle square nearby is measured, less half the step between the
+/// points (the most the segment can come closer between two of them).
+pub fn segment_clearance_at_least(
+    field: &DistanceField,
+    a: (usize, usize),
+    b: (usize, usize),
+    least: f64,
+) -> Option<f64> {
+    let (ax, ay) = (a.0 as f64, a.1 as f64);
+    let (bx, by) = (b.0 as f64, b.1 as f64);
+    let len = ((bx - ax).powi(2) + (by - ay).powi(2)).sqrt();
+    let steps = (len * 4.0).ceil().max(1.0) as usize;
+    let gap = 0.5 * len / steps as f64;
+    let mut bound = f64::INFINITY;
+    for i in 0..=steps {
+        let t = i as f64 / steps as f64;
+        let (x, y) = (ax + t * (bx - ax), ay + t * (by - ay));
+        let mut here = field.distance(x.round() as usize, y.round() as usize) - CELL_MARGIN;
+        if here < least {
+            here = field.square_clearance((x, y), least) - gap;
+            if here < least {
+                return None;
+            }
+        }
+        bound = bound.min(here);
+    }
+    Some(bound)
+}
+
 #[derive(Clone, Debug)]
 struct Vertex {
     cell: (usize, usize),

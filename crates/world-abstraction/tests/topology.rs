@@ -390,3 +390,79 @@ fn shortcuts_keep_the_robot_radius_too() {
     );
     assert_clear(&grid, &built.graph, p.robot_radius);
 }
+
+/// A segment's clearance against the obstacle squares, where it asks for the robot's
+/// radius: never above the segment's true distance to the nearest square (sampled densely
+/// by brute force), refused only when that distance is within the sampling's slack of the
+/// radius, and accepted wherever the cell-by-cell bound of `segment_clearance` is — and
+/// where it is not but the squares keep the radius.
+#[test]
+fn segment_clearance_at_least_is_a_bound_against_the_squares_and_refuses_only_near_them() {
+    use world_abstraction::distance::DistanceField;
+    use world_abstraction::topology::{segment_clearance, segment_clearance_at_least};
+    // Scattered obstacle cells and a wall with gaps.
+    let obstacle =
+        |x: usize, y: usize| (x * 7 + y * 11).is_multiple_of(97) || (y == 30 && x % 12 < 3);
+    let (w, h) = (48, 40);
+    let field = DistanceField::compute(w, h, obstacle);
+    let square = |(x, y): (f64, f64)| {
+        let mut best = f64::INFINITY;
+        for sy in -1..=h as i64 {
+            for sx in -1..=w as i64 {
+                let outside = sx < 0 || sy < 0 || sx >= w as i64 || sy >= h as i64;
+                if outside || obstacle(sx as usize, sy as usize) {
+                    let dx = ((sx as f64 - x).abs() - 0.5).max(0.0);
+                    let dy = ((sy as f64 - y).abs() - 0.5).max(0.0);
+                    best = best.min(dx.hypot(dy));
+                }
+            }
+        }
+        best
+    };
+    let (mut accepted, mut refused, mut tighter) = (0, 0, 0);
+    for (i, a) in [(3, 3), (10, 20), (24, 5), (40, 35), (2, 37), (30, 28)]
+        .into_iter()
+        .enumerate()
+    {
+        for b in [(45, 2), (12, 33), (20, 20), (44, 38), (5, 15), (33, 10)]
+            .into_iter()
+            .skip(i % 2)
+        {
+            let len = ((a.0 as f64 - b.0 as f64).hypot(a.1 as f64 - b.1 as f64) * 64.0) as usize;
+            let truth = (0..=len.max(1))
+                .map(|k| {
+                    let t = k as f64 / len.max(1) as f64;
+                    square((
+                        a.0 as f64 + t * (b.0 as f64 - a.0 as f64),
+                        a.1 as f64 + t * (b.1 as f64 - a.1 as f64),
+                    ))
+                })
+                .fold(f64::INFINITY, f64::min);
+            for least in [0.5, 1.0, 1.5, 2.5] {
+                match segment_clearance_at_least(&field, a, b, least) {
+                    Some(c) => {
+                        accepted += 1;
+                        tighter += usize::from(segment_clearance(&field, a, b) < least);
+                        assert!(
+                            c >= least && c <= truth + 1e-9,
+                            "{a:?}–{b:?}: {c} against {truth}"
+                        );
+                    }
+                    None => {
+                        refused += 1;
+                        assert!(
+                            truth < least + 0.13,
+                            "{a:?}–{b:?} refused at {least}: {truth}"
+                        );
+                        assert!(segment_clearance(&field, a, b) < least);
+                    }
+                }
+            }
+        }
+    }
+    // Some are accepted only for the squares measured: the cell-by-cell bound refuses them.
+    assert!(
+        tighter > 0 && refused > 0,
+        "{accepted} accepted ({tighter} below the cell-by-cell bound), {refused} refused"
+    );
+}

@@ -1,4 +1,4 @@
-//! `cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes]`: the node graph of every shared map (furnished or not) and
+//! `cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes] [--seed S]`: the node graph of every shared map (furnished or not) and
 //! scene measured against the map's free space (`world_abstraction::quality`), one row
 //! each.
 
@@ -49,13 +49,19 @@ fn grids() -> Result<Vec<(String, OccupancyGrid)>, String> {
 }
 
 pub fn graph_quality(args: &[String]) -> Result<(), String> {
-    let usage = "usage: cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes]";
+    let usage =
+        "usage: cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes] [--seed S]";
     let mut gvd = GvdParams::default();
+    let mut seed = QualityParams::default().seed;
     let mut rest = args;
     while let Some((flag, more)) = rest.split_first() {
         rest = match (flag.as_str(), more) {
             ("--shortcut-length", [m, tail @ ..]) => {
                 gvd.shortcut_length = m.parse().map_err(|_| usage.to_owned())?;
+                tail
+            }
+            ("--seed", [s, tail @ ..]) => {
+                seed = s.parse().map_err(|_| usage.to_owned())?;
                 tail
             }
             ("--no-corner-nodes", tail) => {
@@ -65,16 +71,20 @@ pub fn graph_quality(args: &[String]) -> Result<(), String> {
             _ => return Err(usage.into()),
         };
     }
-    let params = QualityParams::default();
+    let params = QualityParams {
+        seed,
+        ..QualityParams::default()
+    };
     println!(
-        "Robot radius {} m; shortcuts up to {} m; corner nodes {}; coverage over {} sampled cells; stretch over {} pairs ({} cells × {} each).\n",
+        "Robot radius {} m; shortcuts up to {} m; corner nodes {}; coverage over {} sampled cells; stretch over {} pairs ({} cells × {} each); seed {}.\n",
         params.robot_radius,
         gvd.shortcut_length,
         if gvd.corner_nodes { "on" } else { "off" },
         params.coverage_samples,
         params.sources * params.targets_per_source,
         params.sources,
-        params.targets_per_source
+        params.targets_per_source,
+        params.seed
     );
     println!(
         "| map | rooms | nodes | dead ends | nodes / room | dead ends / room | coverage | stretch median | p95 | max | pairs (unrouted) | spurs shorter than their clearance | nodes outside the largest component (free space apart) |"

@@ -11,7 +11,7 @@
 //!   its world at each level and a plan on it as `hipawo render` draws them,
 //!   and the world `hipawo world build` makes of it, as SVG (default `docs/images/`), with
 //!   a line of figures per map.
-//! - `cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes]`: the node graph of every shared map (furnished or not)
+//! - `cargo xtask graph-quality [--shortcut-length M] [--no-corner-nodes] [--seed S]`: the node graph of every shared map (furnished or not)
 //!   and scene against the map's free space: coverage, stretch, nodes and dead ends per
 //!   room, short spurs, stranded nodes (`world_abstraction::quality`).
 //! - `cargo xtask reproduce-experiments [--quick] [--out DIR]`: the paper's Figures 9 and
@@ -132,7 +132,7 @@ fn main() -> ExitCode {
         },
         _ => {
             eprintln!(
-                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | graph-quality [--shortcut-length M] [--no-corner-nodes] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | repair-case --rooms AxB --out DIR | gen-world --out W.ron [--seed S] ([--family lattice|patches|corridors|halls|floors] [--nodes N] | [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F])"
+                "usage: cargo xtask check-architecture | crates-alone [CRATE...] | aec-chain [--reps N] | world-pictures [--out DIR] | segmentation-scores [--pictures DIR] [--per-room] | graph-quality [--shortcut-length M] [--no-corner-nodes] [--seed S] | reproduce-experiments [--quick] [--out DIR] | fuzz [--seconds N] [--target T] | repair-case --rooms AxB --out DIR | gen-world --out W.ron [--seed S] ([--family lattice|patches|corridors|halls|floors] [--nodes N] | [--rooms AxB] [--room-nodes AxB] [--spaces K] [--objects N] [--isolated K] [--floors F])"
             );
             ExitCode::from(2)
         }

@@ -8,11 +8,12 @@
 //! each bend. Pieces the free space keeps apart stay apart.
 //!
 //! "Where the robot fits" is measured between cell centres, as a costmap inflates its
-//! obstacles and as [`crate::quality`] measures the free space: a cell whose centre is at
-//! least the radius from every occupied cell's centre. That asks less than the
-//! conservative bounds the GVD's nodes and edges keep, so the clearances a bridge records
-//! (lower bounds, as everywhere) can be below the radius: by up to half a cell's diagonal
-//! at its nodes, a cell's diagonal along its edges.
+//! obstacles: a cell whose centre is at least the radius from every occupied cell's
+//! centre. That asks less than the GVD's nodes and edges, the shortcuts and
+//! [`crate::quality`]'s free space (a disc of the radius overlapping no occupied cell's
+//! square), so that no place a costmap-driven robot reaches is left without a plan; the
+//! clearances a bridge records (lower bounds, as everywhere) can be below the radius: by up
+//! to half a cell's diagonal at its nodes, a cell's diagonal along its edges.
 
 use crate::distance::DistanceField;
 use crate::occupancy::OccupancyGrid;

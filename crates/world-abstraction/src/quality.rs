@@ -1,6 +1,8 @@
 //! How well a node graph serves the map it was built from, measured against the map's
-//! free space at the robot's radius (the cells whose clearance is at least the radius:
-//! where the robot fits).
+//! free space at the robot's radius: the cells where the robot fits, a disc of its radius
+//! round the cell's centre overlapping no occupied cell's square
+//! ([`DistanceField::fits`]). (A costmap's test, the radius between cell centres, lets the
+//! disc overlap an occupied cell by up to half a cell's diagonal.)
 //!
 //! - **Coverage**: the share of the cells where the robot fits that see a node — a
 //!   straight segment to it along which every cell has the robot's clearance. A cell
@@ -32,7 +34,9 @@ use world_model::synthetic::SplitMix64;
 pub struct QualityParams {
     /// Robot radius, metres.
     pub robot_radius: f64,
-    /// Cells the stretch is measured from (one shortest-path tree each).
+    /// Cells the stretch is measured from (one shortest-path tree each). The pairs of one
+    /// source share its surroundings, so the percentiles need many sources not to hang on
+    /// a few.
     pub sources: usize,
     /// Cells each source's stretch is measured to.
     pub targets_per_source: usize,
@@ -48,7 +52,7 @@ impl Default for QualityParams {
     fn default() -> Self {
         QualityParams {
             robot_radius: 0.2,
-            sources: 24,
+            sources: 240,
             targets_per_source: 25,
             coverage_samples: 20_000,
             nearest_nodes: 64,
@@ -110,9 +114,7 @@ impl Free {
         let (width, height) = (grid.width(), grid.height());
         let min = radius / grid.resolution;
         let fit: Vec<bool> = (0..width * height)
-            .map(|i| {
-                grid.is_free(i % width, i / width) && field.distance(i % width, i / width) >= min
-            })
+            .map(|i| grid.is_free(i % width, i / width) && field.fits(i % width, i / width, min))
             .collect();
         let mut free = Free {
             width,

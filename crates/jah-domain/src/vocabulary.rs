@@ -254,7 +254,14 @@ impl<'a> Generation<'a> {
             element_wanted: ElementWanted::default(),
             ticks: 0,
         };
-        g.from_robot = g.shortest(&[(scope.node, 0.0)]);
+        // Distances from the robot's node order the moves toward a target and the entries
+        // of the levels above; a theory that reads neither (one with the statics of its
+        // effect axioms alone) does without them.
+        let noun = scope.level.noun();
+        if k >= 1 || g.wants(&format!("Next{noun}Toward"), 3) || g.wants(&format!("Entry{noun}"), 3)
+        {
+            g.from_robot = g.shortest(&[(scope.node, 0.0)]);
+        }
         g
     }
 

@@ -113,6 +113,32 @@ pub struct Effects {
 
 /// The effects of executing `action` in `state`: `None` if it is not executable.
 pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<Effects>, String> {
+    effects_in(theory, state, action, false)
+}
+
+/// Executes `action` in `state`: applies its effects and returns `true` if it is
+/// executable; returns `false`, the state as it was, if not. The state afterwards is that
+/// of [`effects`] then [`State::apply`]. Only the fluents that hold are tried against a
+/// `Terminates` axiom whose body has no negated literal (terminating a fluent that does
+/// not hold changes nothing), so that its body is solved with the fluent known.
+pub fn execute(theory: &Theory, state: &mut State, action: &Term) -> Result<bool, String> {
+    Ok(match effects_in(theory, state, action, true)? {
+        Some(fx) => {
+            state.apply(fx);
+            true
+        }
+        None => false,
+    })
+}
+
+/// [`effects`]; with `holding_only`, the terminated fluents those of [`execute`]: the
+/// fluents of `state` that a `Terminates` axiom with a body of positive literals ends.
+fn effects_in(
+    theory: &Theory,
+    state: &State,
+    action: &Term,
+    holding_only: bool,
+) -> Result<Option<Effects>, String> {
     let mut b = Bindings::new();
     let mut out = Effects::default();
     let mut executable = true;
@@ -121,6 +147,15 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<E
         let mut env = Env::new(ax.nvars);
         let mark = b.mark();
         if b.unify_pattern(&ax.action, &mut env, action) {
+            if holding_only
+                && ax.kind == EffectKind::Terminates
+                && ax.fluent.functor().is_some()
+                && ax.body.iter().all(Literal::is_positive)
+            {
+                terminated_holding(theory, state, ax, &mut b, &env, &mut out.terminated)?;
+                b.undo(mark);
+                continue;
+            }
             let mut err = None;
             let kind = ax.kind;
             let results = match kind {
@@ -168,6 +203,35 @@ pub fn effects(theory: &Theory, state: &State, action: &Term) -> Result<Option<E
         b.undo(mark);
     }
     Ok(executable.then_some(out))
+}
+
+/// The fluents of `state` that `Terminates` axiom `ax` (its action matched: `env`) ends:
+/// each that its fluent matches and for which its body holds, in the state's order.
+fn terminated_holding(
+    theory: &Theory,
+    state: &State,
+    ax: &crate::theory::EffectAxiom,
+    b: &mut Bindings,
+    env: &Env,
+    out: &mut Vec<Term>,
+) -> Result<(), String> {
+    let functor = ax.fluent.functor();
+    for s in state.fluents.iter().filter(|s| s.functor() == functor) {
+        let mark = b.mark();
+        let mut env = env.clone();
+        if b.unify_pattern(&ax.fluent, &mut env, s) {
+            let mut holds = false;
+            eval_body(theory, state, &ax.body, b, &mut env, &mut |_, _| {
+                holds = true;
+                Flow::Stop
+            })?;
+            if holds {
+                out.push(s.clone());
+            }
+        }
+        b.undo(mark);
+    }
+    Ok(())
 }
 
 /// Where the first precondition of `action` that does not hold in `state` was written: the
@@ -339,12 +403,11 @@ pub fn replay(
             }
             None => return Err(fail(format!("`{a}` is not a declared action"))),
         }
-        let Some(fx) = effects(theory, &state, a).map_err(fail)? else {
+        if !execute(theory, &mut state, a).map_err(fail)? {
             return Err(fail(format!(
                 "`{a}` is not executable: its preconditions do not hold"
             )));
-        };
-        state.apply(fx);
+        }
     }
     if let Some(g) = state.unsatisfied(goal) {
         return Err(ReplayError {
@@ -357,3 +420,6 @@ pub fn replay(
 
 /// Evaluates a comparison between ground terms (re-exported for the planner).
 pub use statics::compare;
+
+#[cfg(test)]
+mod tests;

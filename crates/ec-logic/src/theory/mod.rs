@@ -107,6 +107,16 @@ pub enum Literal {
 }
 
 impl Literal {
+    /// Whether the literal is not negated: not `not HoldsAt`, `not P(…)` or
+    /// `not Clipped`.
+    pub fn is_positive(&self) -> bool {
+        match self {
+            Literal::HoldsAt { positive, .. } | Literal::Static { positive, .. } => *positive,
+            Literal::NotClipped { .. } => false,
+            _ => true,
+        }
+    }
+
     /// The predicate of a static literal (`None` for any other literal).
     pub fn static_predicate(&self) -> Option<(Sym, usize)> {
         match self {

@@ -370,12 +370,13 @@ impl<'a> Repair<'a> {
     /// or, for an edge the change removed, the straight line.
     fn metres(&self, primitives: &[Term], from: u32) -> f64 {
         let model = self.model;
+        let goto = ec_logic::Sym::new(&self.h.roles.goto);
         let mut at = from;
         let mut total = 0.0;
         for p in primitives {
             let Some(to) = p
                 .functor()
-                .filter(|(n, _)| n.as_str() == self.h.roles.goto)
+                .filter(|&(n, _)| n == goto)
                 .and_then(|_| p.args().first()?.as_sym())
                 .and_then(|s| model.levels[0].find_sym(s))
             else {

@@ -135,6 +135,8 @@ pub(crate) struct Replay<'a> {
     /// The L0 nodes whose facts the theory holds, ascending (`None`: every node).
     nodes: Option<Vec<u32>>,
     theory: Theory,
+    /// The names of the domain's motion primitives and heading fluent.
+    motion: MotionSyms,
     /// The L0 fluents that hold.
     pub state: State,
     pose: Pose,
@@ -171,6 +173,7 @@ impl<'a> Replay<'a> {
                 node: start.node as usize,
                 heading: model.heading + start.heading as f64,
             },
+            motion: MotionSyms::of(&h.roles),
             h,
             world: model,
             nodes,
@@ -262,11 +265,8 @@ impl<'a> Replay<'a> {
     /// it: the same target, the direction and angle from where it faces. `None` for
     /// another primitive, or a node not adjacent.
     pub fn aimed_turn(&self, p: &Term) -> Option<Term> {
-        let roles = &self.h.roles;
-        let (name, 3) = p.functor()? else {
-            return None;
-        };
-        if name.as_str() != roles.turn {
+        let m = &self.motion;
+        if p.functor()? != (m.turn, 3) {
             return None;
         }
         let from = self.pose.node as u32;
@@ -276,16 +276,9 @@ impl<'a> Replay<'a> {
         if !self.world.edges[from as usize].iter().any(|e| e.0 == to) {
             return None;
         }
-        let heading = self.state.iter().find_map(|f| {
-            f.functor()
-                .filter(|(n, a)| n.as_str() == roles.heading && *a == 1)
-                .and_then(|_| f.args()[0].as_int())
-        })?;
+        let heading = m.heading_in(&self.state)?;
         let (lr, r) = turn_between(heading, self.world.heading_toward(from, to));
-        Some(Term::app(
-            &roles.turn,
-            [p.args()[0].clone(), Term::sym(lr), Term::Int(r)],
-        ))
+        Some(m.turn(p.args()[0].clone(), lr, r))
     }
 
     /// Executes `p`; what is wrong if it cannot be.
@@ -335,7 +328,7 @@ impl<'a> Replay<'a> {
         let checked = match execution::step(&self.world.world, self.pose, primitive, names)? {
             Some((after, metres)) => {
                 let theory_action = motion_in_theory(
-                    h,
+                    &self.motion,
                     self.world,
                     &mut self.state,
                     action,
@@ -359,15 +352,13 @@ impl<'a> Replay<'a> {
                 ));
             }
         }
-        match narrative::effects(&self.theory, &self.state, &checked)? {
-            Some(fx) => {
-                self.state.apply(fx);
-                Ok(())
-            }
-            None => Err(format!(
+        if narrative::execute(&self.theory, &mut self.state, &checked)? {
+            Ok(())
+        } else {
+            Err(format!(
                 "`{action}` is not executable here: {}",
                 failed_precondition(&self.theory, &self.state, &checked)
-            )),
+            ))
         }
     }
 }
@@ -407,13 +398,12 @@ fn world_theory(
 /// before a move the theory's heading is set to the bearing it faces (the geometry has
 /// checked it within 1°).
 fn motion_in_theory(
-    h: &Hierarchy,
+    m: &MotionSyms,
     model: &WorldModel,
     state: &mut State,
     action: &Term,
     from: u32,
 ) -> Term {
-    let roles = &h.roles;
     let Some(to) = action
         .args()
         .first()
@@ -423,31 +413,16 @@ fn motion_in_theory(
         return action.clone();
     };
     let bearing = model.heading_toward(from, to);
-    let name = action
-        .functor()
-        .map(|(f, _)| f.as_str())
-        .unwrap_or_default();
-    let heading_now = state
-        .iter()
-        .find(|f| {
-            f.functor()
-                .is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1)
-        })
-        .and_then(|f| f.args()[0].as_int());
-    if name == roles.turn {
+    let heading_now = m.heading_in(state);
+    if action.functor().is_some_and(|(f, _)| f == m.turn) {
         let (lr, r) = turn_between(heading_now.unwrap_or(bearing), bearing);
-        return Term::app(
-            &roles.turn,
-            [action.args()[0].clone(), Term::sym(lr), Term::Int(r)],
-        );
+        return m.turn(action.args()[0].clone(), lr, r);
     }
     // A move: the heading as the theory has it for facing `to`.
     if heading_now.is_some_and(|h| h != bearing) {
         let fluents = state.iter().map(|f| {
-            if f.functor()
-                .is_some_and(|(n, a)| n.as_str() == roles.heading && a == 1)
-            {
-                Term::app(&roles.heading, [Term::Int(bearing)])
+            if f.functor() == Some((m.heading, 1)) {
+                Term::App(m.heading, [Term::Int(bearing)].into_iter().collect())
             } else {
                 f.clone()
             }
@@ -458,7 +433,54 @@ fn motion_in_theory(
         .iter()
         .find(|e| e.0 == to)
         .map_or(0, |e| (e.1 * 100.0).round() as i64);
-    Term::app(&roles.goto, [action.args()[0].clone(), Term::Int(cm)])
+    Term::App(
+        m.goto,
+        [action.args()[0].clone(), Term::Int(cm)]
+            .into_iter()
+            .collect(),
+    )
+}
+
+/// The domain's motion primitives and heading fluent, by their interned names.
+struct MotionSyms {
+    turn: Sym,
+    goto: Sym,
+    heading: Sym,
+    left: Term,
+    right: Term,
+}
+
+impl MotionSyms {
+    fn of(roles: &jah_domain::Roles) -> MotionSyms {
+        MotionSyms {
+            turn: Sym::new(&roles.turn),
+            goto: Sym::new(&roles.goto),
+            heading: Sym::new(&roles.heading),
+            left: Term::sym("left"),
+            right: Term::sym("right"),
+        }
+    }
+
+    /// The heading the theory has in `state`.
+    fn heading_in(&self, state: &State) -> Option<i64> {
+        state
+            .iter()
+            .find(|f| f.functor() == Some((self.heading, 1)))
+            .and_then(|f| f.args()[0].as_int())
+    }
+
+    /// `Turn(to, lr, r)`.
+    fn turn(&self, to: Term, lr: &str, r: i64) -> Term {
+        let lr = if lr == "left" {
+            &self.left
+        } else {
+            &self.right
+        };
+        Term::App(
+            self.turn,
+            [to, lr.clone(), Term::Int(r)].into_iter().collect(),
+        )
+    }
 }
 
 /// Which of `action`'s preconditions does not hold in `state`, in words.

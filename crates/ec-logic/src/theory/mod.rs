@@ -107,8 +107,8 @@ pub enum Literal {
 }
 
 impl Literal {
-    /// Whether the literal is not negated: not `not HoldsAt`, `not P(…)` or
-    /// `not Clipped`.
+    /// Whether the literal is positive: none of `not HoldsAt(…)`, `not P(…)` and
+    /// `not Clipped(…)`.
     pub fn is_positive(&self) -> bool {
         match self {
             Literal::HoldsAt { positive, .. } | Literal::Static { positive, .. } => *positive,

@@ -578,6 +578,7 @@ impl<'a> Repair<'a> {
 fn nodes_around(model: &WorldModel, primitives: &[Term], start: u32) -> Vec<u32> {
     let spaces = WorldLevel::Spaces.index();
     let mut seen = FxHashSet::default();
+    let mut listed = vec![false; model.node_count()];
     let mut out = Vec::new();
     let named = primitives
         .iter()
@@ -589,12 +590,14 @@ fn nodes_around(model: &WorldModel, primitives: &[Term], start: u32) -> Vec<u32>
             continue;
         }
         for &n in &model.levels[spaces].members[space as usize] {
-            out.push(n);
-            out.extend(model.edges[n as usize].iter().map(|e| e.0));
+            for m in std::iter::once(n).chain(model.edges[n as usize].iter().map(|e| e.0)) {
+                if !std::mem::replace(&mut listed[m as usize], true) {
+                    out.push(m);
+                }
+            }
         }
     }
     out.sort_unstable();
-    out.dedup();
     out
 }
 

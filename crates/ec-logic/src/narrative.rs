@@ -330,8 +330,12 @@ fn eval_body(
             }
         }
         Literal::Static { atom, positive } => {
-            if let Some(fact) = theory.statics.ground_fact(atom, env, b) {
-                // A ground atom of a fact table: one look-up, no binding.
+            if let Some(fact) = theory
+                .statics
+                .ground_fact(atom, env, b)
+                .or_else(|| theory.statics.ground_on_demand(atom, env, b))
+            {
+                // A ground atom of a fact table or of a source: one look-up, no binding.
                 return if fact == *positive {
                     eval_body(theory, state, rest, b, env, on_solution)
                 } else {

@@ -141,6 +141,24 @@ impl StaticDb {
         }
     }
 
+    /// Whether the stored atom `pat`, its local variables set in `env`, is a fact of a
+    /// predicate produced on demand (a [`FactSource`]'s, with no stored clause) — when it
+    /// is ground under `b`: one look-up of the source's facts by the most selective index
+    /// it keeps. `None` otherwise: ask [`StaticDb::solve`]. Not counted as resolution
+    /// steps: the narrative's effect axioms ask it, the planner's search does not.
+    pub fn ground_on_demand(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<bool> {
+        let key = pat.functor()?;
+        let on_demand = self.on_demand.get(&key)?;
+        if self.preds.contains_key(&key) {
+            return None;
+        }
+        let atom = b.ground_instance(pat, env)?;
+        let first = atom.args().first().cloned();
+        let first_key = index_key(first.as_ref(), b);
+        let facts = on_demand_facts(on_demand, key, &atom, b, (first_key, first));
+        Some(facts.contains(&atom))
+    }
+
     /// Whether the conjunction has a solution. Bindings are undone.
     pub fn provable(
         &self,

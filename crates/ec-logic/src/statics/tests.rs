@@ -277,3 +277,44 @@ fn a_fact_table_is_enumerated_as_the_general_proof_enumerates_it() {
         ["Next(n2, n3)", "Next(n2, n1)"]
     );
 }
+
+#[test]
+fn ground_on_demand_answers_as_a_proof_does_and_only_for_sources_alone() {
+    let source = Arc::new(Grid(Default::default()));
+    let mut db = StaticDb::default();
+    db.add_source(Sym::new("P"), 2, source.clone());
+    let pat = Term::app("P", [Term::Var(Var(0)), Term::Var(Var(1))]);
+    let mut b = Bindings::new();
+    for (x, y) in [("a0", "b0"), ("a3", "b2"), ("a1", "b9"), ("a9", "b1")] {
+        let mut env = Env::new(2);
+        env.set(Var(0), Term::sym(x));
+        env.set(Var(1), Term::sym(y));
+        let atom = Term::app("P", [Term::sym(x), Term::sym(y)]);
+        let proved = db
+            .provable(
+                &[StaticGoal::Atom(atom, true)],
+                &mut b,
+                StaticLimits::default(),
+                &mut 0,
+            )
+            .unwrap();
+        assert_eq!(
+            db.ground_on_demand(&pat, &env, &b),
+            Some(proved),
+            "P({x}, {y})"
+        );
+    }
+    // Not ground: for the solver to enumerate.
+    let mut open = Env::new(2);
+    open.set(Var(0), Term::sym("a0"));
+    assert_eq!(db.ground_on_demand(&pat, &open, &b), None);
+    // A stored clause of the predicate as well: for the solver.
+    let mut env = Env::new(2);
+    env.set(Var(0), Term::sym("a0"));
+    env.set(Var(1), Term::sym("b0"));
+    db.add_fact(fact("P", "a1", "first"));
+    assert_eq!(db.ground_on_demand(&pat, &env, &b), None);
+    // A predicate with no source: not this look-up's.
+    let q = Term::app("Q", [Term::Var(Var(0)), Term::Var(Var(1))]);
+    assert_eq!(db.ground_on_demand(&q, &env, &b), None);
+}

@@ -379,12 +379,11 @@ impl FactSource for NodeFacts {
             {
                 self.rotations_at(name, i, h, out);
             }
-        } else if let Some(e) = self
-            .edges_of(i)
-            .iter()
-            .find(|e| Some(&self.term_of(e.to)) == Some(second))
-        {
-            self.edge_fact(name, i, e, out);
+        } else if let Some(&j) = second.as_sym().and_then(|s| self.local.get(&s)) {
+            let to = self.region.nodes()[j as usize];
+            if let Some(e) = self.edges_of(i).iter().find(|e| e.to == to) {
+                self.edge_fact(name, i, e, out);
+            }
         }
         true
     }

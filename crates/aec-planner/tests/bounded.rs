@@ -65,8 +65,10 @@ fn long_flat_chain() -> ec_logic::DomainFile {
 #[test]
 fn step_budget_is_exact() {
     let d = long_flat_chain();
+    // Without the reachability bound, which would make the chain a short search.
     let config = Config {
         max_steps: Some(10_000),
+        reachability_bound: false,
         ..Config::default()
     };
     let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
@@ -80,10 +82,11 @@ fn step_budget_is_exact() {
 
 #[test]
 fn time_budget_stops_an_exponential_search() {
-    // 39 flat steps: far beyond what iterative deepening can finish.
+    // 39 flat steps: far beyond what iterative deepening alone can finish.
     let d = long_flat_chain();
     let config = Config {
         timeout: Some(Duration::from_millis(30)),
+        reachability_bound: false,
         ..Config::default()
     };
     let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
@@ -104,4 +107,21 @@ fn depth_cap_is_reported() {
     let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
     assert!(matches!(outcome, Outcome::BudgetExhausted(Budget::Depth)));
     assert_eq!(stats.deepening_rounds, 6);
+}
+
+#[test]
+fn the_reachability_bound_makes_the_long_chain_a_short_search() {
+    let d = long_flat_chain();
+    let config = Config {
+        max_steps: Some(10_000),
+        ..Config::default()
+    };
+    let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
+    let Outcome::Found(plan) = outcome else {
+        panic!("{}", outcome.status())
+    };
+    assert_eq!(plan.primitives().len(), 39);
+    assert_eq!(stats.final_bound, 39);
+    // Every round below 39 is cut at the goal: its fluent is 39 rounds from the start.
+    assert_eq!(stats.abduced_events, 39, "{stats:?}");
 }

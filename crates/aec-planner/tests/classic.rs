@@ -20,7 +20,11 @@ fn domain(name: &str) -> DomainFile {
 }
 
 fn solve(d: &DomainFile) -> (Plan, Stats) {
-    let (outcome, stats) = Planner::new(&d.theory, Config::default()).plan(&d.problem);
+    solve_with(d, Config::default())
+}
+
+fn solve_with(d: &DomainFile, config: Config) -> (Plan, Stats) {
+    let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
     match outcome {
         Outcome::Found(p) => {
             replay(
@@ -74,9 +78,9 @@ fn chain_of_rooms_compound() {
         "{tree}"
     );
     // The compound action guides the search: at ten rooms it already takes over three
-    // times fewer steps than the flat planner (the gap grows with the chain, see
-    // docs/performance.md).
-    let (_, flat) = solve(&domain("rooms-chain.ron"));
+    // times fewer steps than the flat planner searching as the paper's does, without
+    // the reachability bound (the gap grows with the chain, see docs/performance.md).
+    let (_, flat) = solve_with(&domain("rooms-chain.ron"), unbounded());
     assert!(
         stats.resolution_steps * 3 < flat.resolution_steps,
         "{} vs {}",
@@ -90,8 +94,22 @@ fn step_counts_of_the_ten_room_chains() {
     // The counts docs/performance.md gives: a change to the search shows here.
     // Alternatives that could only fail at once are not listed, so not counted.
     let steps = |name: &str| solve(&domain(name)).1.resolution_steps;
-    assert_eq!(steps("rooms-chain.ron"), 3_400);
+    assert_eq!(steps("rooms-chain.ron"), STEPS_FLAT);
     assert_eq!(steps("rooms-chain-compound.ron"), 479);
+    let unbounded = solve_with(&domain("rooms-chain.ron"), unbounded()).1;
+    assert_eq!(unbounded.resolution_steps, 3_400);
+}
+
+/// The flat ten-room chain's resolution steps with the reachability bound: every round
+/// below nine is cut at the goal, and the ninth regresses through ground fluents only.
+const STEPS_FLAT: u64 = 65;
+
+/// The default configuration without the reachability bound.
+fn unbounded() -> Config {
+    Config {
+        reachability_bound: false,
+        ..Config::default()
+    }
 }
 
 /// A 3 × 3 grid of rooms r<row><col>, doors between 4-neighbours.
@@ -184,15 +202,22 @@ fn unreachable_goal_is_no_plan_or_depth_budget() {
     d.problem.goal = vec![d.theory.parse_goal("At(nowhere)").unwrap().0];
     let config = Config {
         max_depth: 6,
-        ..Config::default()
+        ..unbounded()
     };
-    let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+    let (outcome, _) = Planner::new(&d.theory, config.clone()).plan(&d.problem);
     // Go(X, nowhere) is abducible but its precondition Next(X, nowhere) never holds;
     // regression through At(X) only ends at the depth cap.
     assert!(matches!(
         outcome,
         Outcome::BudgetExhausted(aec_planner::Budget::Depth)
     ));
+    // The reachability bound knows At(nowhere) is never reached: no plan, proved.
+    let config = Config {
+        reachability_bound: true,
+        ..config
+    };
+    let (outcome, _) = Planner::new(&d.theory, config).plan(&d.problem);
+    assert!(matches!(outcome, Outcome::NoPlan), "{}", outcome.status());
     // With no action that can initiate the fluent at all, the search proves there is none.
     let mut d = domain("ladder.ron");
     d.problem.goal = vec![d.theory.parse_goal("Dry(ceiling)").unwrap().0];

@@ -75,14 +75,52 @@ impl<'a> Search<'a> {
             functor: fluent.functor(),
             ground: self.term_ids.id(fluent, &self.bindings),
         };
-        self.reusable_events(&q, &axioms, &mut alts);
-        self.initial_alternative(&q, &mut alts);
-        self.new_events(&axioms, &mut alts);
+        if !self.out_of_reach(&q) {
+            self.reusable_events(&q, &axioms, &mut alts);
+            self.initial_alternative(&q, &mut alts);
+            self.new_events(&axioms, &mut alts);
+        }
         self.holds_alts = alts;
         Alts::Holds {
             start: first as u32,
             len: (self.holds_alts.len() - first) as u32,
         }
+    }
+
+    /// Whether no plan within the depth bound can make `q`'s fluent hold at its time
+    /// ([`Config::reachability_bound`]): its layer counts the primitives it needs before
+    /// that time, and the events ordered at or after the time are not among them. The
+    /// round is cut there when a deeper bound could allow it.
+    fn out_of_reach(&mut self, q: &HoldsQuery) -> bool {
+        let (Some(layers), true, Some(id), Some(t)) = (&self.layers, q.positive, q.ground, q.time)
+        else {
+            return false;
+        };
+        let i = id as usize;
+        if self.layer_of.len() <= i {
+            self.layer_of.resize(i + 1, NOT_ASKED);
+        }
+        if self.layer_of[i] == NOT_ASKED {
+            self.layer_of[i] = layers.of(&self.term_ids.terms[i]).unwrap_or(UNREACHED);
+        }
+        let layer = self.layer_of[i];
+        if layer == UNREACHED {
+            return true;
+        }
+        let events = &self.residue.events;
+        let mut needed = layer as usize;
+        if needed + events.len() > self.bound && t != END {
+            self.work += events.len() as u64;
+            needed += events
+                .iter()
+                .filter(|ev| ev.end == t || self.residue.precedes(t, ev.end))
+                .count();
+        }
+        if needed > self.bound {
+            self.hit_depth = true;
+            return true;
+        }
+        false
     }
 
     /// The events of the plan that may establish `q`'s fluent by one of `axioms`, most

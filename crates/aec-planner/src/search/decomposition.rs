@@ -52,7 +52,14 @@ impl<'a> Search<'a> {
 
     /// Adds to `pending` the run-time goals for a clause body; `parent` is the compound
     /// event being decomposed.
+    ///
+    /// Under [`Config::reachability_bound`] the body's static atoms that have an argument
+    /// bound already come first (in the order written, the rest after them as written):
+    /// their solutions bind the fluents of the conditions after them, which the bound can
+    /// then judge, so the search regresses from the goal through ground fluents instead of
+    /// walking forward from the initial state through open ones.
     pub(super) fn body_goals(&mut self, body: &[Literal], env: &mut Env, parent: Option<EventId>) {
+        let first = self.pending.len();
         for lit in body {
             let g = match lit {
                 Literal::HoldsAt {
@@ -84,6 +91,20 @@ impl<'a> Search<'a> {
                 }
             };
             self.pending.push(g);
+        }
+        if self.layers.is_some() {
+            let b = &self.bindings;
+            let generator = |g: &Goal| match g {
+                Goal::Static(StaticGoal::Atom(atom, true)) => atom
+                    .args()
+                    .iter()
+                    .any(|a| !matches!(b.deref(a), Term::Var(_))),
+                _ => false,
+            };
+            let (mut front, rest): (Vec<Goal>, Vec<Goal>) =
+                self.pending.drain(first..).partition(generator);
+            front.extend(rest);
+            self.pending.extend(front);
         }
     }
 

@@ -25,6 +25,7 @@
 //! returned.
 
 use crate::plan::{Budget, Outcome, Plan, PlanEvent, Stats};
+use crate::reachability::{Effort, Layers, relaxed_layers};
 use crate::residue::{
     ANY_FLUENT, ANY_NAME, END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue,
     ResidueMark, id_mask, name_bit,
@@ -32,7 +33,9 @@ use crate::residue::{
 use ec_logic::bindings::Mark;
 use ec_logic::statics::{Flow, StaticGoal, StaticLimits};
 use ec_logic::theory::{EffectKind, Literal};
-use ec_logic::{ActionKind, Bindings, Env, GoalLiteral, Problem, Term, Theory, TimePoint};
+use ec_logic::{
+    ActionKind, Bindings, Env, GoalLiteral, NameKind, Problem, Term, Theory, TimePoint,
+};
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
@@ -64,6 +67,17 @@ pub struct Config {
     pub loop_check: bool,
     /// Which actions a `HoldsAt` goal may be established by abducing.
     pub abduce: Abduce,
+    /// Cut a branch whose plan would need more events than the depth bound allows, as
+    /// relaxed reachability counts them: a fluent the relaxation first reaches in round
+    /// k needs k primitives before it holds, and every event ordered at or after the
+    /// goal's time comes on top (a fluent never reached fails at once). An effect axiom's
+    /// static conditions that have an argument bound are then proved before its fluent
+    /// conditions, so that these are ground when judged. Used when every event of a plan
+    /// is abduced (no task, and no compound action may be abduced). Only branches that
+    /// cannot succeed within the bound are cut: iterative deepening still finds a plan
+    /// of fewest events, of the same length as without the bound (not always the same
+    /// plan: the conditions' order differs).
+    pub reachability_bound: bool,
 }
 
 /// Which actions the planner may abduce to establish a fluent (actions added by
@@ -91,6 +105,7 @@ impl Default for Config {
             max_steps: None,
             loop_check: true,
             abduce: Abduce::Any,
+            reachability_bound: true,
         }
     }
 }
@@ -127,6 +142,7 @@ impl<'t> Planner<'t> {
         let started = Instant::now();
         let mut initially = self.theory.initially.clone();
         initially.extend(problem.initially.iter().cloned());
+        let layers = self.layers(problem, &problem.initially, started);
         let mut search = Search {
             theory: self.theory,
             config: &self.config,
@@ -162,13 +178,40 @@ impl<'t> Planner<'t> {
             affects_memo: rustc_hash::FxHashMap::with_capacity_and_hasher(32, Default::default()),
             term_ids: GroundTerms::with_capacity(64),
             work: 0,
+            layers,
+            layer_of: Vec::new(),
             accept,
         };
         let outcome = search.iterate();
         search.stats.wall_ms = started.elapsed().as_secs_f64() * 1000.0;
         (outcome, search.stats)
     }
+
+    /// The relaxation's layers for [`Config::reachability_bound`], when it applies: every
+    /// event of a plan is abduced (no task, and no compound action may be abduced), and
+    /// the relaxation ends within its effort.
+    fn layers(&self, problem: &Problem, initially: &[Term], started: Instant) -> Option<Layers> {
+        let compounds_enter = match self.config.abduce {
+            Abduce::Primitives => false,
+            Abduce::Any | Abduce::Compounds => self
+                .theory
+                .declarations()
+                .any(|d| d.2 == NameKind::Action(ActionKind::Compound)),
+        };
+        if !self.config.reachability_bound || compounds_enter || !problem.tasks.is_empty() {
+            return None;
+        }
+        let effort = Effort {
+            work: RELAXATION_WORK,
+            deadline: self.config.timeout.map(|t| started + t),
+        };
+        relaxed_layers(self.theory, initially, effort)
+    }
 }
+
+/// Units of work the relaxation for [`Config::reachability_bound`] may spend before the
+/// search goes on without it.
+const RELAXATION_WORK: u64 = 50_000;
 
 /// A goal list: the index of its first cell in [`Search::cells`], or [`NO_GOALS`].
 ///
@@ -376,9 +419,19 @@ struct Search<'a> {
     /// Work done since the clock was last read (threat scans, candidate scans): a step
     /// can be long in a large residue, so the clock is read by work as well as by steps.
     work: u64,
+    /// The relaxation's layers, when [`Config::reachability_bound`] applies.
+    layers: Option<Layers>,
+    /// Each ground fluent's layer, by its number (`term_ids`), once asked: `NOT_ASKED`,
+    /// `UNREACHED`, or the layer.
+    layer_of: Vec<u32>,
     /// Whether the caller takes a complete plan (see [`Planner::plan_with`]).
     accept: &'a mut dyn FnMut(&Plan) -> bool,
 }
+
+/// A ground fluent whose layer was not asked yet, in [`Search::layer_of`].
+const NOT_ASKED: u32 = u32::MAX;
+/// A ground fluent the relaxation does not reach.
+const UNREACHED: u32 = u32::MAX - 1;
 
 /// [`Search::statics_hold`], on the parts of the search it uses (so that a caller can
 /// keep borrowing the residue).

@@ -36,9 +36,18 @@ pub enum Reachability {
 struct Reached {
     /// Ground fluents that may hold, by functor, in the order reached.
     holds: FxHashMap<(Sym, usize), Vec<Term>>,
-    seen: FxHashSet<Term>,
-    /// Fluent patterns (with variables) every instance of which may hold.
+    /// The same fluents, each with the round of the fixpoint that first reached it.
+    seen: FxHashMap<Term, u32>,
+    /// Fluent patterns (with variables) every instance of which may hold, and the round
+    /// that reached each.
     holds_open: Vec<Term>,
+    open_rounds: Vec<u32>,
+    /// The fixpoint's current round: 0 for the initial fluents.
+    round: u32,
+    /// Where the fluents the last round added begin, in each list of `holds` (a functor
+    /// not listed: its whole list) and in `holds_open`.
+    new_from: FxHashMap<(Sym, usize), usize>,
+    open_new_from: usize,
     /// Fluents that hold at the start (closed world: every other one starts false).
     initial: FxHashSet<Term>,
     /// Ground fluents some reachable action terminates, and patterns of them.
@@ -50,7 +59,9 @@ impl Reached {
     /// Whether an effect of `kind` on `fluent` is known already.
     fn has(&self, kind: EffectKind, fluent: &Term) -> bool {
         match kind {
-            EffectKind::Initiates => self.seen.contains(fluent) || self.holds_open.contains(fluent),
+            EffectKind::Initiates => {
+                self.seen.contains_key(fluent) || self.holds_open.contains(fluent)
+            }
             EffectKind::Terminates => {
                 self.terminated.contains(fluent) || self.terminated_open.contains(fluent)
             }
@@ -71,14 +82,21 @@ impl Reached {
     fn add(&mut self, kind: EffectKind, fluent: Term) -> bool {
         match (kind, fluent.is_ground()) {
             (EffectKind::Initiates, true) => {
-                if !self.seen.insert(fluent.clone()) {
+                if self.seen.contains_key(&fluent) {
                     return false;
                 }
+                self.seen.insert(fluent.clone(), self.round);
                 let key = fluent.functor().expect("a fluent has a functor");
                 self.holds.entry(key).or_default().push(fluent);
                 true
             }
-            (EffectKind::Initiates, false) => push_new(&mut self.holds_open, fluent),
+            (EffectKind::Initiates, false) => {
+                let new = push_new(&mut self.holds_open, fluent);
+                if new {
+                    self.open_rounds.push(self.round);
+                }
+                new
+            }
             (EffectKind::Terminates, true) => self.terminated.insert(fluent),
             (EffectKind::Terminates, false) => push_new(&mut self.terminated_open, fluent),
         }
@@ -127,53 +145,9 @@ pub fn relaxed_reachability(
     goal: &[GoalLiteral],
     effort: Effort,
 ) -> Reachability {
-    let mut reached = Reached::default();
-    for f in theory.initially.iter().chain(initially) {
-        reached.initial.insert(f.clone());
-        reached.add(EffectKind::Initiates, f.clone());
-    }
-    let actions: Vec<(Sym, usize)> = theory
-        .declarations()
-        .filter(|d| d.2 == NameKind::Action(ActionKind::Primitive))
-        .map(|d| (d.0, d.1))
-        .collect();
-    let mut work = 0u64;
-    loop {
-        let mut found: Vec<(EffectKind, Term)> = Vec::new();
-        for &(name, arity) in &actions {
-            let mut b = Bindings::new();
-            let args: Vec<Term> = (0..arity).map(|_| b.fresh()).collect();
-            let action = Term::app(name.as_str(), args);
-            let mut effect_work = 0u64;
-            let ok = instances(
-                theory,
-                &reached,
-                &action,
-                &mut b,
-                &mut work,
-                effort,
-                &mut |b| {
-                    effect_work += effects(theory, &reached, &action, b, &mut found);
-                },
-            );
-            work += effect_work;
-            if !ok
-                || work > effort.work
-                || effort
-                    .deadline
-                    .is_some_and(|d| std::time::Instant::now() >= d)
-            {
-                return Reachability::Unknown;
-            }
-        }
-        let mut grew = false;
-        for (kind, f) in found {
-            grew |= reached.add(kind, f);
-        }
-        if !grew {
-            break;
-        }
-    }
+    let Some(reached) = fixpoint(theory, initially, effort, true) else {
+        return Reachability::Unknown;
+    };
     let mut b = Bindings::new();
     for g in goal {
         let holds = if g.positive {
@@ -186,6 +160,126 @@ pub fn relaxed_reachability(
         }
     }
     Reachability::Unknown
+}
+
+/// The relaxation's rounds: in round k every action executable on what rounds before k
+/// reached adds its effects, so a fluent first reached in round k needs at least k
+/// primitives before it holds, in any plan (the layers of a relaxed planning graph).
+pub(crate) struct Layers {
+    ground: FxHashMap<Term, u32>,
+    open: Vec<(Term, u32)>,
+}
+
+impl Layers {
+    /// The fewest primitives any sequence from the initial state executes before ground
+    /// `fluent` holds, as far as the relaxation tells; `None` when no sequence makes it
+    /// hold.
+    pub(crate) fn of(&self, fluent: &Term) -> Option<u32> {
+        let mut b = Bindings::new();
+        let open = self
+            .open
+            .iter()
+            .filter(|(p, _)| {
+                let p = rename(p, &mut b);
+                matches(&p, fluent, &mut b)
+            })
+            .map(|&(_, round)| round);
+        self.ground
+            .get(fluent)
+            .copied()
+            .into_iter()
+            .chain(open)
+            .min()
+    }
+}
+
+/// The relaxation's rounds from `initially`, or `None` when `effort` runs out first.
+pub(crate) fn relaxed_layers(
+    theory: &Theory,
+    initially: &[Term],
+    effort: Effort,
+) -> Option<Layers> {
+    let reached = fixpoint(theory, initially, effort, true)?;
+    Some(Layers {
+        ground: reached.seen,
+        open: reached
+            .holds_open
+            .into_iter()
+            .zip(reached.open_rounds)
+            .collect(),
+    })
+}
+
+/// Every fluent the relaxation reaches from `initially`, round by round, enumerating the
+/// actions that allow it semi-naively when `semi_naive`; `None` when `effort` runs out
+/// first.
+fn fixpoint(
+    theory: &Theory,
+    initially: &[Term],
+    effort: Effort,
+    semi_naive: bool,
+) -> Option<Reached> {
+    let mut reached = Reached::default();
+    for f in theory.initially.iter().chain(initially) {
+        reached.initial.insert(f.clone());
+        reached.add(EffectKind::Initiates, f.clone());
+    }
+    // Each primitive action as a pattern of fresh variables, and whether its instances
+    // are enumerated semi-naively.
+    let actions: Vec<(Term, bool)> = theory
+        .declarations()
+        .filter(|d| d.2 == NameKind::Action(ActionKind::Primitive))
+        .map(|d| {
+            let mut b = Bindings::new();
+            let args: Vec<Term> = (0..d.1).map(|_| b.fresh()).collect();
+            let action = Term::app(d.0.as_str(), args);
+            let semi = semi_naive && enumerable_semi_naively(theory, &action);
+            (action, semi)
+        })
+        .collect();
+    let mut work = 0u64;
+    loop {
+        let mut found: Vec<(EffectKind, Term)> = Vec::new();
+        for (action, semi) in &actions {
+            let mut b = Bindings::new();
+            for _ in 0..action.args().len() {
+                b.fresh();
+            }
+            let mut effect_work = 0u64;
+            let mut ctx = Ctx {
+                theory,
+                reached: &reached,
+                work: &mut work,
+                max_work: effort.work,
+                deadline: effort.deadline,
+                out_of_work: false,
+                semi_naive: *semi && reached.round > 0,
+                used_new: false,
+            };
+            let ok = instances(&mut ctx, action, &mut b, &mut |b| {
+                effect_work += effects(theory, &reached, action, b, &mut found);
+            });
+            work += effect_work;
+            if !ok
+                || work > effort.work
+                || effort
+                    .deadline
+                    .is_some_and(|d| std::time::Instant::now() >= d)
+            {
+                return None;
+            }
+        }
+        reached.round += 1;
+        reached.new_from = reached.holds.iter().map(|(k, l)| (*k, l.len())).collect();
+        reached.open_new_from = reached.holds_open.len();
+        let mut grew = false;
+        for (kind, f) in found {
+            grew |= reached.add(kind, f);
+        }
+        if !grew {
+            return Some(reached);
+        }
+    }
 }
 
 /// Whether some instance of `fluent` may hold.
@@ -220,17 +314,15 @@ fn rename(t: &Term, b: &mut Bindings) -> Term {
 }
 
 /// Calls `k` once for every executable instance of `action` in the relaxation (its run-time
-/// variables bound as far as the preconditions bind them). `false` if the work bound ran
-/// out.
+/// variables bound as far as the preconditions bind them), with `ctx`'s work bound and
+/// enumeration. `false` if the work bound ran out.
 fn instances(
-    theory: &Theory,
-    reached: &Reached,
+    ctx: &mut Ctx,
     action: &Term,
     b: &mut Bindings,
-    work: &mut u64,
-    effort: Effort,
     k: &mut dyn FnMut(&mut Bindings),
 ) -> bool {
+    let theory = ctx.theory;
     let initiates: Vec<usize> = theory
         .effects_of(action)
         .iter()
@@ -250,14 +342,6 @@ fn instances(
         .copied()
         .find(|&i| is_general(&theory.effects[i].action));
     let generators = general.map_or_else(|| initiates.clone(), |g| vec![g]);
-    let mut ctx = Ctx {
-        theory,
-        reached,
-        work,
-        max_work: effort.work,
-        deadline: effort.deadline,
-        out_of_work: false,
-    };
     for g in generators {
         let mut env = Env::new(theory.effects[g].nvars);
         let mark = b.mark();
@@ -274,6 +358,40 @@ fn instances(
         }
     }
     true
+}
+
+/// Whether the instances of `action` may be enumerated semi-naively: in a round after
+/// the first, only those whose preconditions use a fluent the last round added, the
+/// others having been found (with all their effects) before. So when what makes an
+/// instance executable, and what it does, changes only by new fluents that hold: one
+/// Initiates axiom (its body the preconditions) with no negated fluent condition, and no
+/// Terminates axiom with a fluent condition (a fluent that newly may be false could make
+/// a negated condition hold, or a conditional effect apply, for an old instance).
+fn enumerable_semi_naively(theory: &Theory, action: &Term) -> bool {
+    let mut initiates = 0;
+    theory.effects_of(action).iter().all(|&i| {
+        let ax = &theory.effects[i];
+        let negated = ax.body.iter().any(|lit| {
+            matches!(
+                lit,
+                Literal::HoldsAt {
+                    positive: false,
+                    ..
+                }
+            )
+        });
+        let conditional = ax
+            .body
+            .iter()
+            .any(|lit| matches!(lit, Literal::HoldsAt { .. }));
+        match ax.kind {
+            EffectKind::Initiates => {
+                initiates += 1;
+                initiates == 1 && !negated
+            }
+            EffectKind::Terminates => !conditional,
+        }
+    })
 }
 
 /// Whether `pattern`'s arguments are distinct variables.
@@ -324,6 +442,8 @@ fn effects(
         max_work: u64::MAX,
         deadline: None,
         out_of_work: false,
+        semi_naive: false,
+        used_new: false,
     };
     for &i in theory.effects_of(action) {
         let ax = &theory.effects[i];
@@ -351,6 +471,11 @@ struct Ctx<'a, 'w> {
     max_work: u64,
     deadline: Option<std::time::Instant>,
     out_of_work: bool,
+    /// Enumerate only the instances that use a fluent the last round added (the others
+    /// were found in an earlier round): see [`enumerable_semi_naively`].
+    semi_naive: bool,
+    /// Whether the solution being built uses such a fluent.
+    used_new: bool,
 }
 
 impl Ctx<'_, '_> {
@@ -409,6 +534,57 @@ impl Ctx<'_, '_> {
         b.undo(mark);
     }
 
+    /// [`Ctx::solve`] with a positive fluent condition `f` first: each reached fluent
+    /// (and pattern) it unifies with.
+    fn solve_holds(
+        &mut self,
+        f: &Term,
+        rest: &[Goal],
+        b: &mut Bindings,
+        k: &mut dyn FnMut(&mut Self, &mut Bindings),
+    ) {
+        let f = b.resolve(f);
+        let Some(key) = f.functor() else { return };
+        let reached = self.reached;
+        let candidates = reached.holds.get(&key).map_or(&[][..], |l| l);
+        // Under semi-naive enumeration, the fluents from `new` on are the last
+        // round's; a solution that has used none by its last fluent condition
+        // takes only those there.
+        let (new, open_new) = if self.semi_naive {
+            (
+                reached.new_from.get(&key).copied().unwrap_or(0),
+                reached.open_new_from,
+            )
+        } else {
+            (0, 0)
+        };
+        let only_new =
+            self.semi_naive && !self.used_new && !rest.iter().any(|g| matches!(g, Goal::Holds(_)));
+        let (from, open_from) = if only_new { (new, open_new) } else { (0, 0) };
+        if !self.spend((candidates.len() - from.min(candidates.len())) as u64 + 1) {
+            return;
+        }
+        let used_new = self.used_new;
+        for (i, c) in candidates.iter().enumerate().skip(from) {
+            let mark = b.mark();
+            if b.unify(&f, c) {
+                self.used_new = used_new || (self.semi_naive && i >= new);
+                self.solve(rest, b, k);
+            }
+            b.undo(mark);
+        }
+        for (i, p) in reached.holds_open.iter().enumerate().skip(open_from) {
+            let mark = b.mark();
+            let p = rename(p, b);
+            if b.unify(&f, &p) {
+                self.used_new = used_new || (self.semi_naive && i >= open_new);
+                self.solve(rest, b, k);
+            }
+            b.undo(mark);
+        }
+        self.used_new = used_new;
+    }
+
     /// Calls `k` for each way the relaxed state satisfies `goals`.
     fn solve(
         &mut self,
@@ -417,36 +593,16 @@ impl Ctx<'_, '_> {
         k: &mut dyn FnMut(&mut Self, &mut Bindings),
     ) {
         let Some((first, rest)) = goals.split_first() else {
+            if self.semi_naive && !self.used_new {
+                return;
+            }
             return k(self, b);
         };
         if self.out_of_work {
             return;
         }
         match first {
-            Goal::Holds(f) => {
-                let f = b.resolve(f);
-                let Some(key) = f.functor() else { return };
-                let reached = self.reached;
-                let candidates = reached.holds.get(&key).map_or(&[][..], |l| l);
-                if !self.spend(candidates.len() as u64 + 1) {
-                    return;
-                }
-                for c in candidates {
-                    let mark = b.mark();
-                    if b.unify(&f, c) {
-                        self.solve(rest, b, k);
-                    }
-                    b.undo(mark);
-                }
-                for p in &reached.holds_open {
-                    let mark = b.mark();
-                    let p = rename(p, b);
-                    if b.unify(&f, &p) {
-                        self.solve(rest, b, k);
-                    }
-                    b.undo(mark);
-                }
-            }
+            Goal::Holds(f) => self.solve_holds(f, rest, b, k),
             Goal::NotHolds(f) => {
                 let f = b.resolve(f);
                 // An open one cannot be decided here: it may hold.
@@ -524,100 +680,4 @@ impl Ctx<'_, '_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use ec_logic::domain_file::load_str;
-    use std::path::Path;
-
-    /// Rooms joined by doors; a locked room is entered only once unlocked, by the key
-    /// that opens it, which the robot picks up where it lies.
-    const DOORS: &str = r#"(
-        fluents: ["At(room)", "Locked(room)", "Has(key)", "Seen(thing)"],
-        primitives: ["Go(from, to)", "Take(key)", "Unlock(room)", "Look(thing)"],
-        statics: ["Next(from, to)", "KeyOf(key, room)", "KeyIn(key, room)", "ThingIn(thing, room)"],
-        axioms: [
-            "Initiates(Go(X, Y), At(Y), T) <- HoldsAt(At(X), T), Next(X, Y), not HoldsAt(Locked(Y), T)",
-            "Terminates(Go(X, Y), At(X), T)",
-            "Initiates(Take(K), Has(K), T) <- HoldsAt(At(R), T), KeyIn(K, R)",
-            "Initiates(Unlock(R), At(R0), T) <- HoldsAt(At(R0), T), Next(R0, R), KeyOf(K, R), HoldsAt(Has(K), T)",
-            "Terminates(Unlock(R), Locked(R), T)",
-            "Initiates(Look(O), Seen(O), T) <- HoldsAt(At(R), T), ThingIn(O, R)",
-        ],
-        facts: ["Next(r1, r2)", "Next(r2, r1)", "Next(r2, r3)", "Next(r3, r2)", "Next(r1, r4)", "Next(r4, r1)",
-                "KeyOf(k3, r3)", "KeyOf(k4, r4)", "ThingIn(cup, r3)", "ThingIn(box, r5)"],
-        initially: ["At(r1)", "Locked(r3)", "Locked(r4)"],
-    )"#;
-
-    fn answer(extra_facts: &[&str], goal: &str) -> Reachability {
-        let mut text = DOORS.to_owned();
-        let facts: String = extra_facts.iter().map(|f| format!("\"{f}\", ")).collect();
-        text = text.replace("facts: [", &format!("facts: [{facts}"));
-        let mut d = load_str(&text, Path::new("doors.ron"), "doors").unwrap();
-        let (goal, _) = d.theory.parse_goal(goal).unwrap();
-        d.problem.goal = vec![goal];
-        relaxed_reachability(
-            &d.theory,
-            &d.problem.initially,
-            &d.problem.goal,
-            Effort {
-                work: 1_000_000,
-                deadline: None,
-            },
-        )
-    }
-
-    #[test]
-    fn a_key_where_the_robot_can_reach_it_proves_nothing() {
-        // k3 lies in r2, open: r3 can be unlocked, the cup seen.
-        assert_eq!(
-            answer(&["KeyIn(k3, r2)"], "Seen(cup)"),
-            Reachability::Unknown
-        );
-        // A negated goal that can become true: r3 unlocked.
-        assert_eq!(
-            answer(&["KeyIn(k3, r2)"], "not Locked(r3)"),
-            Reachability::Unknown
-        );
-    }
-
-    #[test]
-    fn a_key_behind_its_own_door_is_proved_unreachable() {
-        let Reachability::Unreachable(g) = answer(&["KeyIn(k3, r3)"], "Seen(cup)") else {
-            panic!("not proved");
-        };
-        assert_eq!(g.fluent.to_string(), "Seen(cup)");
-        // Locked behind each other: k3 in r4, k4 in r3.
-        assert!(matches!(
-            answer(&["KeyIn(k3, r4)", "KeyIn(k4, r3)"], "Seen(cup)"),
-            Reachability::Unreachable(_)
-        ));
-        assert!(matches!(
-            answer(&["KeyIn(k3, r3)"], "not Locked(r3)"),
-            Reachability::Unreachable(_)
-        ));
-    }
-
-    #[test]
-    fn a_room_no_door_leads_to_is_proved_unreachable() {
-        // The box is in r5, which no `Next` fact joins.
-        assert!(matches!(
-            answer(&["KeyIn(k3, r2)"], "Seen(box)"),
-            Reachability::Unreachable(_)
-        ));
-        // And the work bound gives up rather than answer.
-        let mut d = load_str(DOORS, Path::new("doors.ron"), "doors").unwrap();
-        d.problem.goal = vec![d.theory.parse_goal("Seen(box)").unwrap().0];
-        assert_eq!(
-            relaxed_reachability(
-                &d.theory,
-                &d.problem.initially,
-                &d.problem.goal,
-                Effort {
-                    work: 3,
-                    deadline: None
-                }
-            ),
-            Reachability::Unknown
-        );
-    }
-}
+mod tests;

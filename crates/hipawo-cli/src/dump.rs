@@ -2,8 +2,8 @@
 //! domain file `subproblem-NNN.ron` (its level's axioms, the static facts of its region,
 //! its initial state, and its goal or the compound action it decomposes), and
 //! `subproblems.json`, which says how each was searched and what it found: `hipawo aec
-//! DIR/subproblem-NNN.ron --abduce A --max-depth D` plans it again alone, with the same
-//! steps (for a call that refused no plan).
+//! DIR/subproblem-NNN.ron --abduce A --max-depth D --no-reachability-bound` plans it
+//! again alone, with the same steps (for a call that refused no plan).
 
 use crate::inputs::Failure;
 use aec_planner::Abduce;

@@ -281,6 +281,10 @@ struct AecArgs {
     /// Wall-clock budget in milliseconds; 0 for none.
     #[arg(long, default_value_t = 10_000)]
     timeout_ms: u64,
+    /// Search without the reachability bound (as `hipawo plan`'s calls do): the same
+    /// plans' length, more resolution steps.
+    #[arg(long)]
+    no_reachability_bound: bool,
 }
 
 #[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
@@ -381,6 +385,7 @@ fn aec(args: &AecArgs) -> Result<ExitCode, Failure> {
             AbduceArg::Primitives => Abduce::Primitives,
             AbduceArg::Compounds => Abduce::Compounds,
         },
+        reachability_bound: !args.no_reachability_bound,
         ..Config::default()
     };
     let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);

@@ -50,6 +50,7 @@ fn round_trip(name: &str, args: &[&str]) -> usize {
             &depth,
             "--timeout-ms",
             "0",
+            "--no-reachability-bound",
             "--format",
             "json",
         ]);

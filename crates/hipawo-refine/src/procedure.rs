@@ -528,6 +528,10 @@ impl<'a> Run<'a> {
             timeout,
             max_steps,
             abduce,
+            // The AEC as the paper runs it: HP and flat are its baselines, compared by
+            // their expansions (HiPAWO's refinements are tasks, which the bound leaves
+            // alone in any case).
+            reachability_bound: false,
             ..Config::default()
         })
     }

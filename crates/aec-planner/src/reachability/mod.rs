@@ -256,8 +256,17 @@ fn fixpoint(
                 semi_naive: *semi && reached.round > 0,
                 used_new: false,
             };
-            let ok = instances(&mut ctx, action, &mut b, &mut |b| {
-                effect_work += effects(theory, &reached, action, b, &mut found);
+            let ok = instances(&mut ctx, action, &mut b, &mut |b, generated| {
+                // The generating axiom's fluent, as this solution of its body makes it;
+                // the other effect axioms by their own bodies.
+                if let Some((_, fluent)) = generated {
+                    let f = b.resolve(fluent);
+                    if !reached.has(EffectKind::Initiates, &f) {
+                        found.push((EffectKind::Initiates, f));
+                    }
+                }
+                let skip = generated.map(|(g, _)| g);
+                effect_work += effects(theory, &reached, action, skip, b, &mut found);
             });
             work += effect_work;
             if !ok
@@ -313,15 +322,15 @@ fn rename(t: &Term, b: &mut Bindings) -> Term {
     b.instantiate(t, &mut env)
 }
 
+/// What [`instances`] calls for each instance: its bindings, and the Initiates axiom whose
+/// body gave it, with that axiom's fluent.
+type OnInstance<'k> = dyn FnMut(&mut Bindings, Option<(usize, &Term)>) + 'k;
+
 /// Calls `k` once for every executable instance of `action` in the relaxation (its run-time
 /// variables bound as far as the preconditions bind them), with `ctx`'s work bound and
-/// enumeration. `false` if the work bound ran out.
-fn instances(
-    ctx: &mut Ctx,
-    action: &Term,
-    b: &mut Bindings,
-    k: &mut dyn FnMut(&mut Bindings),
-) -> bool {
+/// enumeration, and the Initiates axiom whose body gave the instance, with its fluent
+/// (`None`: an action without preconditions). `false` if the work bound ran out.
+fn instances(ctx: &mut Ctx, action: &Term, b: &mut Bindings, k: &mut OnInstance) -> bool {
     let theory = ctx.theory;
     let initiates: Vec<usize> = theory
         .effects_of(action)
@@ -331,7 +340,7 @@ fn instances(
         .collect();
     if initiates.is_empty() {
         // No precondition: always executable.
-        k(b);
+        k(b, None);
         return true;
     }
     // An axiom whose action pattern is general (distinct variables) is a precondition
@@ -346,10 +355,13 @@ fn instances(
         let mut env = Env::new(theory.effects[g].nvars);
         let mark = b.mark();
         if b.unify_pattern(&theory.effects[g].action, &mut env, action) {
+            let fluent = b.instantiate(&theory.effects[g].fluent, &mut env);
             let goals = goals_of(&theory.effects[g].body, &mut env, b);
             ctx.solve(&goals, b, &mut |ctx, b| {
                 // The other preconditions that certainly apply to this instance.
-                ctx.rest_hold(action, &initiates, g, 0, b, k);
+                ctx.rest_hold(action, &initiates, g, 0, b, &mut |b| {
+                    k(b, Some((g, &fluent)))
+                });
             });
         }
         b.undo(mark);
@@ -425,12 +437,13 @@ fn goals_of(body: &[Literal], env: &mut Env, b: &mut Bindings) -> Vec<Goal> {
         .collect()
 }
 
-/// Adds the effects of the instance `action` (bound in `b`) not yet known to `found`;
-/// the work it took.
+/// Adds the effects of the instance `action` (bound in `b`) not yet known to `found`,
+/// but those of axiom `skip`; the work it took.
 fn effects(
     theory: &Theory,
     reached: &Reached,
     action: &Term,
+    skip: Option<usize>,
     b: &mut Bindings,
     found: &mut Vec<(EffectKind, Term)>,
 ) -> u64 {
@@ -446,6 +459,9 @@ fn effects(
         used_new: false,
     };
     for &i in theory.effects_of(action) {
+        if Some(i) == skip {
+            continue;
+        }
         let ax = &theory.effects[i];
         let mut env = Env::new(ax.nvars);
         let mark = b.mark();

@@ -407,10 +407,15 @@ fn level_pictures(
     Ok(())
 }
 
-/// Median wall time (ms) over `reps` runs, and the deterministic step count.
-fn measure(n: usize, compound: bool, reps: usize) -> (u64, usize, f64) {
+/// Median wall time (ms) over `reps` runs, and the deterministic step count; with the
+/// planner's reachability bound or without it (the search of the paper's AEC).
+fn measure(n: usize, compound: bool, reps: usize, bound: bool) -> (u64, usize, f64) {
     let d = rooms_chain(n, compound);
-    let planner = Planner::new(&d.theory, Config::default());
+    let config = Config {
+        reachability_bound: bound,
+        ..Config::default()
+    };
+    let planner = Planner::new(&d.theory, config);
     let mut times = Vec::new();
     let mut steps = 0;
     let mut len = 0;
@@ -436,7 +441,7 @@ fn aec_chain(reps: usize) {
         let rows: Vec<(usize, usize, u64, f64)> = sizes
             .iter()
             .map(|&n| {
-                let (steps, len, ms) = measure(n, compound, reps);
+                let (steps, len, ms) = measure(n, compound, reps, false);
                 (n, len, steps, ms)
             })
             .collect();
@@ -462,25 +467,35 @@ fn aec_chain(reps: usize) {
                 first.0, last.0
             );
         } else {
-            println!("\n### Flat, primitive Go only (median of {reps} runs)\n");
+            println!(
+                "\n### Flat, primitive Go only (median of {reps} runs); the search as the paper's, and with the reachability bound\n"
+            );
             // Effective branching factor b from the first and last rows; depth k = N - 1.
             let b = (last.2 as f64 / first.2 as f64).powf(1.0 / (last.0 - first.0) as f64);
             let formula = |k: usize| b.powi(k as i32) * (b / (b - 1.0)).powi(2);
             println!(
-                "| N | plan length | resolution steps | growth per room | formula (8), b = {b:.2}, k = N−1 | steps ÷ formula | median ms |"
+                "| N | plan length | resolution steps | growth per room | formula (8), b = {b:.2}, k = N−1 | steps ÷ formula | median ms | bounded: steps | bounded: median ms |"
             );
-            println!("|---:|---:|---:|---:|---:|---:|---:|");
+            println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
             for (i, r) in rows.iter().enumerate() {
                 let f = formula(r.0 - 1);
+                let (bounded_steps, bounded_len, bounded_ms) = measure(r.0, false, reps, true);
+                assert_eq!(
+                    bounded_len, r.1,
+                    "N = {}: the bound changed the plan's length",
+                    r.0
+                );
                 println!(
-                    "| {} | {} | {} | {} | {:.0} | {:.2} | {:.3} |",
+                    "| {} | {} | {} | {} | {:.0} | {:.2} | {:.3} | {} | {:.3} |",
                     r.0,
                     r.1,
                     r.2,
                     per_room(&rows, i),
                     f,
                     r.2 as f64 / f,
-                    r.3
+                    r.3,
+                    bounded_steps,
+                    bounded_ms
                 );
             }
         }

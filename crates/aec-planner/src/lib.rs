@@ -3,7 +3,9 @@
 //! Planning as abduction: to prove `HoldsAt(goal, end)`, the planner abduces `Happens`
 //! and ordering facts, protects each fluent it relies on against clipping (a causal link),
 //! and decomposes compound actions (Definition 1 of the HiPAWO paper) down to primitives,
-//! inside iterative deepening on the number of abduced events. It is a partial-order
+//! inside iterative deepening on the number of abduced events (bounded, for plans of
+//! abduced primitives only, by relaxed reachability's count of the events a fluent
+//! needs: [`Config::reachability_bound`]). It is a partial-order
 //! planner; the answer is a narrative plus one total order of its primitives, replayed by
 //! [`ec_logic::narrative::replay`] before it is returned.
 //!

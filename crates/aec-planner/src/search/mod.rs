@@ -19,6 +19,11 @@
 //! ground fluents. The search tree is the same; its dead leaves are not visited (nor
 //! counted as resolution steps).
 //!
+//! When every event of a plan is abduced (no compound action can enter it), relaxed
+//! reachability's rounds bound the search ([`Config::reachability_bound`]): a ground
+//! `HoldsAt` goal whose fluent needs more events than the bound leaves fails, the round
+//! marked cut.
+//!
 //! When no goal is left, the earliest compound event still abstract is decomposed
 //! (refinement); when none is left, the remaining threats are resolved, and the totally
 //! ordered primitives are replayed by [`ec_logic::narrative::replay`] before the plan is

@@ -242,6 +242,21 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// Every obstacle cell of a `w` × `h` grid, the ring of cells round the grid (the
+    /// outside) included.
+    fn obstacle_cells<'o>(
+        w: usize,
+        h: usize,
+        obstacle: &'o dyn Fn(usize, usize) -> bool,
+    ) -> impl Iterator<Item = (i64, i64)> + 'o {
+        (-1..=h as i64)
+            .flat_map(move |sy| (-1..=w as i64).map(move |sx| (sx, sy)))
+            .filter(move |&(sx, sy)| {
+                let outside = sx < 0 || sy < 0 || sx >= w as i64 || sy >= h as i64;
+                outside || obstacle(sx as usize, sy as usize)
+            })
+    }
+
     fn brute(
         w: usize,
         h: usize,
@@ -249,17 +264,13 @@ mod tests {
         x: usize,
         y: usize,
     ) -> u64 {
-        let mut best = u64::MAX;
-        for sy in -1..=h as i64 {
-            for sx in -1..=w as i64 {
-                let outside = sx < 0 || sy < 0 || sx >= w as i64 || sy >= h as i64;
-                if outside || obstacle(sx as usize, sy as usize) {
-                    let (dx, dy) = (sx - x as i64, sy - y as i64);
-                    best = best.min((dx * dx + dy * dy) as u64);
-                }
-            }
-        }
-        best
+        obstacle_cells(w, h, obstacle)
+            .map(|(sx, sy)| {
+                let (dx, dy) = (sx - x as i64, sy - y as i64);
+                (dx * dx + dy * dy) as u64
+            })
+            .min()
+            .unwrap_or(u64::MAX)
     }
 
     proptest! {
@@ -290,18 +301,13 @@ mod tests {
         obstacle: &dyn Fn(usize, usize) -> bool,
         (x, y): (f64, f64),
     ) -> f64 {
-        let mut best = f64::INFINITY;
-        for sy in -1..=h as i64 {
-            for sx in -1..=w as i64 {
-                let outside = sx < 0 || sy < 0 || sx >= w as i64 || sy >= h as i64;
-                if outside || obstacle(sx as usize, sy as usize) {
-                    let dx = ((sx as f64 - x).abs() - 0.5).max(0.0);
-                    let dy = ((sy as f64 - y).abs() - 0.5).max(0.0);
-                    best = best.min(dx.hypot(dy));
-                }
-            }
-        }
-        best
+        obstacle_cells(w, h, obstacle)
+            .map(|(sx, sy)| {
+                let dx = ((sx as f64 - x).abs() - 0.5).max(0.0);
+                let dy = ((sy as f64 - y).abs() - 0.5).max(0.0);
+                dx.hypot(dy)
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     proptest! {

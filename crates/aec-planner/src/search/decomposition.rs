@@ -101,10 +101,8 @@ impl<'a> Search<'a> {
                     .any(|a| !matches!(b.deref(a), Term::Var(_))),
                 _ => false,
             };
-            let (mut front, rest): (Vec<Goal>, Vec<Goal>) =
-                self.pending.drain(first..).partition(generator);
-            front.extend(rest);
-            self.pending.extend(front);
+            // A stable sort: each part keeps the order written.
+            self.pending[first..].sort_by_key(|g| !generator(g));
         }
     }
 

@@ -174,19 +174,30 @@ fn grouped_tree(
     if let Some(t) = refined.remove(&e) {
         return t;
     }
-    let action = plan.events[e].action.clone();
-    let mut children: Vec<TreeNode> = kids[e]
-        .iter()
-        .map(|&c| grouped_tree(plan, kids, c, level, refined))
-        .collect();
-    if children
-        .last()
-        .is_some_and(|c| c.action == action && c.level == level && c.subproblem.is_none())
-    {
-        let last = children.pop().expect("a last child");
-        children.extend(last.children);
+    let action = &plan.events[e].action;
+    let mut children = Vec::new();
+    // A last sub-action that is the same action again is walked into rather than
+    // recursed into, its children appended in its place: a recursive decomposition of
+    // many steps costs one pass, not one copy of the children per step.
+    let mut at = e;
+    while let Some((&last, rest)) = kids[at].split_last() {
+        for &c in rest {
+            children.push(grouped_tree(plan, kids, c, level, refined));
+        }
+        match refined.remove(&last) {
+            Some(t) if t.action == *action && t.level == level && t.subproblem.is_none() => {
+                children.extend(t.children);
+            }
+            Some(t) => children.push(t),
+            None if plan.events[last].action == *action => {
+                at = last;
+                continue;
+            }
+            None => children.push(grouped_tree(plan, kids, last, level, refined)),
+        }
+        break;
     }
-    TreeNode::new(action, level, children)
+    TreeNode::new(action.clone(), level, children)
 }
 
 /// The tree built along the primitives in execution order: each primitive under the

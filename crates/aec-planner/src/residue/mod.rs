@@ -4,6 +4,9 @@
 //! Everything here only grows during a proof; [`Residue::undo`] returns to a
 //! [`ResidueMark`] when the search backtracks.
 
+mod closure;
+
+use closure::Closure;
 use ec_logic::{ActionKind, Term, TimePoint};
 use smallvec::SmallVec;
 use std::rc::Rc;
@@ -218,126 +221,6 @@ enum Change {
     Reach(usize),
 }
 
-/// The transitive closure of the orderings, as bits: row `t` holds the time points after
-/// `t` (`START` and `END` are left out: they are before and after everything). An
-/// ordering's changes to it are saved, to be undone.
-#[derive(Clone, Debug)]
-struct Closure {
-    /// Words per row.
-    words: usize,
-    bits: Vec<u64>,
-    /// `(index in bits, old value)` of each word changed, in order.
-    saved: Vec<(usize, u64)>,
-    /// The words of the later point's row that are not zero (by their place in the
-    /// row), while it is added to the others.
-    scratch: Vec<(usize, u64)>,
-}
-
-impl Default for Closure {
-    fn default() -> Self {
-        Closure {
-            words: 1,
-            bits: Vec::new(),
-            saved: Vec::new(),
-            scratch: Vec::new(),
-        }
-    }
-}
-
-impl Closure {
-    fn rows(&self) -> usize {
-        self.bits.len() / self.words
-    }
-
-    fn clear(&mut self) {
-        self.bits.clear();
-        self.saved.clear();
-    }
-
-    /// A row for a new time point (after none).
-    fn push_row(&mut self) {
-        let rows = self.rows() + 1;
-        if rows > self.words * 64 {
-            // Twice the words per row: every row, and the places of the saved words.
-            let (old, new) = (self.words, self.words * 2);
-            let mut bits = vec![0; (rows - 1) * new];
-            for (i, &w) in self.bits.iter().enumerate() {
-                bits[i / old * new + i % old] = w;
-            }
-            for s in &mut self.saved {
-                s.0 = s.0 / old * new + s.0 % old;
-            }
-            self.bits = bits;
-            self.words = new;
-        }
-        self.bits.extend(std::iter::repeat_n(0, self.words));
-    }
-
-    fn truncate(&mut self, rows: usize) {
-        self.bits.truncate(rows * self.words);
-    }
-
-    /// Whether `b` is after `a`.
-    fn get(&self, a: TimePoint, b: TimePoint) -> bool {
-        let (a, b) = (a.0 as usize, b.0 as usize);
-        self.bits[a * self.words + b / 64] >> (b % 64) & 1 == 1
-    }
-
-    /// Adds `a < b` (no cycle: `b` is not before `a`): every point at or before `a` gets
-    /// `b` and the points after it. Returns how many words it saved.
-    fn add(&mut self, a: TimePoint, b: TimePoint) -> usize {
-        let w = self.words;
-        let (a, bi) = (a.0 as usize, b.0 as usize);
-        if w == 1 {
-            // Up to 64 time points (a small proof): a row is one word.
-            let add = self.bits[bi] | 1 << bi;
-            let before = self.saved.len();
-            for (x, row) in self.bits.iter_mut().enumerate() {
-                let old = *row;
-                if (x == a || old >> a & 1 == 1) && old | add != old {
-                    self.saved.push((x, old));
-                    *row = old | add;
-                }
-            }
-            return self.saved.len() - before;
-        }
-        // The later point's row and its own bit, as its words that are not zero: a point
-        // with few points after it (the usual new event) is one word, so an ordering
-        // costs one word per earlier point rather than a whole row.
-        self.scratch.clear();
-        let row = &self.bits[bi * w..(bi + 1) * w];
-        self.scratch.extend(
-            row.iter()
-                .enumerate()
-                .map(|(k, &bits)| (k, bits | u64::from(k == bi / 64) << (bi % 64)))
-                .filter(|&(_, bits)| bits != 0),
-        );
-        let before = self.saved.len();
-        for x in 0..self.rows() {
-            if x != a && self.bits[x * w + a / 64] >> (a % 64) & 1 == 0 {
-                continue;
-            }
-            for &(k, add) in &self.scratch {
-                let i = x * w + k;
-                let old = self.bits[i];
-                if old | add != old {
-                    self.saved.push((i, old));
-                    self.bits[i] = old | add;
-                }
-            }
-        }
-        self.saved.len() - before
-    }
-
-    /// Undoes the last `count` saved words.
-    fn undo(&mut self, count: usize) {
-        for _ in 0..count {
-            let (i, old) = self.saved.pop().expect("a saved word");
-            self.bits[i] = old;
-        }
-    }
-}
-
 /// Events, links and orderings of one proof.
 #[derive(Clone, Debug, Default)]
 pub struct Residue {
@@ -382,12 +265,7 @@ impl Residue {
             instances: Vec::with_capacity(EVENTS),
             log: Vec::with_capacity(LOG),
             abduced: 0,
-            closure: Closure {
-                words: 1,
-                bits: Vec::with_capacity(TIMES),
-                saved: Vec::with_capacity(LOG),
-                scratch: Vec::with_capacity(1),
-            },
+            closure: Closure::with_capacity(TIMES, LOG),
         };
         r.reset();
         r
@@ -770,9 +648,9 @@ mod tests {
             }
         }
         assert!(
-            r.closure.words >= 4,
+            r.closure.words() >= 4,
             "rows grew to {} words",
-            r.closure.words
+            r.closure.words()
         );
         assert!(checked > 100_000, "{checked} pairs checked");
         let (start, t) = (ec_logic::TimePoint::START, TimePoint(2));

@@ -5,9 +5,11 @@
 //! [`ResidueMark`] when the search backtracks.
 
 mod closure;
+mod index;
 
 use closure::Closure;
 use ec_logic::{ActionKind, Term, TimePoint};
+use index::Index;
 use smallvec::SmallVec;
 use std::rc::Rc;
 
@@ -244,6 +246,7 @@ pub struct Residue {
     log: Vec<Change>,
     abduced: usize,
     closure: Closure,
+    index: Index,
 }
 
 impl Residue {
@@ -266,6 +269,7 @@ impl Residue {
             log: Vec::with_capacity(LOG),
             abduced: 0,
             closure: Closure::with_capacity(TIMES, LOG),
+            index: Index::default(),
         };
         r.reset();
         r
@@ -287,6 +291,7 @@ impl Residue {
         self.head.resize(2, NONE);
         self.primitive_at.resize(2, None);
         self.closure.clear();
+        self.index.clear();
         self.closure.push_row();
         self.closure.push_row();
     }
@@ -321,7 +326,9 @@ impl Residue {
                 Change::Ground(e) => {
                     if let Some(ev) = self.events.get_mut(e as usize) {
                         ev.ground = false;
-                        ev.effects = None;
+                        if let Some(fx) = ev.effects.take() {
+                            self.index.unground_event(e, &fx);
+                        }
                         ev.masks = ANY_FLUENT;
                         ev.open_names = ANY_NAME;
                         ev.names = ANY_FLUENT;
@@ -330,15 +337,21 @@ impl Residue {
                 Change::GroundFluent(l) => {
                     if let Some(link) = self.links.get_mut(l as usize) {
                         link.ground = false;
+                        self.index.unground_link(l, link.positive, link.term_id);
                     }
                 }
                 Change::Reach(count) => self.closure.undo(count),
             }
         }
         self.events.truncate(m.events);
+        self.index.truncate_events(m.events);
         self.refined.truncate(m.events);
         self.loop_keys.truncate(m.events);
         self.support.truncate(m.events);
+        for l in (m.links..self.links.len()).rev() {
+            self.index
+                .remove_link(l as LinkId, name_bit(&self.links[l].fluent));
+        }
         self.links.truncate(m.links);
         self.head.truncate(m.times);
         self.primitive_at.truncate(m.times);
@@ -381,6 +394,8 @@ impl Residue {
         if event.abduced {
             self.abduced += 1;
         }
+        debug_assert!(!event.ground, "an event is grounded by `set_ground_action`");
+        self.index.add_event(id);
         self.events.push(event);
         self.refined.push(false);
         self.loop_keys.push(None);
@@ -395,8 +410,32 @@ impl Residue {
 
     /// Adds a link.
     pub fn add_link(&mut self, link: Link) -> LinkId {
+        debug_assert!(!link.ground, "a link is grounded by `set_ground_fluent`");
+        let l = self.links.len() as LinkId;
+        self.index.add_link(l, name_bit(&link.fluent));
         self.links.push(link);
-        (self.links.len() - 1) as LinkId
+        l
+    }
+
+    /// Appends, unsorted and perhaps repeated, every link a ground event with known
+    /// effects `fx` may threaten (a superset of those it does: each is still to be
+    /// checked); `false`, appending nothing, when any link may be.
+    pub fn links_touched(&self, fx: &GroundEffects, out: &mut Vec<LinkId>) -> bool {
+        self.index.links_touched(fx, out)
+    }
+
+    /// Appends, unsorted and perhaps repeated, every event that may initiate
+    /// (`initiates`) or terminate the ground fluent numbered `term` whose [`name_bit`] is
+    /// `name` (a superset of those that do: each is still to be checked); `false`,
+    /// appending nothing, when any event may.
+    pub fn events_touching(
+        &self,
+        initiates: bool,
+        term: u32,
+        name: u64,
+        out: &mut Vec<EventId>,
+    ) -> bool {
+        self.index.events_touching(initiates, term, name, out)
     }
 
     /// Whether compound event `e` has been decomposed.
@@ -451,6 +490,7 @@ impl Residue {
         ev.masks = effects.masks;
         ev.open_names = effects.open_names;
         ev.names = effects.names;
+        self.index.ground_event(e, &effects);
         ev.effects = Some(effects);
         self.log.push(Change::Ground(e));
     }
@@ -461,6 +501,7 @@ impl Residue {
         let link = &mut self.links[l as usize];
         link.ground = true;
         link.term_id = term_id;
+        self.index.ground_link(l, link.positive, term_id);
         self.log.push(Change::GroundFluent(l));
     }
 

@@ -183,6 +183,7 @@ impl<'t> Planner<'t> {
             affects_memo: rustc_hash::FxHashMap::with_capacity_and_hasher(32, Default::default()),
             term_ids: GroundTerms::with_capacity(64),
             work: 0,
+            candidates: Vec::with_capacity(16),
             layers,
             layer_of: Vec::new(),
             accept,
@@ -424,6 +425,9 @@ struct Search<'a> {
     /// Work done since the clock was last read (threat scans, candidate scans): a step
     /// can be long in a large residue, so the clock is read by work as well as by steps.
     work: u64,
+    /// The links or events a threat check or a search for establishers looks at (see
+    /// [`Residue::links_touched`]), taken while in use.
+    candidates: Vec<u32>,
     /// The relaxation's layers, when [`Config::reachability_bound`] applies.
     layers: Option<Layers>,
     /// Each ground fluent's layer, by its number (`term_ids`), once asked: `NOT_ASKED`,

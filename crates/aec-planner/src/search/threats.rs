@@ -90,7 +90,8 @@ impl<'a> Search<'a> {
 
     /// [`Self::check_pair`] of event `e` with every link, in order (a new event); a pair
     /// of a ground event whose effects on the link's fluent are known and a ground link is
-    /// decided here.
+    /// decided here. With its effects known, only the links they may touch are visited
+    /// ([`Residue::links_touched`]): every other pair is no threat.
     pub(super) fn check_event(&mut self, e: EventId) {
         let ev = &self.residue.events[e as usize];
         if ev.kind == ActionKind::Compound && self.residue.is_refined(e) {
@@ -99,77 +100,128 @@ impl<'a> Search<'a> {
         let at = ev.end;
         // The event's effects once it is ground, found at the first link it could affect
         // (as the pair checks would: grounding it proves its effects' conditions).
-        let mut known: Option<Option<Rc<GroundEffects>>> = None;
-        for l in 0..self.residue.links.len() as LinkId {
-            let link = &self.residue.links[l as usize];
-            if at == link.from || at == link.to {
-                continue;
-            }
-            let fx = known.get_or_insert_with(|| {
-                if self.ground_event(e) {
-                    self.residue.events[e as usize].effects.clone()
-                } else {
-                    None
+        let links = &self.residue.links;
+        let Some(first) = links.iter().position(|l| at != l.from && at != l.to) else {
+            return;
+        };
+        let fx = if self.ground_event(e) {
+            self.residue.events[e as usize].effects.clone()
+        } else {
+            None
+        };
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.clear();
+        if let Some(fx) = &fx
+            && self.residue.links_touched(fx, &mut candidates)
+        {
+            candidates.sort_unstable();
+            candidates.dedup();
+            for &l in &candidates {
+                if l as usize >= first {
+                    self.check_event_link(e, at, Some(fx), l);
                 }
-            });
-            let link = &self.residue.links[l as usize];
-            // A ground link the event's known effects do not touch, of a fluent it is not
-            // open for: settled by the masks and the name bits.
-            if let Some(fx) = fx
-                && link.ground
-                && !fx.may_touch(!link.positive, link.term_id)
-                && fx.open_names & name_bit(&link.fluent) == 0
-            {
-                continue;
             }
-            // (A pair whose name bit only collides with an open name is settled by
-            // `closed_threat`'s own mask test.)
-            if fx.as_ref().is_none_or(|fx| fx.open_for_term(&link.fluent)) {
-                self.check_pair(e, l);
-                continue;
+        } else {
+            for l in first as LinkId..self.residue.links.len() as LinkId {
+                self.check_event_link(e, at, fx.as_deref(), l);
             }
-            if self.ground_link(l) {
-                self.check_ground_pair(e, l);
-            } else {
-                self.check_pair(e, l);
-            }
+        }
+        self.candidates = candidates;
+    }
+
+    /// One pair of [`Self::check_event`]: event `e` ending at `at`, with effects `fx` if
+    /// known, and link `l`.
+    fn check_event_link(
+        &mut self,
+        e: EventId,
+        at: TimePoint,
+        fx: Option<&GroundEffects>,
+        l: LinkId,
+    ) {
+        let link = &self.residue.links[l as usize];
+        if at == link.from || at == link.to {
+            return;
+        }
+        // A ground link the event's known effects do not touch, of a fluent it is not
+        // open for: settled by the masks and the name bits.
+        if let Some(fx) = fx
+            && link.ground
+            && !fx.may_touch(!link.positive, link.term_id)
+            && fx.open_names & name_bit(&link.fluent) == 0
+        {
+            return;
+        }
+        // (A pair whose name bit only collides with an open name is settled by
+        // `closed_threat`'s own mask test.)
+        if fx.is_none_or(|fx| fx.open_for_term(&link.fluent)) {
+            self.check_pair(e, l);
+            return;
+        }
+        if self.ground_link(l) {
+            self.check_ground_pair(e, l);
+        } else {
+            self.check_pair(e, l);
         }
     }
 
     /// [`Self::check_pair`] of every event with link `l`, in order (a new link), as
-    /// [`Self::check_event`] does.
+    /// [`Self::check_event`] does; with the link ground, only the events that may touch
+    /// its fluent are visited ([`Residue::events_touching`]).
     pub(super) fn check_link(&mut self, l: LinkId) {
         // The link's grounding does not change during the scan (a pair check undoes the
         // bindings it makes), so it is found once.
         let ground = self.ground_link(l);
         let link = &self.residue.links[l as usize];
-        let (from, to, id, positive) = (link.from, link.to, link.term_id, link.positive);
+        let (id, positive) = (link.term_id, link.positive);
         let name = name_bit(&link.fluent);
-        for e in 0..self.residue.events.len() as EventId {
-            let ev = &self.residue.events[e as usize];
-            // A ground event whose known effects do not touch the ground link, and that is
-            // not open for its fluent: settled by the masks alone (most pairs).
-            if ground && !ev.may_touch(!positive, id, name) {
-                continue;
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.clear();
+        if ground
+            && self
+                .residue
+                .events_touching(!positive, id, name, &mut candidates)
+        {
+            candidates.sort_unstable();
+            candidates.dedup();
+            for &e in &candidates {
+                self.check_link_event(l, ground, name, e);
             }
-            if ev.end == from
-                || ev.end == to
-                || ev.kind == ActionKind::Compound && self.residue.is_refined(e)
-            {
-                continue;
+        } else {
+            for e in 0..self.residue.events.len() as EventId {
+                self.check_link_event(l, ground, name, e);
             }
-            let fluent = &self.residue.links[l as usize].fluent;
-            if ground
-                && ev.ground
-                && ev
-                    .effects
-                    .as_ref()
-                    .is_some_and(|fx| !fx.open_for_term(fluent))
-            {
-                self.check_ground_pair(e, l);
-            } else {
-                self.check_pair(e, l);
-            }
+        }
+        self.candidates = candidates;
+    }
+
+    /// One pair of [`Self::check_link`]: link `l` (`ground` or not, its fluent's name bit
+    /// `name`) and event `e`.
+    fn check_link_event(&mut self, l: LinkId, ground: bool, name: u64, e: EventId) {
+        let link = &self.residue.links[l as usize];
+        let (from, to, id, positive) = (link.from, link.to, link.term_id, link.positive);
+        let ev = &self.residue.events[e as usize];
+        // A ground event whose known effects do not touch the ground link, and that is
+        // not open for its fluent: settled by the masks alone (most pairs).
+        if ground && !ev.may_touch(!positive, id, name) {
+            return;
+        }
+        if ev.end == from
+            || ev.end == to
+            || ev.kind == ActionKind::Compound && self.residue.is_refined(e)
+        {
+            return;
+        }
+        let fluent = &link.fluent;
+        if ground
+            && ev.ground
+            && ev
+                .effects
+                .as_ref()
+                .is_some_and(|fx| !fx.open_for_term(fluent))
+        {
+            self.check_ground_pair(e, l);
+        } else {
+            self.check_pair(e, l);
         }
     }
 

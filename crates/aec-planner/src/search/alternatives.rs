@@ -3,10 +3,12 @@
 //! definitions, for a threat the orderings that resolve it.
 
 use super::*;
+use smallvec::SmallVec;
+use std::borrow::Cow;
 
 /// What the alternatives of one `HoldsAt` goal are listed for.
 struct HoldsQuery<'q> {
-    fluent: &'q Term,
+    fluent: Cow<'q, Term>,
     positive: bool,
     /// The goal's time point, if it has one yet.
     time: Option<TimePoint>,
@@ -47,44 +49,114 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// A `HoldsAt` goal's alternatives, in order: the events already in the plan that may
-    /// establish it (most recent first), the initial state, new events.
-    fn holds_alternatives(&mut self, fluent: &Term, time: TimeArg, positive: bool) -> Alts<'a> {
-        // The goal is not in `self` (see `round`): only a bound variable's value, which
-        // lives in the bindings, is copied out.
-        let bound;
-        let fluent = match fluent {
-            Term::Var(_) => {
-                bound = self.bindings.deref(fluent).clone();
-                &bound
+    /// Whether the goal in `cell` has an alternative `i`, listing more of a `HoldsAt`
+    /// goal's alternatives until it has or all are listed. (Listed before an
+    /// alternative's mark is taken, they are kept when the search backtracks to it.)
+    pub(super) fn alt_exists(&mut self, cell: Goals, alts: &mut Alts, i: usize) -> bool {
+        if let Alts::Holds {
+            start,
+            len,
+            unscanned,
+        } = alts
+            && *len as usize <= i
+            && *unscanned > 0
+        {
+            let cells = std::mem::take(&mut self.cells);
+            if let Goal::HoldsAt {
+                fluent,
+                time,
+                positive,
+            } = &cells[cell as usize].goal
+            {
+                let want = *start as usize + i + 1;
+                self.more_holds_alternatives(fluent, *time, *positive, want, unscanned);
             }
-            f => f,
-        };
+            self.cells = cells;
+            *len = (self.holds_alts.len() - *start as usize) as u32;
+        }
+        i < alts.len()
+    }
+
+    /// A `HoldsAt` goal's alternatives, in order: the events already in the plan that may
+    /// establish it (most recent first), the initial state, new events. Where every
+    /// event is to be scanned for reuse (a fluent with open variables), they are listed
+    /// as far as the first one, the rest when the search asks for them
+    /// ([`Self::more_holds_alternatives`]).
+    fn holds_alternatives(&mut self, fluent: &Term, time: TimeArg, positive: bool) -> Alts<'a> {
         let first = self.holds_alts.len();
-        let mut alts = std::mem::take(&mut self.holds_alts);
+        let mut unscanned = 0;
         let goal_time = self.time_now(time);
-        let axioms = if goal_time == Some(TimePoint::START) {
-            Rc::from(Vec::new())
-        } else {
-            self.establishers(fluent, positive)
-        };
-        let q = HoldsQuery {
-            fluent,
-            positive,
-            time: goal_time,
-            functor: fluent.functor(),
-            ground: self.term_ids.id(fluent, &self.bindings),
-        };
+        let (q, axioms) = self.holds_query(fluent, goal_time, positive);
+        let mut alts = std::mem::take(&mut self.holds_alts);
         if !self.out_of_reach(&q) {
-            self.reusable_events(&q, &axioms, &mut alts);
-            self.initial_alternative(&q, &mut alts);
-            self.new_events(&axioms, &mut alts);
+            if self.indexed_reuse(&q, &axioms, &mut alts) {
+                self.initial_alternative(&q, &mut alts);
+                self.new_events(&axioms, &mut alts);
+            } else {
+                // Whether new events are cut at the depth bound is known now, as if they
+                // were listed (the round is to be tried again deeper even when the search
+                // leaves before it lists them).
+                let listed = alts.len();
+                self.new_events(&axioms, &mut alts);
+                alts.truncate(listed);
+                unscanned = self.residue.events.len() as u32;
+                self.scan_reuse(&q, &axioms, &mut alts, listed + 1, &mut unscanned);
+            }
         }
         self.holds_alts = alts;
         Alts::Holds {
             start: first as u32,
             len: (self.holds_alts.len() - first) as u32,
+            unscanned,
         }
+    }
+
+    /// Lists more of a `HoldsAt` goal's alternatives ([`Self::holds_alternatives`]),
+    /// until `holds_alts` holds `want` entries or all are listed: the scan for reuse goes
+    /// on from event `unscanned - 1` down. The search is where it was when the goal was listed (the
+    /// goal's choice point undoes what came after), so the list is the one listing them
+    /// all at once would make.
+    pub(super) fn more_holds_alternatives(
+        &mut self,
+        fluent: &Term,
+        time: TimeArg,
+        positive: bool,
+        want: usize,
+        unscanned: &mut u32,
+    ) {
+        let goal_time = self.time_now(time);
+        let (q, axioms) = self.holds_query(fluent, goal_time, positive);
+        let mut alts = std::mem::take(&mut self.holds_alts);
+        self.scan_reuse(&q, &axioms, &mut alts, want, unscanned);
+        self.holds_alts = alts;
+    }
+
+    /// A `HoldsAt` goal's query, and the effect axioms that may establish it.
+    fn holds_query<'q>(
+        &mut self,
+        fluent: &'q Term,
+        goal_time: Option<TimePoint>,
+        positive: bool,
+    ) -> (HoldsQuery<'q>, Rc<[usize]>) {
+        // The goal is not in `self` (see `round`): a bound variable's value, which lives
+        // in the bindings, is copied out.
+        let fluent = match fluent {
+            Term::Var(_) => Cow::Owned(self.bindings.deref(fluent).clone()),
+            f => Cow::Borrowed(f),
+        };
+        let axioms = if goal_time == Some(TimePoint::START) {
+            Rc::from(Vec::new())
+        } else {
+            self.establishers(&fluent, positive)
+        };
+        let q = HoldsQuery {
+            functor: fluent.functor(),
+            ground: self.term_ids.id(&fluent, &self.bindings),
+            fluent,
+            positive,
+            time: goal_time,
+        };
+        (q, axioms)
     }
 
     /// Whether no plan within the depth bound can make `q`'s fluent hold at its time
@@ -123,57 +195,117 @@ impl<'a> Search<'a> {
         false
     }
 
-    /// The events of the plan that may establish `q`'s fluent by one of `axioms`, most
-    /// recent first: it is the likeliest not to be clipped before the goal's time. Reuse
-    /// adds no event, so the order among these alternatives does not change a plan's
-    /// length.
-    fn reusable_events(&mut self, q: &HoldsQuery, axioms: &[usize], alts: &mut Vec<HoldsAlt>) {
-        // The action each establishing axiom is about.
-        let by_action: smallvec::SmallVec<[(usize, Functor); 4]> = axioms
+    /// The action each of `axioms` is about.
+    fn by_action(&self, axioms: &[usize]) -> SmallVec<[(usize, Functor); 4]> {
+        axioms
             .iter()
             .map(|&ax| (ax, self.theory.effects[ax].action.functor()))
-            .collect();
-        self.work += self.residue.events.len() as u64;
-        let name = name_bit(q.fluent);
-        for e in (0..self.residue.events.len() as EventId).rev() {
-            let ev = &self.residue.events[e as usize];
-            if !ev.may_touch_name(q.positive, name) {
-                // A ground event with no effect on fluents of that name.
-                continue;
+            .collect()
+    }
+
+    /// The events of the plan that may establish `q`'s ground fluent by one of `axioms`,
+    /// most recent first (it is the likeliest not to be clipped before the goal's time),
+    /// found by the residue's index ([`Residue::events_touching`]); `false`, listing
+    /// nothing, for a fluent with open variables or none. Reuse adds no event, so the
+    /// order among these alternatives does not change a plan's length.
+    fn indexed_reuse(
+        &mut self,
+        q: &HoldsQuery,
+        axioms: &[usize],
+        alts: &mut Vec<HoldsAlt>,
+    ) -> bool {
+        let name = name_bit(&q.fluent);
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.clear();
+        let indexed = q.ground.is_some_and(|id| {
+            self.residue
+                .events_touching(q.positive, id, name, &mut candidates)
+        });
+        if indexed {
+            let by_action = self.by_action(axioms);
+            candidates.sort_unstable();
+            candidates.dedup();
+            self.work += candidates.len() as u64;
+            for &e in candidates.iter().rev() {
+                self.reusable_event(q, name, &by_action, e, alts);
             }
-            if let Some(id) = q.ground
-                && !ev.may_touch(q.positive, id, name)
-            {
-                // A ground event whose effects do not include the fluent.
-                continue;
+        }
+        self.candidates = candidates;
+        indexed
+    }
+
+    /// [`Self::indexed_reuse`] by a scan of the events, from event `unscanned - 1` down,
+    /// until `alts` holds `want` alternatives; when the scan ends (`unscanned` 0), the
+    /// initial state's and new events' alternatives follow.
+    fn scan_reuse(
+        &mut self,
+        q: &HoldsQuery,
+        axioms: &[usize],
+        alts: &mut Vec<HoldsAlt>,
+        want: usize,
+        unscanned: &mut u32,
+    ) {
+        let name = name_bit(&q.fluent);
+        let by_action = self.by_action(axioms);
+        let from = *unscanned;
+        while *unscanned > 0 && alts.len() < want {
+            *unscanned -= 1;
+            self.reusable_event(q, name, &by_action, *unscanned, alts);
+        }
+        self.work += u64::from(from - *unscanned);
+        if *unscanned == 0 {
+            self.initial_alternative(q, alts);
+            self.new_events(axioms, alts);
+        }
+    }
+
+    /// One event of the scan for reuse ([`Self::indexed_reuse`]): event `e`'s alternatives for `q`, whose
+    /// fluent's name bit is `name`.
+    fn reusable_event(
+        &self,
+        q: &HoldsQuery,
+        name: u64,
+        by_action: &[(usize, Functor)],
+        e: EventId,
+        alts: &mut Vec<HoldsAlt>,
+    ) {
+        let ev = &self.residue.events[e as usize];
+        if !ev.may_touch_name(q.positive, name) {
+            // A ground event with no effect on fluents of that name.
+            return;
+        }
+        if let Some(id) = q.ground
+            && !ev.may_touch(q.positive, id, name)
+        {
+            // A ground event whose effects do not include the fluent.
+            return;
+        }
+        if let Some(t) = q.time {
+            // An event ordered after the goal's time cannot be ordered before it (the
+            // alternative would fail at its ordering, binding nothing).
+            if t == ev.end || t == ev.start || self.residue.precedes(t, ev.end) {
+                return;
             }
-            if let Some(t) = q.time {
-                // An event ordered after the goal's time cannot be ordered before it (the
-                // alternative would fail at its ordering, binding nothing).
-                if t == ev.end || t == ev.start || self.residue.precedes(t, ev.end) {
-                    continue;
-                }
+        }
+        // A ground event's effects are known: skip it unless one may match.
+        if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open_for(q.functor)) {
+            let (list, ids) = if q.positive {
+                (&fx.initiates, &fx.initiates_ids)
+            } else {
+                (&fx.terminates, &fx.terminates_ids)
+            };
+            let may_match = match q.ground {
+                Some(id) => ids.contains(&id),
+                None => list.iter().any(|f| f.functor() == q.functor),
+            };
+            if !may_match {
+                return;
             }
-            // A ground event's effects are known: skip it unless one may match.
-            if let Some(fx) = ev.effects.as_ref().filter(|fx| !fx.open_for(q.functor)) {
-                let (list, ids) = if q.positive {
-                    (&fx.initiates, &fx.initiates_ids)
-                } else {
-                    (&fx.terminates, &fx.terminates_ids)
-                };
-                let may_match = match q.ground {
-                    Some(id) => ids.contains(&id),
-                    None => list.iter().any(|f| f.functor() == q.functor),
-                };
-                if !may_match {
-                    continue;
-                }
-            }
-            let action = self.bindings.deref(&ev.action).functor();
-            for &(ax, about) in &by_action {
-                if about == action {
-                    alts.push(HoldsAlt::Reuse(e, ax));
-                }
+        }
+        let action = self.bindings.deref(&ev.action).functor();
+        for &(ax, about) in by_action {
+            if about == action {
+                alts.push(HoldsAlt::Reuse(e, ax));
             }
         }
     }
@@ -186,9 +318,9 @@ impl<'a> Search<'a> {
                 // A ground fluent is only itself (initial fluents are ground as a rule; one
                 // that is not is tried by unification).
                 let may_be = if q.ground.is_some() && f.is_ground() {
-                    self.bindings.is_resolved_form(f, q.fluent)
+                    self.bindings.is_resolved_form(f, &q.fluent)
                 } else {
-                    f.functor() == q.functor || matches!(q.fluent, Term::Var(_))
+                    f.functor() == q.functor || matches!(*q.fluent, Term::Var(_))
                 };
                 if may_be {
                     alts.push(HoldsAlt::Initially(i));
@@ -197,7 +329,7 @@ impl<'a> Search<'a> {
         } else {
             let m = self.bindings.mark();
             let any = self.initially.iter().any(|f| {
-                let u = self.bindings.unify(q.fluent, f);
+                let u = self.bindings.unify(&q.fluent, f);
                 self.bindings.undo(m);
                 u
             });

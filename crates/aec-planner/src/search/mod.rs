@@ -297,10 +297,14 @@ enum HoldsAlt {
 #[derive(Clone)]
 enum Alts<'a> {
     One,
-    /// `len` alternatives from `start` in [`Search::holds_alts`].
+    /// `len` alternatives from `start` in [`Search::holds_alts`], listed so far: while
+    /// `unscanned` is not zero, the events below that number are still to be scanned for
+    /// reuse, and the initial state's and new events' alternatives come after them (see
+    /// [`Search::alt_exists`]).
     Holds {
         start: u32,
         len: u32,
+        unscanned: u32,
     },
     /// A static atom's `count` solutions: its `vars` open variables from `start` in
     /// [`Search::solutions`], then their values, `vars` per solution.
@@ -685,12 +689,13 @@ impl<'a> Search<'a> {
         alts: Alts<'a>,
         start: usize,
     ) -> Result<Option<Goals>, Stop> {
-        let n = alts.len();
-        for i in start..n {
+        let mut alts = alts;
+        let mut i = start;
+        while self.alt_exists(cell, &mut alts, i) {
             self.tick()?;
             // The last alternative needs no mark: no choice point is left for it, and if
             // it fails the search backtracks to an earlier mark, which undoes it too.
-            let last = i + 1 == n;
+            let last = !self.alt_exists(cell, &mut alts, i + 1);
             let mark = if last { None } else { Some(self.mark()) };
             // The cells are not changed while an alternative is applied (its new goals
             // wait in `pending`), so the goal is borrowed from them, not copied.
@@ -713,6 +718,7 @@ impl<'a> Search<'a> {
             if let Some(mark) = mark {
                 self.undo(mark);
             }
+            i += 1;
         }
         Ok(None)
     }

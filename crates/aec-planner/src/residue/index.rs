@@ -283,7 +283,160 @@ impl Index {
 
 #[cfg(test)]
 mod tests {
+    use super::super::{ANY_FLUENT, Event, Link, Residue, name_bit};
     use super::*;
+    use ec_logic::{ActionKind, Term, Var};
+    use std::rc::Rc;
+
+    /// A generator of small pseudo-random numbers.
+    struct Draw(u64);
+
+    impl Draw {
+        fn next(&mut self, n: usize) -> usize {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 33) as usize % n
+        }
+
+        fn ids(&mut self) -> smallvec::SmallVec<[u32; 2]> {
+            (0..self.next(3)).map(|_| self.next(40) as u32).collect()
+        }
+
+        /// No open name, one name's bit, or every name.
+        fn open_names(&mut self, names: &[u64]) -> u64 {
+            match self.next(6) {
+                0 => names[self.next(names.len())],
+                1 => ANY_NAME,
+                _ => 0,
+            }
+        }
+
+        fn effects(&mut self, names: &[u64]) -> GroundEffects {
+            GroundEffects {
+                terminates_ids: self.ids(),
+                initiates_ids: self.ids(),
+                open_names: self.open_names(names),
+                ..GroundEffects::default()
+            }
+        }
+    }
+
+    #[test]
+    fn the_index_names_the_pairs_a_scan_of_the_residue_would_through_growth_and_undo() {
+        let fluents = [
+            Term::app("AtNode", [Term::sym("n1")]),
+            Term::app("Holding", [Term::sym("cup")]),
+            Term::app("Open", [Term::sym("d1")]),
+            Term::Var(Var(0)),
+        ];
+        let names: Vec<u64> = fluents[..3].iter().map(name_bit).collect();
+        let mut d = Draw(11);
+        let mut r = Residue::new();
+        let mut marks = Vec::new();
+        let (mut links_checked, mut events_checked) = (0, 0);
+        for step in 0..4000 {
+            match d.next(12) {
+                0..=2 => {
+                    let t = r.new_time();
+                    r.add_event(Event {
+                        action: Term::sym("a"),
+                        start: t,
+                        end: t,
+                        kind: ActionKind::Primitive,
+                        parent: None,
+                        abduced: true,
+                        ground: false,
+                        term_id: 0,
+                        effects: None,
+                        masks: ANY_FLUENT,
+                        open_names: ANY_NAME,
+                        names: ANY_FLUENT,
+                    });
+                }
+                3..=4 => {
+                    let (from, to) = (r.new_time(), r.new_time());
+                    r.add_link(Link {
+                        from,
+                        fluent: fluents[d.next(fluents.len())].clone(),
+                        to,
+                        positive: d.next(2) == 0,
+                        ground: false,
+                        term_id: 0,
+                    });
+                }
+                5..=6 if !r.events.is_empty() => {
+                    let e = d.next(r.events.len()) as EventId;
+                    if !r.events[e as usize].ground {
+                        let fx = Rc::new(d.effects(&names));
+                        r.set_ground_action(e, d.next(100) as u32, fx);
+                    }
+                }
+                7..=8 if !r.links.is_empty() => {
+                    let l = d.next(r.links.len()) as LinkId;
+                    if !r.links[l as usize].ground {
+                        r.set_ground_fluent(l, d.next(40) as u32);
+                    }
+                }
+                9 => marks.push(r.mark()),
+                10 if !marks.is_empty() && step % 2 == 0 => {
+                    // Back to any mark still held, the later ones dropped.
+                    marks.truncate(d.next(marks.len()) + 1);
+                    let m = marks.pop().expect("a mark");
+                    r.undo(m);
+                }
+                _ => {}
+            }
+            // The links a ground event may threaten.
+            let fx = d.effects(&names);
+            let mut got = Vec::new();
+            if r.links_touched(&fx, &mut got) {
+                got.sort_unstable();
+                got.dedup();
+                let want: Vec<LinkId> = (0..r.links.len() as LinkId)
+                    .filter(|&l| {
+                        let link = &r.links[l as usize];
+                        let list = if link.positive {
+                            &fx.terminates_ids
+                        } else {
+                            &fx.initiates_ids
+                        };
+                        !link.ground
+                            || list.contains(&link.term_id)
+                            || fx.open_names & name_bit(&link.fluent) != 0
+                    })
+                    .collect();
+                assert_eq!(got, want, "links, step {step}");
+                links_checked += want.len();
+            }
+            // The events that may touch a ground fluent.
+            let (initiates, term, name) = (d.next(2) == 1, d.next(40) as u32, names[d.next(3)]);
+            let mut got = Vec::new();
+            assert!(r.events_touching(initiates, term, name, &mut got));
+            got.sort_unstable();
+            got.dedup();
+            let want: Vec<EventId> = (0..r.events.len() as EventId)
+                .filter(|&e| {
+                    let ev = &r.events[e as usize];
+                    ev.effects.as_ref().is_none_or(|fx| {
+                        let list = if initiates {
+                            &fx.initiates_ids
+                        } else {
+                            &fx.terminates_ids
+                        };
+                        list.contains(&term) || fx.open_names & name != 0
+                    })
+                })
+                .collect();
+            assert_eq!(got, want, "events, step {step}");
+            events_checked += want.len();
+        }
+        assert!(
+            links_checked > 10_000 && events_checked > 10_000,
+            "{links_checked} links and {events_checked} events named"
+        );
+    }
 
     #[test]
     fn an_id_set_forgets_what_is_truncated() {

@@ -11,8 +11,9 @@ pub(super) struct Closure {
     /// Words per row.
     words: usize,
     bits: Vec<u64>,
-    /// `(index in bits, old value)` of each word changed, in order.
-    saved: Vec<(usize, u64)>,
+    /// `(row, word in the row, old value)` of each word changed, in order (by row and
+    /// word, not by place in `bits`, so that widening the rows leaves them as they are).
+    saved: Vec<(u32, u32, u64)>,
     /// The words of the later point's row that are not zero (by their place in the
     /// row), while it is added to the others.
     scratch: Vec<(usize, u64)>,
@@ -59,14 +60,11 @@ impl Closure {
     pub(super) fn push_row(&mut self) {
         let rows = self.rows() + 1;
         if rows > self.words * 64 {
-            // Twice the words per row: every row, and the places of the saved words.
+            // Twice the words per row.
             let (old, new) = (self.words, self.words * 2);
             let mut bits = vec![0; (rows - 1) * new];
             for (i, &w) in self.bits.iter().enumerate() {
                 bits[i / old * new + i % old] = w;
-            }
-            for s in &mut self.saved {
-                s.0 = s.0 / old * new + s.0 % old;
             }
             self.bits = bits;
             self.words = new;
@@ -96,7 +94,7 @@ impl Closure {
             for (x, row) in self.bits.iter_mut().enumerate() {
                 let old = *row;
                 if (x == a || old >> a & 1 == 1) && old | add != old {
-                    self.saved.push((x, old));
+                    self.saved.push((x as u32, 0, old));
                     *row = old | add;
                 }
             }
@@ -122,7 +120,7 @@ impl Closure {
                 let i = x * w + k;
                 let old = self.bits[i];
                 if old | add != old {
-                    self.saved.push((i, old));
+                    self.saved.push((x as u32, k as u32, old));
                     self.bits[i] = old | add;
                 }
             }
@@ -133,8 +131,8 @@ impl Closure {
     /// Undoes the last `count` saved words.
     pub(super) fn undo(&mut self, count: usize) {
         for _ in 0..count {
-            let (i, old) = self.saved.pop().expect("a saved word");
-            self.bits[i] = old;
+            let (row, word, old) = self.saved.pop().expect("a saved word");
+            self.bits[row as usize * self.words + word as usize] = old;
         }
     }
 }

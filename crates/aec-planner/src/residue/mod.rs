@@ -2,7 +2,10 @@
 //! points, and the protected links (`not Clipped` / `not Declipped` goals already proved).
 //!
 //! Everything here only grows during a proof; [`Residue::undo`] returns to a
-//! [`ResidueMark`] when the search backtracks.
+//! [`ResidueMark`] when the search backtracks. The orderings' transitive closure
+//! (`closure`) answers [`Residue::precedes`] at one bit; an index (`index`) names the
+//! links a ground event may threaten ([`Residue::links_touched`]) and the events that may
+//! touch a ground fluent ([`Residue::events_touching`]).
 
 mod closure;
 mod index;

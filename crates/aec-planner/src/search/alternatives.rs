@@ -113,9 +113,9 @@ impl<'a> Search<'a> {
 
     /// Lists more of a `HoldsAt` goal's alternatives ([`Self::holds_alternatives`]),
     /// until `holds_alts` holds `want` entries or all are listed: the scan for reuse goes
-    /// on from event `unscanned - 1` down. The search is where it was when the goal was listed (the
-    /// goal's choice point undoes what came after), so the list is the one listing them
-    /// all at once would make.
+    /// on from event `unscanned - 1` down. The search is where it was when the goal was
+    /// listed (the goal's choice point undoes what came after), so the list is the one
+    /// listing them all at once would make.
     pub(super) fn more_holds_alternatives(
         &mut self,
         fluent: &Term,
@@ -259,8 +259,8 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// One event of the scan for reuse ([`Self::indexed_reuse`]): event `e`'s alternatives for `q`, whose
-    /// fluent's name bit is `name`.
+    /// One event of the scan for reuse ([`Self::indexed_reuse`]): event `e`'s
+    /// alternatives for `q`, whose fluent's name bit is `name`.
     fn reusable_event(
         &self,
         q: &HoldsQuery,

@@ -3,9 +3,13 @@
 
 use ec_logic::TimePoint;
 
-/// The transitive closure of the orderings, as bits: row `t` holds the time points after
+/// The transitive closure of the orderings, as bits: row `t` holds the time points before
 /// `t` (`START` and `END` are left out: they are before and after everything). An
 /// ordering's changes to it are saved, to be undone.
+///
+/// Rows of the points before (not after) make the usual ordering cheap: a plan built
+/// forward orders a new point after earlier ones, and a point nothing is after yet gets
+/// one row, the earlier point's, rather than one bit in every earlier point's row.
 #[derive(Clone, Debug)]
 pub(super) struct Closure {
     /// Words per row.
@@ -56,7 +60,7 @@ impl Closure {
         self.saved.clear();
     }
 
-    /// A row for a new time point (after none).
+    /// A row for a new time point (before none).
     pub(super) fn push_row(&mut self) {
         let rows = self.rows() + 1;
         if rows > self.words * 64 {
@@ -79,48 +83,48 @@ impl Closure {
     /// Whether `b` is after `a`.
     pub(super) fn get(&self, a: TimePoint, b: TimePoint) -> bool {
         let (a, b) = (a.0 as usize, b.0 as usize);
-        self.bits[a * self.words + b / 64] >> (b % 64) & 1 == 1
+        self.bits[b * self.words + a / 64] >> (a % 64) & 1 == 1
     }
 
-    /// Adds `a < b` (no cycle: `b` is not before `a`): every point at or before `a` gets
-    /// `b` and the points after it. Returns how many words it saved.
-    pub(super) fn add(&mut self, a: TimePoint, b: TimePoint) -> usize {
+    /// Adds `a < b` (no cycle: `b` is not before `a`): every point at or after `b` gets
+    /// `a` and the points before it; `b_is_last` says that no point is after `b` (then
+    /// only `b`'s row changes, and the rows are not scanned for it). Returns how many
+    /// words it saved.
+    pub(super) fn add(&mut self, a: TimePoint, b: TimePoint, b_is_last: bool) -> usize {
         let w = self.words;
-        let (a, bi) = (a.0 as usize, b.0 as usize);
+        let (ai, b) = (a.0 as usize, b.0 as usize);
+        let before = self.saved.len();
         if w == 1 {
             // Up to 64 time points (a small proof): a row is one word.
-            let add = self.bits[bi] | 1 << bi;
-            let before = self.saved.len();
-            for (x, row) in self.bits.iter_mut().enumerate() {
+            let add = self.bits[ai] | 1 << ai;
+            for (y, row) in self.bits.iter_mut().enumerate() {
                 let old = *row;
-                if (x == a || old >> a & 1 == 1) && old | add != old {
-                    self.saved.push((x as u32, 0, old));
+                if (y == b || !b_is_last && old >> b & 1 == 1) && old | add != old {
+                    self.saved.push((y as u32, 0, old));
                     *row = old | add;
                 }
             }
             return self.saved.len() - before;
         }
-        // The later point's row and its own bit, as its words that are not zero: a point
-        // with few points after it (the usual new event) is one word, so an ordering
-        // costs one word per earlier point rather than a whole row.
+        // The earlier point's row and its own bit, as its words that are not zero.
         self.scratch.clear();
-        let row = &self.bits[bi * w..(bi + 1) * w];
+        let row = &self.bits[ai * w..(ai + 1) * w];
         self.scratch.extend(
             row.iter()
                 .enumerate()
-                .map(|(k, &bits)| (k, bits | u64::from(k == bi / 64) << (bi % 64)))
+                .map(|(k, &bits)| (k, bits | u64::from(k == ai / 64) << (ai % 64)))
                 .filter(|&(_, bits)| bits != 0),
         );
-        let before = self.saved.len();
-        for x in 0..self.rows() {
-            if x != a && self.bits[x * w + a / 64] >> (a % 64) & 1 == 0 {
+        let rows = if b_is_last { b..b + 1 } else { 0..self.rows() };
+        for y in rows {
+            if y != b && self.bits[y * w + b / 64] >> (b % 64) & 1 == 0 {
                 continue;
             }
             for &(k, add) in &self.scratch {
-                let i = x * w + k;
+                let i = y * w + k;
                 let old = self.bits[i];
                 if old | add != old {
-                    self.saved.push((x as u32, k as u32, old));
+                    self.saved.push((y as u32, k as u32, old));
                     self.bits[i] = old | add;
                 }
             }

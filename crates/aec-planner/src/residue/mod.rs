@@ -564,11 +564,13 @@ impl Residue {
         if self.precedes(b, a) {
             return false;
         }
+        // No ordering out of `b`: no point is after it.
+        let b_is_last = self.head[b.0 as usize] == NONE;
         let next = self.head[a.0 as usize];
         self.head[a.0 as usize] = self.edges.len() as u32;
         self.edges.push((b, next));
         self.log.push(Change::Edge(a));
-        let saved = self.closure.add(a, b);
+        let saved = self.closure.add(a, b, b_is_last);
         if saved > 0 {
             self.log.push(Change::Reach(saved));
         }

@@ -5,49 +5,62 @@
 
 use super::{ANY_NAME, EventId, GroundEffects, LinkId};
 
-/// Lists of ids by ground-term number.
+/// Lists of ids by ground-term number, as linked lists in one vector (no allocation per
+/// term). Every list is added to and taken from in one order across all of them: the
+/// last id added to any is the first taken.
 #[derive(Clone, Debug, Default)]
 struct ByTerm {
-    lists: Vec<Vec<u32>>,
+    /// Per term, its last node (`NONE`: none).
+    heads: Vec<u32>,
+    /// `(id, the term's node before it)`, in the order added.
+    nodes: Vec<(u32, u32)>,
 }
+
+const NONE: u32 = u32::MAX;
 
 impl ByTerm {
     fn push(&mut self, term: u32, id: u32) {
         let t = term as usize;
-        if self.lists.len() <= t {
-            self.lists.resize_with(t + 1, Vec::new);
+        if self.heads.len() <= t {
+            self.heads.resize(t + 1, NONE);
         }
-        self.lists[t].push(id);
+        self.nodes.push((id, self.heads[t]));
+        self.heads[t] = (self.nodes.len() - 1) as u32;
     }
 
     fn pop(&mut self, term: u32, id: u32) {
-        let popped = self.lists[term as usize].pop();
-        debug_assert_eq!(popped, Some(id), "the index is undone in the order it grew");
+        let (popped, previous) = self.nodes.pop().expect("a node");
+        debug_assert_eq!(popped, id, "the index is undone in the order it grew");
+        debug_assert_eq!(
+            self.heads[term as usize] as usize,
+            self.nodes.len(),
+            "the index is undone in the order it grew"
+        );
+        self.heads[term as usize] = previous;
     }
 
-    fn get(&self, term: u32) -> &[u32] {
-        self.lists.get(term as usize).map_or(&[], Vec::as_slice)
+    /// Appends the ids of `term`'s list (latest first).
+    fn extend_for(&self, term: u32, out: &mut Vec<u32>) {
+        let mut n = self.heads.get(term as usize).copied().unwrap_or(NONE);
+        while n != NONE {
+            let (id, previous) = self.nodes[n as usize];
+            out.push(id);
+            n = previous;
+        }
     }
 
     fn clear(&mut self) {
-        self.lists.iter_mut().for_each(Vec::clear);
+        self.heads.clear();
+        self.nodes.clear();
     }
 }
 
 /// Lists of ids by a name's bit ([`super::name_bit`]), and those for every name.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct ByName {
-    lists: Box<[Vec<u32>; 64]>,
+    /// One list per bit, made at the first id (a small proof often has none).
+    lists: Vec<Vec<u32>>,
     every: Vec<u32>,
-}
-
-impl Default for ByName {
-    fn default() -> Self {
-        ByName {
-            lists: Box::new(std::array::from_fn(|_| Vec::new())),
-            every: Vec::new(),
-        }
-    }
 }
 
 impl ByName {
@@ -56,6 +69,9 @@ impl ByName {
         if names == ANY_NAME {
             self.every.push(id);
         } else {
+            if self.lists.is_empty() {
+                self.lists.resize_with(64, Vec::new);
+            }
             for_each_bit(names, |b| self.lists[b].push(id));
         }
     }
@@ -75,13 +91,17 @@ impl ByName {
 
     /// Appends the ids under the one bit of `name` and those under every name.
     fn extend_for(&self, name: u64, out: &mut Vec<u32>) {
-        out.extend_from_slice(&self.lists[name.trailing_zeros() as usize]);
+        if let Some(list) = self.lists.get(name.trailing_zeros() as usize) {
+            out.extend_from_slice(list);
+        }
         out.extend_from_slice(&self.every);
     }
 
     /// Appends the ids under any bit of `names` (not every bit) and those under every name.
     fn extend_for_any(&self, names: u64, out: &mut Vec<u32>) {
-        for_each_bit(names, |b| out.extend_from_slice(&self.lists[b]));
+        if !self.lists.is_empty() {
+            for_each_bit(names, |b| out.extend_from_slice(&self.lists[b]));
+        }
         out.extend_from_slice(&self.every);
     }
 
@@ -248,10 +268,10 @@ impl Index {
             return false;
         }
         for &t in &fx.terminates_ids {
-            out.extend_from_slice(self.links_by_fluent[1].get(t));
+            self.links_by_fluent[1].extend_for(t, out);
         }
         for &t in &fx.initiates_ids {
-            out.extend_from_slice(self.links_by_fluent[0].get(t));
+            self.links_by_fluent[0].extend_for(t, out);
         }
         if fx.open_names != 0 {
             self.links_by_name.extend_for_any(fx.open_names, out);
@@ -274,7 +294,7 @@ impl Index {
         if name == ANY_NAME {
             return false;
         }
-        out.extend_from_slice(self.events_by_effect[initiates as usize].get(term));
+        self.events_by_effect[initiates as usize].extend_for(term, out);
         self.events_open.extend_for(name, out);
         self.unground_events.extend_into(out);
         true

@@ -6,6 +6,10 @@ use super::*;
 use smallvec::SmallVec;
 use std::borrow::Cow;
 
+/// Up to this many events, a `HoldsAt` goal's reuse alternatives are listed at once (see
+/// [`Search::holds_alternatives`]).
+const SCAN_AT_ONCE: usize = 64;
+
 /// What the alternatives of one `HoldsAt` goal are listed for.
 struct HoldsQuery<'q> {
     fluent: Cow<'q, Term>,
@@ -52,36 +56,47 @@ impl<'a> Search<'a> {
     /// Whether the goal in `cell` has an alternative `i`, listing more of a `HoldsAt`
     /// goal's alternatives until it has or all are listed. (Listed before an
     /// alternative's mark is taken, they are kept when the search backtracks to it.)
+    #[inline]
     pub(super) fn alt_exists(&mut self, cell: Goals, alts: &mut Alts, i: usize) -> bool {
-        if let Alts::Holds {
-            start,
-            len,
-            unscanned,
-        } = alts
+        if let Alts::Holds { len, unscanned, .. } = alts
             && *len as usize <= i
             && *unscanned > 0
         {
-            let cells = std::mem::take(&mut self.cells);
-            if let Goal::HoldsAt {
-                fluent,
-                time,
-                positive,
-            } = &cells[cell as usize].goal
-            {
-                let want = *start as usize + i + 1;
-                self.more_holds_alternatives(fluent, *time, *positive, want, unscanned);
-            }
-            self.cells = cells;
-            *len = (self.holds_alts.len() - *start as usize) as u32;
+            self.list_more(cell, alts, i);
         }
         i < alts.len()
     }
 
+    /// [`Self::alt_exists`] when more alternatives are to be listed.
+    #[inline(never)]
+    fn list_more(&mut self, cell: Goals, alts: &mut Alts, i: usize) {
+        let Alts::Holds {
+            start,
+            len,
+            unscanned,
+        } = alts
+        else {
+            return;
+        };
+        let cells = std::mem::take(&mut self.cells);
+        if let Goal::HoldsAt {
+            fluent,
+            time,
+            positive,
+        } = &cells[cell as usize].goal
+        {
+            let want = *start as usize + i + 1;
+            self.more_holds_alternatives(fluent, *time, *positive, want, unscanned);
+        }
+        self.cells = cells;
+        *len = (self.holds_alts.len() - *start as usize) as u32;
+    }
+
     /// A `HoldsAt` goal's alternatives, in order: the events already in the plan that may
     /// establish it (most recent first), the initial state, new events. Where every
-    /// event is to be scanned for reuse (a fluent with open variables), they are listed
-    /// as far as the first one, the rest when the search asks for them
-    /// ([`Self::more_holds_alternatives`]).
+    /// event is to be scanned for reuse (a fluent with open variables) and there are
+    /// more than [`SCAN_AT_ONCE`], they are listed as far as the first one, the rest when
+    /// the search asks for them ([`Self::more_holds_alternatives`]).
     fn holds_alternatives(&mut self, fluent: &Term, time: TimeArg, positive: bool) -> Alts<'a> {
         let first = self.holds_alts.len();
         let mut unscanned = 0;
@@ -100,7 +115,14 @@ impl<'a> Search<'a> {
                 self.new_events(&axioms, &mut alts);
                 alts.truncate(listed);
                 unscanned = self.residue.events.len() as u32;
-                self.scan_reuse(&q, &axioms, &mut alts, listed + 1, &mut unscanned);
+                // A small residue is scanned at once: listing on demand pays off only
+                // where a scan is long.
+                let want = if unscanned as usize <= SCAN_AT_ONCE {
+                    usize::MAX
+                } else {
+                    listed + 1
+                };
+                self.scan_reuse(&q, &axioms, &mut alts, want, &mut unscanned);
             }
         }
         self.holds_alts = alts;

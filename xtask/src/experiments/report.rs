@@ -628,7 +628,7 @@ fn table_1(r: &mut String, t: &Table1) {
     let (deep, shallow) = (t.chain[0].4 as f64, t.chain[1].4 as f64);
     let _ = writeln!(
         r,
-        "\nFormula (8) gives 16384 / 192 = {:.0}× for splitting one search of depth 12 into three of depth 4. Measured on the flat chain of rooms (one AEC search for 12 `Go` actions against three searches for 4): {:.0} / {:.0} = {:.1}×. {}\n",
+        "\nFormula (8) gives 16384 / 192 = {:.0}× for splitting one search of depth 12 into three of depth 4. Measured on the flat chain of rooms, searched as the paper's AEC does (iterative deepening, without the reachability bound; one AEC search for 12 `Go` actions against three searches for 4): {:.0} / {:.0} = {:.1}×. {}\n",
         16384.0 / 192.0,
         deep,
         shallow,

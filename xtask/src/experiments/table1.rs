@@ -38,10 +38,17 @@ fn formula8(b: f64, k: usize) -> f64 {
     b.powi(k as i32) * (b / (b - 1.0)).powi(2)
 }
 
+/// The flat chain's resolution steps, searched as the paper's AEC does: iterative
+/// deepening without the reachability bound (which plans the chain without a wrong turn
+/// and so leaves nothing for formula (8) to count).
 fn steps_of_chain(moves: usize) -> u64 {
     use aec_planner::{Config, Planner};
     let d = rooms_chain(moves + 1, false);
-    let (outcome, stats) = Planner::new(&d.theory, Config::default()).plan(&d.problem);
+    let config = Config {
+        reachability_bound: false,
+        ..Config::default()
+    };
+    let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
     assert!(
         outcome.plan().is_some(),
         "the chain of {moves} moves is solvable"

@@ -63,12 +63,10 @@ impl<'a> Search<'a> {
                 Some(rest)
             }
             (Goal::CheckEvent(e), _) => {
-                self.work += self.residue.links.len() as u64;
                 self.check_event(*e);
                 Some(rest)
             }
             (Goal::CheckLink(l), _) => {
-                self.work += self.residue.events.len() as u64;
                 self.check_link(*l);
                 Some(rest)
             }

@@ -116,12 +116,14 @@ impl<'a> Search<'a> {
         {
             candidates.sort_unstable();
             candidates.dedup();
+            self.work += candidates.len() as u64;
             for &l in &candidates {
                 if l as usize >= first {
                     self.check_event_link(e, at, Some(fx), l);
                 }
             }
         } else {
+            self.work += (self.residue.links.len() - first) as u64;
             for l in first as LinkId..self.residue.links.len() as LinkId {
                 self.check_event_link(e, at, fx.as_deref(), l);
             }
@@ -183,10 +185,12 @@ impl<'a> Search<'a> {
         {
             candidates.sort_unstable();
             candidates.dedup();
+            self.work += candidates.len() as u64;
             for &e in &candidates {
                 self.check_link_event(l, ground, name, e);
             }
         } else {
+            self.work += self.residue.events.len() as u64;
             for e in 0..self.residue.events.len() as EventId {
                 self.check_link_event(l, ground, name, e);
             }

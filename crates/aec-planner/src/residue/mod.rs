@@ -170,7 +170,7 @@ impl GroundEffects {
 /// A term of a loop-check key: a ground term by its number among the search's ground
 /// terms (equal numbers, equal terms), or the resolved form of a term with unbound
 /// variables (never equal to a ground one).
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum KeyTerm {
     /// A ground term's number.
     Ground(u32),
@@ -241,6 +241,11 @@ pub struct Residue {
     primitive_at: Vec<Option<EventId>>,
     refined: Vec<bool>,
     loop_keys: Vec<Option<LoopKey>>,
+    /// The events of each loop-check key recorded, in the order recorded: an event's
+    /// ancestors with its key are found without walking every ancestor.
+    loop_index: rustc_hash::FxHashMap<LoopKey, SmallVec<[EventId; 1]>>,
+    /// Each event's depth in the decomposition tree (0: no parent).
+    depth: Vec<u32>,
     support: Vec<bool>,
     /// For events whose preconditions are proved: the fluent each of their `Initiates`
     /// axioms establishes, as instantiated when the preconditions were proved (its
@@ -267,6 +272,8 @@ impl Residue {
             primitive_at: Vec::with_capacity(TIMES),
             refined: Vec::with_capacity(EVENTS),
             loop_keys: Vec::with_capacity(EVENTS),
+            loop_index: rustc_hash::FxHashMap::default(),
+            depth: Vec::with_capacity(EVENTS),
             support: Vec::with_capacity(EVENTS),
             instances: Vec::with_capacity(EVENTS),
             log: Vec::with_capacity(LOG),
@@ -287,6 +294,8 @@ impl Residue {
         self.primitive_at.clear();
         self.refined.clear();
         self.loop_keys.clear();
+        self.loop_index.clear();
+        self.depth.clear();
         self.support.clear();
         self.instances.clear();
         self.log.clear();
@@ -321,7 +330,14 @@ impl Residue {
                 }
                 Change::Refined(e) => self.refined[e as usize] = false,
                 Change::Primitive(t) => self.primitive_at[t.0 as usize] = None,
-                Change::LoopKey(e) => self.loop_keys[e as usize] = None,
+                Change::LoopKey(e) => {
+                    if let Some(key) = self.loop_keys[e as usize].take()
+                        && let Some(events) = self.loop_index.get_mut(&key)
+                    {
+                        let popped = events.pop();
+                        debug_assert_eq!(popped, Some(e), "loop keys are undone in order");
+                    }
+                }
                 Change::Support(e) => self.support[e as usize] = false,
                 Change::Instance => {
                     self.instances.pop();
@@ -350,6 +366,7 @@ impl Residue {
         self.index.truncate_events(m.events);
         self.refined.truncate(m.events);
         self.loop_keys.truncate(m.events);
+        self.depth.truncate(m.events);
         self.support.truncate(m.events);
         for l in (m.links..self.links.len()).rev() {
             self.index
@@ -399,6 +416,8 @@ impl Residue {
         }
         debug_assert!(!event.ground, "an event is grounded by `set_ground_action`");
         self.index.add_event(id);
+        let depth = event.parent.map_or(0, |p| self.depth[p as usize] + 1);
+        self.depth.push(depth);
         self.events.push(event);
         self.refined.push(false);
         self.loop_keys.push(None);
@@ -450,11 +469,6 @@ impl Residue {
     pub fn set_refined(&mut self, e: EventId) {
         self.refined[e as usize] = true;
         self.log.push(Change::Refined(e));
-    }
-
-    /// The loop-check key recorded for a decomposed compound event.
-    pub fn loop_key(&self, e: EventId) -> Option<&LoopKey> {
-        self.loop_keys[e as usize].as_ref()
     }
 
     /// Whether event `e`'s preconditions are proved (or queued to be, before the plan
@@ -510,8 +524,32 @@ impl Residue {
 
     /// Records the loop-check key of a decomposed compound event.
     pub fn set_loop_key(&mut self, e: EventId, key: LoopKey) {
+        self.loop_index.entry(key.clone()).or_default().push(e);
         self.loop_keys[e as usize] = Some(key);
         self.log.push(Change::LoopKey(e));
+    }
+
+    /// Whether an ancestor of event `e` in the decomposition tree has loop-check key
+    /// `key`.
+    pub fn ancestor_has_loop_key(&self, e: EventId, key: &LoopKey) -> bool {
+        let Some(events) = self.loop_index.get(key) else {
+            return false;
+        };
+        let d = self.depth[e as usize];
+        events.iter().any(|&p| {
+            let dp = self.depth[p as usize];
+            if dp >= d {
+                return false;
+            }
+            // `e`'s ancestor at `p`'s depth.
+            let mut up = e;
+            for _ in dp..d {
+                up = self.events[up as usize]
+                    .parent
+                    .expect("a parent above depth 0");
+            }
+            up == p
+        })
     }
 
     /// The first compound event not yet decomposed, earliest in the ordering.

@@ -209,13 +209,9 @@ impl<'a> Search<'a> {
             .map(|g| ids.key_term(g, &self.bindings))
             .collect();
         let key = (action, guards);
-        let mut up = self.residue.events[e as usize].parent;
-        while let Some(p) = up {
-            if self.residue.loop_key(p) == Some(&key) {
-                self.stats.loop_cuts += 1;
-                return false;
-            }
-            up = self.residue.events[p as usize].parent;
+        if self.residue.ancestor_has_loop_key(e, &key) {
+            self.stats.loop_cuts += 1;
+            return false;
         }
         self.residue.set_loop_key(e, key);
         true

@@ -303,7 +303,7 @@ impl Index {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{ANY_FLUENT, Event, Link, Residue, name_bit};
+    use super::super::{Event, Link, Residue, name_bit};
     use super::*;
     use ec_logic::{ActionKind, Term, Var};
     use std::rc::Rc;
@@ -360,20 +360,8 @@ mod tests {
             match d.next(12) {
                 0..=2 => {
                     let t = r.new_time();
-                    r.add_event(Event {
-                        action: Term::sym("a"),
-                        start: t,
-                        end: t,
-                        kind: ActionKind::Primitive,
-                        parent: None,
-                        abduced: true,
-                        ground: false,
-                        term_id: 0,
-                        effects: None,
-                        masks: ANY_FLUENT,
-                        open_names: ANY_NAME,
-                        names: ANY_FLUENT,
-                    });
+                    let a = Term::sym("a");
+                    r.add_event(Event::new(a, (t, t), ActionKind::Primitive, None, true));
                 }
                 3..=4 => {
                     let (from, to) = (r.new_time(), r.new_time());

@@ -61,6 +61,30 @@ pub struct Event {
 }
 
 impl Event {
+    /// An event of `action` from `start` to `end`, not yet known to be ground.
+    pub fn new(
+        action: Term,
+        (start, end): (TimePoint, TimePoint),
+        kind: ActionKind,
+        parent: Option<EventId>,
+        abduced: bool,
+    ) -> Event {
+        Event {
+            action,
+            start,
+            end,
+            kind,
+            parent,
+            abduced,
+            ground: false,
+            term_id: 0,
+            effects: None,
+            masks: ANY_FLUENT,
+            open_names: ANY_NAME,
+            names: ANY_FLUENT,
+        }
+    }
+
     /// Whether the event may initiate (`initiates`) or terminate a fluent whose
     /// [`name_bit`] is `name`: `false` only for a ground event none of whose known effects
     /// has that name and that is not open for fluents of that name.

@@ -230,20 +230,8 @@ impl<'a> Search<'a> {
             self.hit_events = true;
             return None;
         }
-        self.residue.add_event(Event {
-            action,
-            start,
-            end,
-            kind,
-            parent,
-            abduced,
-            ground: false,
-            term_id: 0,
-            effects: None,
-            masks: ANY_FLUENT,
-            open_names: ANY_NAME,
-            names: ANY_FLUENT,
-        })
+        self.residue
+            .add_event(Event::new(action, (start, end), kind, parent, abduced))
     }
 
     pub(super) fn holds_alt(

@@ -32,8 +32,8 @@
 use crate::plan::{Budget, Outcome, Plan, PlanEvent, Stats};
 use crate::reachability::{Effort, Layers, relaxed_layers};
 use crate::residue::{
-    ANY_FLUENT, ANY_NAME, END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue,
-    ResidueMark, id_mask, name_bit,
+    END, Event, EventId, GroundEffects, KeyTerm, Link, LinkId, Residue, ResidueMark, id_mask,
+    name_bit,
 };
 use ec_logic::bindings::Mark;
 use ec_logic::statics::{Flow, StaticGoal, StaticLimits};

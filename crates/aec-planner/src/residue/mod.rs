@@ -5,7 +5,7 @@
 //! [`ResidueMark`] when the search backtracks. The orderings' transitive closure
 //! (`closure`) answers [`Residue::precedes`] at one bit; an index (`index`) names the
 //! links a ground event may threaten ([`Residue::links_touched`]) and the events that may
-//! touch a ground fluent ([`Residue::events_touching`]).
+//! touch a ground fluent ([`Residue::events_touching`]), in order.
 
 mod closure;
 mod index;
@@ -463,17 +463,21 @@ impl Residue {
         l
     }
 
-    /// Appends, unsorted and perhaps repeated, every link a ground event with known
-    /// effects `fx` may threaten (a superset of those it does: each is still to be
-    /// checked); `false`, appending nothing, when any link may be.
+    /// Sets `out` to every link a ground event with known effects `fx` may threaten, in
+    /// order, each once (a superset of those it does: each is still to be checked);
+    /// `false`, leaving it empty, when any link may be.
     pub fn links_touched(&self, fx: &GroundEffects, out: &mut Vec<LinkId>) -> bool {
-        self.index.links_touched(fx, out)
+        out.clear();
+        let named = self.index.links_touched(fx, out);
+        out.sort_unstable();
+        out.dedup();
+        named
     }
 
-    /// Appends, unsorted and perhaps repeated, every event that may initiate
-    /// (`initiates`) or terminate the ground fluent numbered `term` whose [`name_bit`] is
-    /// `name` (a superset of those that do: each is still to be checked); `false`,
-    /// appending nothing, when any event may.
+    /// Sets `out` to every event that may initiate (`initiates`) or terminate the ground
+    /// fluent numbered `term` whose [`name_bit`] is `name`, in order, each once (a
+    /// superset of those that do: each is still to be checked); `false`, leaving it
+    /// empty, when any event may.
     pub fn events_touching(
         &self,
         initiates: bool,
@@ -481,7 +485,11 @@ impl Residue {
         name: u64,
         out: &mut Vec<EventId>,
     ) -> bool {
-        self.index.events_touching(initiates, term, name, out)
+        out.clear();
+        let named = self.index.events_touching(initiates, term, name, out);
+        out.sort_unstable();
+        out.dedup();
+        named
     }
 
     /// Whether compound event `e` has been decomposed.

@@ -238,15 +238,12 @@ impl<'a> Search<'a> {
     ) -> bool {
         let name = name_bit(&q.fluent);
         let mut candidates = std::mem::take(&mut self.candidates);
-        candidates.clear();
         let indexed = q.ground.is_some_and(|id| {
             self.residue
                 .events_touching(q.positive, id, name, &mut candidates)
         });
         if indexed {
             let by_action = self.by_action(axioms);
-            candidates.sort_unstable();
-            candidates.dedup();
             self.work += candidates.len() as u64;
             for &e in candidates.iter().rev() {
                 self.reusable_event(q, name, &by_action, e, alts);

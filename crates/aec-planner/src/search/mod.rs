@@ -686,10 +686,9 @@ impl<'a> Search<'a> {
     fn try_alts(
         &mut self,
         cell: Goals,
-        alts: Alts<'a>,
+        mut alts: Alts<'a>,
         start: usize,
     ) -> Result<Option<Goals>, Stop> {
-        let mut alts = alts;
         let mut i = start;
         while self.alt_exists(cell, &mut alts, i) {
             self.tick()?;

@@ -110,17 +110,12 @@ impl<'a> Search<'a> {
             None
         };
         let mut candidates = std::mem::take(&mut self.candidates);
-        candidates.clear();
         if let Some(fx) = &fx
             && self.residue.links_touched(fx, &mut candidates)
         {
-            candidates.sort_unstable();
-            candidates.dedup();
             self.work += candidates.len() as u64;
             for &l in &candidates {
-                if l as usize >= first {
-                    self.check_event_link(e, at, Some(fx), l);
-                }
+                self.check_event_link(e, at, Some(fx), l);
             }
         } else {
             self.work += (self.residue.links.len() - first) as u64;
@@ -177,14 +172,11 @@ impl<'a> Search<'a> {
         let (id, positive) = (link.term_id, link.positive);
         let name = name_bit(&link.fluent);
         let mut candidates = std::mem::take(&mut self.candidates);
-        candidates.clear();
         if ground
             && self
                 .residue
                 .events_touching(!positive, id, name, &mut candidates)
         {
-            candidates.sort_unstable();
-            candidates.dedup();
             self.work += candidates.len() as u64;
             for &e in &candidates {
                 self.check_link_event(l, ground, name, e);

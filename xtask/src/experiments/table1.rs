@@ -6,7 +6,6 @@
 
 use super::split;
 use hipawo_benches::experiments::points;
-use hipawo_benches::rooms_chain;
 use hipawo_refine::PlannerKind;
 use jah_domain::{FactOrder, Hierarchy, WorldModel};
 use std::fmt::Write as _;
@@ -42,18 +41,8 @@ fn formula8(b: f64, k: usize) -> f64 {
 /// deepening without the reachability bound (which plans the chain without a wrong turn
 /// and so leaves nothing for formula (8) to count).
 fn steps_of_chain(moves: usize) -> u64 {
-    use aec_planner::{Config, Planner};
-    let d = rooms_chain(moves + 1, false);
-    let config = Config {
-        reachability_bound: false,
-        ..Config::default()
-    };
-    let (outcome, stats) = Planner::new(&d.theory, config).plan(&d.problem);
-    assert!(
-        outcome.plan().is_some(),
-        "the chain of {moves} moves is solvable"
-    );
-    stats.resolution_steps
+    // `cargo xtask aec-chain`'s measure: one plan, found or a panic naming the chain.
+    crate::measure(moves + 1, false, 1, false).0
 }
 
 pub fn measure(h: &Hierarchy, small: &WorldModel, large: &WorldModel) -> Table1 {

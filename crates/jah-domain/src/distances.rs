@@ -150,7 +150,8 @@ impl Region {
             )
         };
         let mut starts = Vec::with_capacity(nodes.len() + 1);
-        let mut edges = Vec::new();
+        let degrees: usize = nodes.iter().map(|&n| model.edges[n as usize].len()).sum();
+        let mut edges = Vec::with_capacity(degrees);
         starts.push(0);
         for &n in &nodes {
             edges.extend(

@@ -73,10 +73,7 @@ impl Wanted {
 pub(crate) struct NodeFacts {
     wanted: Wanted,
     region: Arc<Region>,
-    /// Node constant → position in the region.
-    local: FxHashMap<Sym, u32>,
-    terms: Vec<Term>,
-    /// The world's elements, for `In<Level>`.
+    /// The world's elements: the nodes' constants, and for `In<Level>` the levels above.
     levels: Arc<[Elements; 4]>,
     /// Each node's position (by position in the region).
     xy: Vec<(f64, f64)>,
@@ -118,23 +115,17 @@ impl NodeFacts {
         towards: Vec<Toward>,
         from_robot: Arc<Vec<f64>>,
     ) -> NodeFacts {
-        let lv = &model.levels[0];
         let nodes = region.nodes();
-        let mut local = FxHashMap::default();
-        local.reserve(nodes.len());
-        let mut terms = Vec::with_capacity(nodes.len());
+        let degrees: usize = nodes.iter().map(|&a| model.edges[a as usize].len()).sum();
         let mut xy = Vec::with_capacity(nodes.len());
-        let (mut edge_start, mut edges) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
-        let (mut from_start, mut from) = (Vec::with_capacity(nodes.len() + 1), Vec::new());
+        let mut edge_start = Vec::with_capacity(nodes.len() + 1);
+        let mut edges = Vec::with_capacity(degrees);
+        let mut from_start = Vec::with_capacity(nodes.len() + 1);
+        let mut from = Vec::with_capacity(degrees);
         edge_start.push(0);
         from_start.push(0);
         let robot_at = region.position(robot);
-        for (i, &a) in nodes.iter().enumerate() {
-            let term = lv.terms[a as usize].clone();
-            if let Term::Sym(s) = term {
-                local.insert(s, i as u32);
-            }
-            terms.push(term);
+        for &a in nodes {
             xy.push(model.xy[a as usize]);
             for &(b, length) in &model.edges[a as usize] {
                 let at = model.xy[b as usize];
@@ -163,8 +154,6 @@ impl NodeFacts {
         NodeFacts {
             wanted,
             region,
-            local,
-            terms,
             levels: model.levels.clone(),
             xy,
             edge_start,
@@ -209,15 +198,25 @@ impl NodeFacts {
     }
 
     fn term_of(&self, node: u32) -> Term {
-        let i = self.region.position(node).expect("a node of the region");
-        self.terms[i as usize].clone()
+        self.levels[0].terms[node as usize].clone()
+    }
+
+    /// The constant of the node in position `i`.
+    fn term_at(&self, i: usize) -> &Term {
+        &self.levels[0].terms[self.region.nodes()[i] as usize]
+    }
+
+    /// The position in the region of the node named `t`.
+    fn position_of(&self, t: &Term) -> Option<usize> {
+        let node = self.levels[0].find_sym(t.as_sym()?)?;
+        self.region.position(node).map(|i| i as usize)
     }
 
     /// The facts of predicate `name` at the node in position `i`, appended to `out`;
     /// for `NextNodeToward`, those of target `towards[t]` only.
     fn facts_at(&self, name: Sym, i: usize, t: Option<usize>, out: &mut Vec<Term>) {
         let w = self.wanted;
-        let a = &self.terms[i];
+        let a = self.term_at(i);
         if let Some(q) = w.in_level.iter().position(|&s| s == Some(name)) {
             let lv = &self.levels[q + 1];
             let e = lv.of_node[self.region.nodes()[i] as usize];
@@ -265,7 +264,7 @@ impl NodeFacts {
     /// The fact of predicate `name` (`NextNode`, `Dist` or `Bearing`) for edge `e` of the
     /// node in position `i`.
     fn edge_fact(&self, name: Sym, i: usize, e: &Edge, out: &mut Vec<Term>) {
-        let (a, b) = (self.terms[i].clone(), self.term_of(e.to));
+        let (a, b) = (self.term_at(i).clone(), self.term_of(e.to));
         let w = self.wanted;
         out.push(if Some(name) == w.next {
             app(name, [a, b])
@@ -278,7 +277,7 @@ impl NodeFacts {
 
     /// The `Rotation` facts at the node in position `i` with heading `h`: one per edge.
     fn rotations_at(&self, name: Sym, i: usize, h: i64, out: &mut Vec<Term>) {
-        let a = &self.terms[i];
+        let a = self.term_at(i);
         for e in self.edges_of(i) {
             let (lr, r) = turn_between(h, self.heading_along(i, e));
             let lr = if lr == "left" {
@@ -324,7 +323,7 @@ impl NodeFacts {
         for (_, _, b) in choices {
             out.push(app(
                 name,
-                [self.terms[i].clone(), self.term_of(b), t.clone()],
+                [self.term_at(i).clone(), self.term_of(b), t.clone()],
             ));
         }
     }
@@ -350,8 +349,8 @@ impl NodeFacts {
 
 impl FactSource for NodeFacts {
     fn facts_with_first(&self, name: Sym, _arity: usize, first: &Term, out: &mut Vec<Term>) {
-        if let Some(&i) = first.as_sym().and_then(|s| self.local.get(&s)) {
-            self.facts_at(name, i as usize, None, out);
+        if let Some(i) = self.position_of(first) {
+            self.facts_at(name, i, None, out);
         }
     }
 
@@ -369,18 +368,17 @@ impl FactSource for NodeFacts {
         if ![w.next, w.dist, w.bearing, w.rotation].contains(&Some(name)) {
             return false;
         }
-        let Some(&i) = first.as_sym().and_then(|s| self.local.get(&s)) else {
+        let Some(i) = self.position_of(first) else {
             return true;
         };
-        let i = i as usize;
         if Some(name) == w.rotation {
             if let Term::Int(h) = *second
                 && self.headings_at(i).contains(&h)
             {
                 self.rotations_at(name, i, h, out);
             }
-        } else if let Some(&j) = second.as_sym().and_then(|s| self.local.get(&s)) {
-            let to = self.region.nodes()[j as usize];
+        } else if let Some(j) = self.position_of(second) {
+            let to = self.region.nodes()[j];
             if let Some(e) = self.edges_of(i).iter().find(|e| e.to == to) {
                 self.edge_fact(name, i, e, out);
             }
@@ -400,12 +398,11 @@ impl FactSource for NodeFacts {
         if Some(name) != self.wanted.toward {
             return false;
         }
-        let at = |t: &Term| t.as_sym().and_then(|s| self.local.get(&s)).copied();
-        if let (Some(i), Some(t)) = (at(first), at(third)) {
-            let t = self.region.nodes()[t as usize];
+        if let (Some(i), Some(t)) = (self.position_of(first), self.position_of(third)) {
+            let t = self.region.nodes()[t];
             match self.target_index.get(&t) {
-                Some(&k) => self.toward_at(name, i as usize, &self.towards[k], out),
-                None => self.toward_at(name, i as usize, &self.other_toward(t), out),
+                Some(&k) => self.toward_at(name, i, &self.towards[k], out),
+                None => self.toward_at(name, i, &self.other_toward(t), out),
             }
         }
         true
@@ -423,8 +420,8 @@ impl FactSource for NodeFacts {
         if Some(name) != self.wanted.next {
             return false;
         }
-        if let Some(&i) = second.as_sym().and_then(|s| self.local.get(&s)) {
-            for e in self.edges_of(i as usize) {
+        if let Some(i) = self.position_of(second) {
+            for e in self.edges_of(i) {
                 out.push(app(name, [self.term_of(e.to), second.clone()]));
             }
         }
@@ -432,7 +429,7 @@ impl FactSource for NodeFacts {
     }
 
     fn all_facts(&self, name: Sym, _arity: usize, out: &mut Vec<Term>) {
-        let n = self.terms.len();
+        let n = self.region.nodes().len();
         if Some(name) == self.wanted.toward {
             // Target by target, as the planner is to try them: the task's, then every
             // other node of the region.

@@ -212,7 +212,9 @@ struct Generation<'a> {
     k: usize,
     lv: &'a Elements,
     region: Arc<Region>,
-    in_scope: FxHashSet<u32>,
+    /// The scope's elements as a set, when they are not listed ascending (else they are
+    /// searched: most scopes are a region's thousands of nodes, asked about a few).
+    unsorted: Option<FxHashSet<u32>>,
     /// Shortest-path trees inside the region, each computed once per call: the same seeds
     /// come back (at the highest level the robot's node is home, and the object's node is
     /// both a target and where the way home starts). A region of the whole world shares
@@ -244,7 +246,8 @@ impl<'a> Generation<'a> {
             k,
             lv: &model.levels[k],
             region,
-            in_scope: scope.elements.iter().copied().collect(),
+            unsorted: (!scope.elements.is_sorted())
+                .then(|| scope.elements.iter().copied().collect()),
             trees: Trees::default(),
             from_robot: Arc::new(Vec::new()),
             cross: Vec::new(),
@@ -276,6 +279,14 @@ impl<'a> Generation<'a> {
                 .only
                 .as_ref()
                 .is_none_or(|only| only.contains(&(name, arity)))
+    }
+
+    /// Whether element `e` is in the scope.
+    fn in_scope(&self, e: u32) -> bool {
+        match &self.unsorted {
+            Some(set) => set.contains(&e),
+            None => self.scope.elements.binary_search(&e).is_ok(),
+        }
     }
 
     fn term(&self, e: u32) -> Term {
@@ -323,7 +334,7 @@ impl<'a> Generation<'a> {
         }
         for &a in &self.scope.elements {
             for &b in &self.lv.neighbours[a as usize] {
-                if self.in_scope.contains(&b) {
+                if self.in_scope(b) {
                     let f = app(next_s, [self.term(a), self.term(b)]);
                     self.stored.push(f);
                 }
@@ -346,7 +357,7 @@ impl<'a> Generation<'a> {
                 for &x in &lv.members[a as usize] {
                     for &(y, w) in &self.model.edges[x as usize] {
                         let b = lv.of_node[y as usize];
-                        if b != a && self.in_scope.contains(&b) {
+                        if b != a && self.in_scope(b) {
                             self.cross.push((a, b, x, y, w));
                         }
                     }
@@ -364,7 +375,7 @@ impl<'a> Generation<'a> {
         }
         let scope = self.scope;
         for &t in &scope.targets {
-            if !self.in_scope.contains(&t) {
+            if !self.in_scope(t) {
                 continue;
             }
             // The cost of reaching the leg's end through T when the leg is known; else
@@ -617,7 +628,7 @@ impl<'a> Generation<'a> {
                 .targets
                 .iter()
                 .copied()
-                .filter(|t| self.in_scope.contains(t))
+                .filter(|&t| self.in_scope(t))
                 .collect(),
             known_nodes: scope.goal_nodes.iter().copied().collect(),
             known_spaces: scope.goal_spaces.iter().copied().collect(),

@@ -55,7 +55,7 @@ struct Parser<'a> {
     at: usize,
 }
 
-impl Parser<'_> {
+impl<'a> Parser<'a> {
     fn error(&self, message: &str) -> ClauseError {
         ClauseError {
             offset: self.at,
@@ -73,14 +73,14 @@ impl Parser<'_> {
         }
     }
 
-    fn name(&mut self) -> Result<String, ClauseError> {
+    fn name(&mut self) -> Result<&'a str, ClauseError> {
         if self.peek() == Some('\'') {
             let start = self.at + 1;
             let Some(len) = self.text[start..].find('\'') else {
                 return Err(self.error("unterminated quoted name"));
             };
             self.at = start + len + 1;
-            return Ok(self.text[start..start + len].to_owned());
+            return Ok(&self.text[start..start + len]);
         }
         let start = self.at;
         if !self.peek().is_some_and(|c| c.is_alphabetic() || c == '_') {
@@ -92,7 +92,7 @@ impl Parser<'_> {
         {
             self.at += self.peek().map_or(0, char::len_utf8);
         }
-        Ok(self.text[start..self.at].to_owned())
+        Ok(&self.text[start..self.at])
     }
 
     fn atom(&mut self, depth: usize) -> Result<Term, ClauseError> {
@@ -102,14 +102,14 @@ impl Parser<'_> {
         let name = self.name()?;
         self.blank();
         if self.peek() != Some('(') {
-            return Ok(Term::sym(&name));
+            return Ok(Term::sym(name));
         }
         self.at += 1;
         let mut args = Vec::new();
         self.blank();
         if self.peek() == Some(')') {
             self.at += 1;
-            return Ok(Term::app(&name, args));
+            return Ok(Term::app(name, args));
         }
         loop {
             self.blank();
@@ -119,7 +119,7 @@ impl Parser<'_> {
                 Some(',') => self.at += 1,
                 Some(')') => {
                     self.at += 1;
-                    return Ok(Term::app(&name, args));
+                    return Ok(Term::app(name, args));
                 }
                 None => return Err(self.error("expected `,` or a closing `)`")),
                 Some(c) => {

@@ -342,6 +342,22 @@ fn eval_body(
                     Ok(Flow::Continue)
                 };
             }
+            if *positive && let Some(facts) = theory.statics.on_demand_candidates(atom, env, b) {
+                // The source's facts, each unified with the atom in turn: the solutions,
+                // in the order, of proving it.
+                for fact in facts.iter() {
+                    let mark = b.mark();
+                    let mut env2 = env.clone();
+                    if b.unify_pattern(atom, &mut env2, fact)
+                        && eval_body(theory, state, rest, b, &mut env2, on_solution)? == Flow::Stop
+                    {
+                        b.undo(mark);
+                        return Ok(Flow::Stop);
+                    }
+                    b.undo(mark);
+                }
+                return Ok(Flow::Continue);
+            }
             eval_static(theory, state, lit, rest, b, env, on_solution)
         }
         Literal::Compare { .. } => eval_static(theory, state, lit, rest, b, env, on_solution),

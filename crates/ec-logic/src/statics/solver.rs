@@ -159,6 +159,34 @@ impl StaticDb {
         Some(facts.contains(&atom))
     }
 
+    /// The facts that [`StaticDb::solve`] tries, in its order, for the stored atom `pat`
+    /// (its local variables set in `env`, under `b`) of a predicate produced on demand (a
+    /// [`FactSource`]'s, with no stored clause): those of the source's most selective
+    /// index for the arguments bound. Each solution of the atom is one of them that
+    /// unifies with it. `None` for another predicate.
+    pub fn on_demand_candidates(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<Arc<[Term]>> {
+        let key = pat.functor()?;
+        let on_demand = self.on_demand.get(&key)?;
+        if self.preds.contains_key(&key) {
+            return None;
+        }
+        // An argument past the arity, or a variable not set, is no key.
+        let arg = |i: usize| match pat.args().get(i)? {
+            Term::Var(v) => env.get(*v).map(|t| b.deref(t).clone()),
+            other => Some(other.clone()),
+        };
+        let first = arg(0);
+        let first_key = index_key(first.as_ref(), b);
+        Some(facts_by_arguments(
+            on_demand,
+            key,
+            b,
+            (first_key, first),
+            arg(1),
+            arg(2),
+        ))
+    }
+
     /// Whether the conjunction has a solution. Bindings are undone.
     pub fn provable(
         &self,
@@ -372,8 +400,21 @@ fn on_demand_facts(
     (first_key, first): (Option<Key>, Option<Term>),
 ) -> Arc<[Term]> {
     let second = atom.args().get(1).map(|a| b.deref(a).clone());
-    let second_key = index_key(second.as_ref(), b);
     let third = atom.args().get(2).map(|a| b.deref(a).clone());
+    facts_by_arguments(on_demand, predicate, b, (first_key, first), second, third)
+}
+
+/// [`on_demand_facts`] of an atom whose first three arguments are `first` (with its key),
+/// `second` and `third` (`None` past its arity).
+fn facts_by_arguments(
+    on_demand: &OnDemand,
+    predicate: (Sym, usize),
+    b: &Bindings,
+    (first_key, first): (Option<Key>, Option<Term>),
+    second: Option<Term>,
+    third: Option<Term>,
+) -> Arc<[Term]> {
+    let second_key = index_key(second.as_ref(), b);
     let third_key = index_key(third.as_ref(), b);
     match (first_key, second_key, &first, &second) {
         (Some(k1), Some(k2), Some(first), Some(second)) => {

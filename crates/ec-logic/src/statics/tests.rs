@@ -134,6 +134,76 @@ fn facts_on_demand_answer_as_stored_facts_do() {
 }
 
 #[test]
+fn on_demand_candidates_give_the_solutions_of_a_proof_in_its_order() {
+    let mut db = StaticDb::default();
+    db.add_source(Sym::new("P"), 2, Arc::new(Grid(Default::default())));
+    // The stored atoms P(X, Y) and P(X, X), X and Y set to constants, to a bound
+    // run-time variable, or not at all.
+    let mut b = Bindings::new();
+    let v = b.fresh();
+    assert!(b.unify(&v, &Term::sym("b1")));
+    let values = [
+        None,
+        Some(Term::sym("a2")),
+        Some(Term::sym("a9")),
+        Some(v.clone()),
+    ];
+    let pats = [
+        Term::app("P", [Term::Var(Var(0)), Term::Var(Var(1))]),
+        Term::app("P", [Term::Var(Var(0)), Term::Var(Var(0))]),
+        Term::app("P", [Term::sym("a3"), Term::Var(Var(1))]),
+    ];
+    for pat in &pats {
+        for x in &values {
+            for y in &values {
+                let mut env = Env::new(2);
+                if let Some(x) = x {
+                    env.set(Var(0), x.clone());
+                }
+                if let Some(y) = y {
+                    env.set(Var(1), y.clone());
+                }
+                let mut by_candidates = Vec::new();
+                let facts = db.on_demand_candidates(pat, &env, &b).expect("a source's");
+                for f in facts.iter() {
+                    let (mark, mut env2) = (b.mark(), env.clone());
+                    if b.unify_pattern(pat, &mut env2, f) {
+                        let solution = b.instantiate(pat, &mut env2);
+                        by_candidates.push(b.resolve(&solution).to_string());
+                    }
+                    b.undo(mark);
+                }
+                let mut env3 = env.clone();
+                let atom = b.instantiate(pat, &mut env3);
+                let mut proved = Vec::new();
+                db.solve(
+                    &[StaticGoal::Atom(atom.clone(), true)],
+                    &mut b,
+                    StaticLimits::default(),
+                    &mut 0,
+                    &mut |b| {
+                        proved.push(b.resolve(&atom).to_string());
+                        Flow::Continue
+                    },
+                )
+                .unwrap();
+                assert_eq!(by_candidates, proved, "{pat} with {x:?}, {y:?}");
+            }
+        }
+    }
+    // A predicate with stored clauses, or without a source, is not answered so.
+    db.add_fact(fact("P", "a1", "first"));
+    assert!(
+        db.on_demand_candidates(&pats[0], &Env::new(2), &b)
+            .is_none()
+    );
+    assert!(
+        db.on_demand_candidates(&Term::app("Q", [Term::Var(Var(0))]), &Env::new(1), &b)
+            .is_none()
+    );
+}
+
+#[test]
 fn ground_fact_answers_as_a_proof_does_and_only_for_fact_tables() {
     let mut db = StaticDb::default();
     for (a, b) in [("n1", "n2"), ("n2", "n3"), ("n2", "n1")] {

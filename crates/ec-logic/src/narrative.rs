@@ -343,8 +343,8 @@ fn eval_body(
                 };
             }
             if *positive && let Some(facts) = theory.statics.on_demand_candidates(atom, env, b) {
-                // The source's facts, each unified with the atom in turn: the solutions,
-                // in the order, of proving it.
+                // The source's candidate facts, each unified with the atom in turn: the
+                // solutions of proving it, in the proof's order.
                 for fact in facts.iter() {
                     let mark = b.mark();
                     let mut env2 = env.clone();

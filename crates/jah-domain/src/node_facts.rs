@@ -428,6 +428,55 @@ impl FactSource for NodeFacts {
         true
     }
 
+    /// `In<Level>`, `NextNode`, `Dist`, `Bearing` and `Rotation` are answered from the
+    /// region's edges; `NextNodeToward` (an order of moves) is not.
+    fn contains(&self, name: Sym, args: &[Term]) -> Option<bool> {
+        let w = self.wanted;
+        if Some(name) == w.toward {
+            return None;
+        }
+        let Some(i) = args.first().and_then(|a| self.position_of(a)) else {
+            return Some(false);
+        };
+        if let Some(q) = w.in_level.iter().position(|&s| s == Some(name)) {
+            let lv = &self.levels[q + 1];
+            let e = lv.of_node[self.region.nodes()[i] as usize];
+            return Some(args.get(1) == Some(&lv.terms[e as usize]));
+        }
+        // The edge from the node in position `i` to the node named `b`.
+        let edge = |b: &Term| {
+            let to = self.region.nodes()[self.position_of(b)?];
+            self.edges_of(i).iter().find(|e| e.to == to)
+        };
+        Some(match args {
+            [_, b] if Some(name) == w.next => edge(b).is_some(),
+            [_, b, Term::Int(d)] if Some(name) == w.dist => {
+                edge(b).is_some_and(|e| (e.length * 100.0).round() as i64 == *d)
+            }
+            [_, b, Term::Int(h)] if Some(name) == w.bearing => {
+                edge(b).is_some_and(|e| self.heading_along(i, e) == *h)
+            }
+            [_, Term::Int(h), b, lr, Term::Int(r)] if Some(name) == w.rotation => {
+                let from = &self.from[self.from_start[i] as usize..self.from_start[i + 1] as usize];
+                let arrived = from
+                    .iter()
+                    .any(|&p| quantised_heading(p, self.xy[i], self.start_heading) == *h);
+                let standing = self.robot == (Some(i as u32), *h);
+                (arrived || standing)
+                    && edge(b).is_some_and(|e| {
+                        let (side, turn) = turn_between(*h, self.heading_along(i, e));
+                        let side = if side == "left" {
+                            &self.left
+                        } else {
+                            &self.right
+                        };
+                        turn == *r && lr == side
+                    })
+            }
+            _ => false,
+        })
+    }
+
     fn all_facts(&self, name: Sym, _arity: usize, out: &mut Vec<Term>) {
         let n = self.region.nodes().len();
         if Some(name) == self.wanted.toward {

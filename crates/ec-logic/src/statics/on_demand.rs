@@ -61,6 +61,13 @@ pub trait FactSource: Send + Sync {
     ) -> bool {
         false
     }
+    /// Whether `name(args…)` is one of the source's facts, its arguments constants or
+    /// integers: the answer of looking for it in [`FactSource::all_facts`], given without
+    /// producing any fact. `None` if the source does not answer so (the facts by the
+    /// first argument are then produced and searched).
+    fn contains(&self, _name: Sym, _args: &[Term]) -> Option<bool> {
+        None
+    }
 }
 
 /// Lists of facts kept by a key.
@@ -155,6 +162,12 @@ impl OnDemand {
             };
         lock().insert(keys, facts.clone());
         facts
+    }
+
+    /// Whether the source has the fact `name(args…)`, when it answers without producing
+    /// facts ([`FactSource::contains`]).
+    pub(super) fn contains(&self, name: Sym, args: &[Term]) -> Option<bool> {
+        self.source.contains(name, args)
     }
 
     /// The facts whose second argument has key `second`, if the source indexes them so.

@@ -143,14 +143,34 @@ impl StaticDb {
 
     /// Whether the stored atom `pat`, its local variables set in `env`, is a fact of a
     /// predicate produced on demand (a [`FactSource`]'s, with no stored clause) — when it
-    /// is ground under `b`: one look-up of the source's facts by the most selective index
-    /// it keeps. `None` otherwise: ask [`StaticDb::solve`]. Not counted as resolution
+    /// is ground under `b`: the source's own answer ([`FactSource::contains`]) when its
+    /// arguments are constants or integers and it gives one, else one look-up of the
+    /// source's facts by the most selective index it keeps. `None` otherwise: ask
+    /// [`StaticDb::solve`]. Not counted as resolution
     /// steps: the narrative's effect axioms ask it, the planner's search does not.
     pub fn ground_on_demand(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<bool> {
         let key = pat.functor()?;
         let on_demand = self.on_demand.get(&key)?;
         if self.preds.contains_key(&key) {
             return None;
+        }
+        // Arguments that are constants or integers (set or bound so): the source may
+        // answer without producing its facts.
+        let args: Option<smallvec::SmallVec<[Term; 6]>> = pat
+            .args()
+            .iter()
+            .map(|a| {
+                let a = match a {
+                    Term::Var(v) => b.deref(env.get(*v)?),
+                    other => other,
+                };
+                matches!(a, Term::Sym(_) | Term::Int(_)).then(|| a.clone())
+            })
+            .collect();
+        if let Some(args) = args
+            && let Some(holds) = on_demand.contains(key.0, &args)
+        {
+            return Some(holds);
         }
         let atom = b.ground_instance(pat, env)?;
         let first = atom.args().first().cloned();

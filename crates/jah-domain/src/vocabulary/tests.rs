@@ -202,6 +202,99 @@ fn node_facts_on_demand_answer_as_stored_ones() {
     }
 }
 
+#[test]
+fn ground_node_facts_are_answered_as_the_stored_facts_say() {
+    // `NextNode(a, b)`, `Dist(a, b, d)`, … asked ground (as executing an action asks
+    // them): the source's direct answer against membership in the facts stored up front,
+    // for every fact and for each with one argument changed.
+    let (world, h) = small_building(0.5);
+    let model = WorldModel::new(check_world(world, "generated").unwrap());
+    let base = &h.levels[0].theory;
+    let lv = &model.levels[1];
+    let (s0, s1) = (0, lv.neighbours[0][0]);
+    let mut elements: Vec<u32> = [s0, s1]
+        .iter()
+        .flat_map(|&s| lv.members[s as usize].to_vec())
+        .collect();
+    elements.sort_unstable();
+    let outside = (0..model.node_count() as u32)
+        .find(|n| !elements.contains(n))
+        .unwrap();
+    let scope = Scope {
+        level: WorldLevel::Nodes,
+        node: elements[0],
+        heading: 30,
+        leg: None,
+        targets: vec![elements[elements.len() - 1]],
+        goal_nodes: Vec::new(),
+        goal_spaces: Vec::new(),
+        sources: Vec::new(),
+        task_nodes: Vec::new(),
+        deadline: None,
+        elements: elements.clone(),
+        object: Sym::new("ObjectAt"),
+        only: None,
+    };
+    let (lazy, _) = update_domain_theory(base, &model, &scope).unwrap();
+    let stored: FxHashSet<Term> = facts(base, &model, &scope)
+        .unwrap()
+        .into_iter()
+        .filter(|f| {
+            f.functor().is_some_and(|(s, _)| {
+                ["NextNode", "InSpace", "Dist", "Bearing", "Rotation"].contains(&s.as_str())
+            })
+        })
+        .collect();
+    let node = |n: u32| model.levels[0].terms[n as usize].clone();
+    let others = [
+        node(elements[1]),
+        node(outside),
+        Term::sym("left"),
+        Term::Int(7),
+    ];
+    let mut asked = vec![];
+    for f in &stored {
+        asked.push(f.clone());
+        for (i, a) in f.args().iter().enumerate() {
+            let mut variants: Vec<Term> = others.to_vec();
+            match a {
+                Term::Int(k) => variants.extend([Term::Int(k + 1), Term::Int(k - 1)]),
+                _ => variants.push(Term::sym("right")),
+            }
+            for v in variants {
+                let mut args = f.args().to_vec();
+                args[i] = v;
+                asked.push(Term::app(f.functor().unwrap().0.as_str(), args));
+            }
+        }
+    }
+    // Every heading at a few nodes, toward each neighbour, both ways of turning.
+    for &a in elements.iter().take(4) {
+        for &b in &model.levels[0].neighbours[a as usize] {
+            for h in 0..360 {
+                for lr in ["left", "right"] {
+                    let (_, r) = crate::model::turn_between(h, model.heading_toward(a, b));
+                    let args = [node(a), Term::Int(h), node(b), Term::sym(lr), Term::Int(r)];
+                    asked.push(Term::app("Rotation", args));
+                }
+            }
+        }
+    }
+    let b = ec_logic::Bindings::new();
+    let env = ec_logic::Env::new(0);
+    let mut held = 0;
+    for atom in &asked {
+        let answer = lazy.statics.ground_on_demand(atom, &env, &b);
+        assert_eq!(answer, Some(stored.contains(atom)), "{atom}");
+        held += usize::from(answer == Some(true));
+    }
+    assert!(
+        held >= stored.len() && asked.len() > 5 * held,
+        "{held} of {}",
+        asked.len()
+    );
+}
+
 /// The L0 facts as the first version generated them, up front (no leg, no late
 /// check).
 fn reference_node_facts(model: &WorldModel, scope: &Scope) -> Vec<Term> {

@@ -449,6 +449,37 @@ mod tests {
 )"#;
 
     #[test]
+    fn shipped_domain_files_are_plain_ron_read_as_ron_reads_them() {
+        // Every domain file of the repository (not the hierarchies, not the worlds) is
+        // read by the fast reader, to the value `ron` gives.
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let mut dirs = vec![root.join("domains"), root.join("fuzz/corpus/domain_file")];
+        let mut read = 0;
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                let name = path.file_name().unwrap().to_str().unwrap();
+                if path.is_dir() && name != "worlds" {
+                    dirs.push(path);
+                } else if name.ends_with(".ron") && name != "hierarchy.ron" {
+                    let text = std::fs::read_to_string(&path).unwrap();
+                    let plain = file_error::plain_ron::from_str::<TheoryFile>(&text);
+                    let by_ron = ron::Options::default().from_str::<TheoryFile>(&text);
+                    assert!(plain.is_some(), "{}", path.display());
+                    assert_eq!(
+                        plain.map(|f| format!("{f:?}")),
+                        by_ron.ok().map(|f| format!("{f:?}")),
+                        "{}",
+                        path.display()
+                    );
+                    read += 1;
+                }
+            }
+        }
+        assert!(read >= 25, "{read} files");
+    }
+
+    #[test]
     fn loads_a_small_domain() {
         let d = load(OK).unwrap();
         assert_eq!(d.theory.effects.len(), 2);

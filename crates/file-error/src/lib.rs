@@ -4,7 +4,8 @@
 //! plan files) reports a [`FileError`]: the file, and the 1-based line and column where
 //! the format has them, printed `file:line:column: message` as compilers do.
 //! [`location`] finds positions in a text (of a byte offset, of a quoted name, of a RON
-//! error); [`reading`] reads files of a bounded size; [`writing`] writes a file whole or
+//! error) and reads RON and JSON with them; [`plain_ron`] reads the plain part of RON
+//! fast; [`reading`] reads files of a bounded size; [`writing`] writes a file whole or
 //! not at all.
 //!
 //! ```
@@ -34,6 +35,7 @@
 #![forbid(unsafe_code)]
 
 pub mod location;
+pub mod plain_ron;
 pub mod reading;
 pub mod writing;
 

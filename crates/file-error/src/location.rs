@@ -31,7 +31,12 @@ pub fn locate_quoted(text: &str, section: Option<&str>, name: &str, nth: usize) 
 }
 
 /// Parses RON text into `T`; a syntax or type error gives the line and column in `path`.
+/// Plain RON is read by [`crate::plain_ron`], the rest (and every error) by the `ron`
+/// crate: the value is the same either way.
 pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T, FileError> {
+    if let Some(value) = crate::plain_ron::from_str(text) {
+        return Ok(value);
+    }
     ron::Options::default()
         .from_str(text)
         .map_err(|e| ron_error(e, path))

@@ -254,3 +254,46 @@ fn versions_1_and_2_binary_worlds_are_still_read() {
         );
     }
 }
+
+#[test]
+fn shipped_ron_worlds_and_change_sets_are_plain_ron_read_as_ron_reads_them() {
+    // The fast reader gives every shipped world and change set, and the value `ron`
+    // gives: the same world in both forms.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let files = |dir: &str| -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(root.join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+            .collect();
+        v.sort();
+        v
+    };
+    let worlds: Vec<PathBuf> = files("domains/worlds")
+        .into_iter()
+        .chain(files("fuzz/corpus/world_file"))
+        .collect();
+    assert!(worlds.len() >= 5, "{worlds:?}");
+    for path in &worlds {
+        let text = std::fs::read_to_string(path).unwrap();
+        let plain = file_error::plain_ron::from_str::<world_model::world::World>(&text);
+        let by_ron = ron::Options::default().from_str::<world_model::world::World>(&text);
+        let json = |w: &world_model::world::World| serde_json::to_string(w).unwrap();
+        assert!(plain.is_some(), "{}", path.display());
+        assert_eq!(
+            plain.as_ref().map(json),
+            by_ron.ok().as_ref().map(json),
+            "{}",
+            path.display()
+        );
+    }
+    for path in files("fuzz/corpus/changes") {
+        let text = std::fs::read_to_string(&path).unwrap();
+        type Changes = world_model::changes::ChangeSet;
+        let plain = file_error::plain_ron::from_str::<Changes>(&text);
+        let by_ron = ron::Options::default().from_str::<Changes>(&text).ok();
+        if plain.is_some() {
+            assert_eq!(plain, by_ron, "{}", path.display());
+        }
+    }
+}

@@ -392,6 +392,22 @@ impl<'a> Search<'a> {
             }
         });
         let vars = out.len() - start;
+        if vars == 0
+            && let Some(holds) = self
+                .theory
+                .statics
+                .ground_on_demand_goal(atom, &self.bindings)
+        {
+            // A ground atom of a fact source: looked up, one step as its proof.
+            self.solutions = out;
+            self.stats.resolution_steps += 1;
+            self.work += 1;
+            return Alts::Solutions {
+                start: start as u32,
+                vars: 0,
+                count: u32::from(holds),
+            };
+        }
         let mut count = 0u32;
         let mut steps = 0;
         let r = self.theory.statics.solve(

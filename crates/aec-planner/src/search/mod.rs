@@ -462,15 +462,18 @@ fn statics_hold(
     if statics.peek().is_none() {
         return true;
     }
-    // Ground atoms of fact tables are looked up, not proved (one step each, as the proof
-    // counts them: up to the first that fails).
+    // Ground atoms of fact tables and of fact sources are looked up, not proved (one step
+    // each, as the proof counts them: up to the first that fails).
     let looked_up: Option<smallvec::SmallVec<[bool; 4]>> = statics
         .clone()
         .map(|lit| match lit {
             Literal::Static {
                 atom,
                 positive: true,
-            } => theory.statics.ground_fact(atom, env, b),
+            } => theory
+                .statics
+                .ground_fact(atom, env, b)
+                .or_else(|| theory.statics.ground_on_demand(atom, env, b)),
             _ => None,
         })
         .collect();

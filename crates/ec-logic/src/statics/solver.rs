@@ -146,9 +146,31 @@ impl StaticDb {
     /// is ground under `b`: the source's own answer ([`FactSource::contains`]) when its
     /// arguments are constants or integers and it gives one, else one look-up of the
     /// source's facts by the most selective index it keeps. `None` otherwise: ask
-    /// [`StaticDb::solve`]. Not counted as resolution
-    /// steps: the narrative's effect axioms ask it, the planner's search does not.
+    /// [`StaticDb::solve`], whose proof of such an atom is one resolution step.
     pub fn ground_on_demand(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<bool> {
+        let arg = |a: &Term| match a {
+            Term::Var(v) => env.get(*v).map(|t| b.deref(t).clone()),
+            other => Some(other.clone()),
+        };
+        self.on_demand_fact(pat, arg, || b.ground_instance(pat, env), b)
+    }
+
+    /// [`StaticDb::ground_on_demand`] of an atom whose variables are run-time ones (a
+    /// goal's, under `b`).
+    pub fn ground_on_demand_goal(&self, atom: &Term, b: &Bindings) -> Option<bool> {
+        let arg = |a: &Term| Some(b.deref(a).clone());
+        self.on_demand_fact(atom, arg, || b.is_ground(atom).then(|| b.resolve(atom)), b)
+    }
+
+    /// [`StaticDb::ground_on_demand`] of `pat`, each argument's value given by `arg`
+    /// (`None`: a variable not set), its ground instance by `ground` (`None`: not ground).
+    fn on_demand_fact(
+        &self,
+        pat: &Term,
+        arg: impl Fn(&Term) -> Option<Term>,
+        ground: impl FnOnce() -> Option<Term>,
+        b: &Bindings,
+    ) -> Option<bool> {
         let key = pat.functor()?;
         let on_demand = self.on_demand.get(&key)?;
         if self.preds.contains_key(&key) {
@@ -159,20 +181,14 @@ impl StaticDb {
         let args: Option<smallvec::SmallVec<[Term; 6]>> = pat
             .args()
             .iter()
-            .map(|a| {
-                let a = match a {
-                    Term::Var(v) => b.deref(env.get(*v)?),
-                    other => other,
-                };
-                matches!(a, Term::Sym(_) | Term::Int(_)).then(|| a.clone())
-            })
+            .map(|a| arg(a).filter(|a| matches!(a, Term::Sym(_) | Term::Int(_))))
             .collect();
         if let Some(args) = args
             && let Some(holds) = on_demand.contains(key.0, &args)
         {
             return Some(holds);
         }
-        let atom = b.ground_instance(pat, env)?;
+        let atom = ground()?;
         let first = atom.args().first().cloned();
         let first_key = index_key(first.as_ref(), b);
         let facts = on_demand_facts(on_demand, key, &atom, b, (first_key, first));

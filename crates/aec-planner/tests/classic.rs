@@ -515,3 +515,40 @@ fn names_of_no_arguments_are_one_term_however_written() {
     let names: Vec<String> = plan.primitives().iter().map(|a| a.to_string()).collect();
     assert_eq!(names, ["flip()", "Heat()"]);
 }
+
+#[test]
+fn an_effect_on_fluents_the_action_does_not_name_is_a_threat_to_each_of_them() {
+    // `Throw(B)` puts out every lamp wired to B: fluents the action does not name, given
+    // by a static relation, so that each link is checked against the relation. Throwing
+    // b1 must come before lighting l1; b2's lamps are not in the goal.
+    for lamps in [2, 80] {
+        let wired: Vec<String> = (1..=lamps)
+            .map(|i| format!("\"Wired(b1, l{i})\", \"Wired(b2, m{i})\""))
+            .collect();
+        let text = format!(
+            r#"(
+            fluents: ["Lit(lamp)", "Done(board)"],
+            primitives: ["Light(lamp)", "Throw(board)"],
+            statics: ["Wired(board, lamp)"],
+            axioms: [
+                "Initiates(Light(L), Lit(L), T)",
+                "Initiates(Throw(B), Done(B), T)",
+                "Terminates(Throw(B), Lit(L), T) <- Wired(B, L)",
+            ],
+            facts: [{}],
+            initially: [],
+            goal: ["Lit(l1)", "Lit(m1)", "Done(b1)"],
+        )"#,
+            wired.join(", ")
+        );
+        let d = load_str(&text, Path::new("lamps.ron"), "lamps").unwrap();
+        let (plan, _) = solve(&d);
+        let steps = texts(&plan);
+        let at = |s: &str| steps.iter().position(|a| a == s).unwrap();
+        assert!(
+            at("Throw(b1)") < at("Light(l1)"),
+            "{lamps} lamps: {steps:?}"
+        );
+        assert_eq!(steps.len(), 3, "{steps:?}");
+    }
+}

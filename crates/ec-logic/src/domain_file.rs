@@ -22,7 +22,7 @@
 use crate::syntax;
 use crate::theory::{ActionKind, ClauseError, NameKind, Origin, Problem, Theory};
 use file_error::FileError;
-use file_error::location::{line_col, parse_ron};
+use file_error::location::parse_ron;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -255,6 +255,8 @@ fn add_part<'p>(
 /// The string literals of a RON text, in order, with where their contents start.
 struct StringLiterals {
     items: Vec<Literal>,
+    /// The byte offset at which each line of the text starts.
+    lines: Vec<usize>,
 }
 
 struct Literal {
@@ -332,19 +334,29 @@ impl StringLiterals {
                     let mut j = i + 1;
                     while j < b.len() && b[j] != b'"' {
                         let ch_start = j;
-                        let decoded: String = if b[j] == b'\\' {
+                        if b[j] == b'\\' {
                             let (s, len) = unescape(&text[j..]);
                             j += len;
-                            s
+                            offsets.extend(std::iter::repeat_n(ch_start, s.len()));
+                            value.push_str(&s);
                         } else {
-                            let c = text[j..].chars().next().unwrap_or('\u{fffd}');
-                            j += c.len_utf8();
-                            c.to_string()
-                        };
-                        for _ in 0..decoded.len() {
-                            offsets.push(ch_start);
+                            // A run of plain characters: each byte at the offset of
+                            // the character it is part of.
+                            let run = b[j..]
+                                .iter()
+                                .position(|&c| c == b'"' || c == b'\\')
+                                .map_or(b.len(), |k| j + k);
+                            let plain = &text[j..run];
+                            value.push_str(plain);
+                            if plain.is_ascii() {
+                                offsets.extend(j..run);
+                            } else {
+                                for (k, c) in plain.char_indices() {
+                                    offsets.extend(std::iter::repeat_n(j + k, c.len_utf8()));
+                                }
+                            }
+                            j = run;
                         }
-                        value.push_str(&decoded);
                     }
                     offsets.push(j);
                     items.push(Literal { value, offsets });
@@ -353,7 +365,24 @@ impl StringLiterals {
                 _ => i += 1,
             }
         }
-        StringLiterals { items }
+        let lines = std::iter::once(0)
+            .chain(
+                b.iter()
+                    .enumerate()
+                    .filter(|(_, c)| **c == b'\n')
+                    .map(|(i, _)| i + 1),
+            )
+            .collect();
+        StringLiterals { items, lines }
+    }
+
+    /// [`file_error::location::line_col`] of byte `offset` of `text` (the scanned text), by
+    /// the line index.
+    fn line_col(&self, text: &str, offset: usize) -> (usize, usize) {
+        let offset = offset.min(text.len());
+        let line = self.lines.partition_point(|&start| start <= offset);
+        let start = self.lines[line - 1];
+        (line, text[start..offset].chars().count() + 1)
     }
 
     fn cursor(&self) -> Cursor<'_> {
@@ -388,7 +417,8 @@ impl Located<'_> {
     fn position(&self, offset: usize) -> (usize, usize) {
         self.idx.map_or((0, 0), |i| {
             let l = &self.literals.items[i];
-            line_col(self.text, l.offsets[offset.min(l.offsets.len() - 1)])
+            self.literals
+                .line_col(self.text, l.offsets[offset.min(l.offsets.len() - 1)])
         })
     }
 
@@ -447,6 +477,24 @@ mod tests {
     initially: ["At(r1)"],
     goal: ["At(r2)"],
 )"#;
+
+    #[test]
+    fn literal_positions_are_those_of_counting_from_the_start() {
+        // The line index against `line_col` at every character boundary, on a text of
+        // several lines, escapes, raw strings and letters beyond ASCII.
+        let text =
+            "(\n  fluents: [\"Ö(x)\", r#\"B\"#],\n\n  // é\n  axioms: [\"a\\\"b\", \"ü ü\"],\n)";
+        let literals = StringLiterals::scan(text);
+        assert_eq!(literals.items.len(), 4);
+        for offset in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
+            let counted = file_error::location::line_col(text, offset);
+            assert_eq!(literals.line_col(text, offset), counted, "{offset}");
+        }
+        for l in &literals.items {
+            assert!(l.offsets.iter().all(|&o| text.is_char_boundary(o)));
+            assert_eq!(l.offsets.len(), l.value.len() + 1);
+        }
+    }
 
     #[test]
     fn shipped_domain_files_are_plain_ron_read_as_ron_reads_them() {

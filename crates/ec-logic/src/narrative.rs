@@ -139,9 +139,7 @@ fn effects_in(
     action: &Term,
     holding_only: bool,
 ) -> Result<Option<Effects>, String> {
-    // Room for an axiom's variables and their bindings, so that solving a body does not
-    // regrow the store binding by binding: this runs once for each action executed.
-    let mut b = Bindings::with_capacity(16);
+    let mut b = Bindings::new();
     let mut out = Effects::default();
     let mut executable = true;
     for &id in theory.effects_of(action) {

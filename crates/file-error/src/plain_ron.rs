@@ -20,6 +20,7 @@ pub fn from_str<T: DeserializeOwned>(text: &str) -> Option<T> {
         src: text.as_bytes(),
         text,
         at: 0,
+        depth: 0,
     };
     let value = T::deserialize(&mut reader).ok()?;
     reader.skip_space().ok()?;
@@ -50,7 +51,14 @@ struct Reader<'t> {
     src: &'t [u8],
     text: &'t str,
     at: usize,
+    /// Lists, pairs, structs and options open around the reader; past [`MAX_DEPTH`] it
+    /// gives up, so that it never reads a text `ron` refuses as nested too deeply.
+    depth: usize,
 }
+
+/// Half `ron`'s default recursion limit (128): `ron` counts a list, pair or struct and
+/// the element or field value inside it, two for each this reader counts.
+const MAX_DEPTH: usize = 64;
 
 impl<'t> Reader<'t> {
     fn peek(&self) -> Option<u8> {
@@ -107,6 +115,23 @@ impl<'t> Reader<'t> {
 
     fn expect(&mut self, c: u8) -> Result<()> {
         if self.eat(c)? { Ok(()) } else { Err(NotPlain) }
+    }
+
+    /// Opens a list, pair, struct or option with `c`.
+    fn open(&mut self, c: u8) -> Result<()> {
+        self.expect(c)?;
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(NotPlain);
+        }
+        Ok(())
+    }
+
+    /// Closes what [`Reader::open`] opened, with `c`.
+    fn close(&mut self, c: u8) -> Result<()> {
+        self.expect(c)?;
+        self.depth -= 1;
+        Ok(())
     }
 
     /// An identifier of ASCII letters, digits and `_` (not a raw one: `r#…`).
@@ -282,10 +307,10 @@ impl<'de> de::Deserializer<'de> for &mut Reader<'de> {
         match self.identifier()? {
             "None" => visitor.visit_none(),
             "Some" => {
-                self.expect(b'(')?;
+                self.open(b'(')?;
                 let value = visitor.visit_some(&mut *self)?;
                 self.eat(b',')?;
-                self.expect(b')')?;
+                self.close(b')')?;
                 Ok(value)
             }
             _ => Err(NotPlain),
@@ -293,22 +318,22 @@ impl<'de> de::Deserializer<'de> for &mut Reader<'de> {
     }
 
     fn deserialize_seq<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value> {
-        self.expect(b'[')?;
+        self.open(b'[')?;
         let value = visitor.visit_seq(Elements {
             reader: self,
             close: b']',
         })?;
-        self.expect(b']')?;
+        self.close(b']')?;
         Ok(value)
     }
 
     fn deserialize_tuple<V: Visitor<'de>>(self, _len: usize, visitor: V) -> Result<V::Value> {
-        self.expect(b'(')?;
+        self.open(b'(')?;
         let value = visitor.visit_seq(Elements {
             reader: self,
             close: b')',
         })?;
-        self.expect(b')')?;
+        self.close(b')')?;
         Ok(value)
     }
 
@@ -322,9 +347,9 @@ impl<'de> de::Deserializer<'de> for &mut Reader<'de> {
         if name.starts_with("Range") {
             return Err(NotPlain);
         }
-        self.expect(b'(')?;
+        self.open(b'(')?;
         let value = visitor.visit_map(Fields { reader: self })?;
-        self.expect(b')')?;
+        self.close(b')')?;
         Ok(value)
     }
 

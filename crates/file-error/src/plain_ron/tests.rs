@@ -180,3 +180,21 @@ fn a_changed_text_the_plain_reader_takes_is_one_ron_reads_the_same() {
     }
     assert!(taken > tried / 20, "{taken} of {tried} changed texts read");
 }
+
+#[test]
+fn nesting_past_rons_limit_is_left_to_ron() {
+    // A recursive type nested deeper than `ron`'s limit: the plain reader gives up (no
+    // stack overflow, no value `ron` would refuse), and `ron` reports its error.
+    #[derive(Deserialize, Debug)]
+    struct Tree {
+        #[allow(dead_code)]
+        kids: Vec<Tree>,
+    }
+    let deep = |n: usize| "(kids: [".repeat(n) + &"])".repeat(n);
+    for n in [1, 20, 32, 33, 34, 64, 100_000] {
+        let by_ron = ron::Options::default().from_str::<Tree>(&deep(n)).ok();
+        let plain = from_str::<Tree>(&deep(n));
+        assert!(plain.is_none() || by_ron.is_some(), "{n} levels");
+        assert_eq!(plain.is_some(), n <= 32, "{n} levels");
+    }
+}

@@ -47,14 +47,10 @@ fn small_building(diagonals: f64) -> (world_model::world::World, crate::Hierarch
     (building(&params), crate::load_hierarchy(&dir).unwrap())
 }
 
-#[test]
-fn node_facts_on_demand_answer_as_stored_ones() {
-    // With diagonals: nodes of several degrees and headings.
-    let (world, h) = small_building(0.5);
-    let model = WorldModel::new(check_world(world, "generated").unwrap());
-    let base = &h.levels[0].theory;
-    // The nodes of two adjacent spaces, the robot in the first facing 30°, two
-    // targets (one of them outside: no facts for it), one with a source elsewhere.
+/// The nodes of two adjacent spaces of `model` (ascending), a node outside them, and an L0
+/// scope over them: the robot at the first node facing 30°, two targets (one of them
+/// outside: no facts for it), one with a source elsewhere.
+fn two_spaces(model: &WorldModel) -> (Vec<u32>, u32, Scope) {
     let lv = &model.levels[1];
     let (s0, s1) = (0, lv.neighbours[0][0]);
     let mut elements: Vec<u32> = [s0, s1]
@@ -80,6 +76,16 @@ fn node_facts_on_demand_answer_as_stored_ones() {
         object: Sym::new("ObjectAt"),
         only: None,
     };
+    (elements, outside, scope)
+}
+
+#[test]
+fn node_facts_on_demand_answer_as_stored_ones() {
+    // With diagonals: nodes of several degrees and headings.
+    let (world, h) = small_building(0.5);
+    let model = WorldModel::new(check_world(world, "generated").unwrap());
+    let base = &h.levels[0].theory;
+    let (elements, outside, scope) = two_spaces(&model);
     let (lazy, generated) = update_domain_theory(base, &model, &scope).unwrap();
     let mut eager = base.clone();
     let all = facts(base, &model, &scope).unwrap();
@@ -210,31 +216,7 @@ fn ground_node_facts_are_answered_as_the_stored_facts_say() {
     let (world, h) = small_building(0.5);
     let model = WorldModel::new(check_world(world, "generated").unwrap());
     let base = &h.levels[0].theory;
-    let lv = &model.levels[1];
-    let (s0, s1) = (0, lv.neighbours[0][0]);
-    let mut elements: Vec<u32> = [s0, s1]
-        .iter()
-        .flat_map(|&s| lv.members[s as usize].to_vec())
-        .collect();
-    elements.sort_unstable();
-    let outside = (0..model.node_count() as u32)
-        .find(|n| !elements.contains(n))
-        .unwrap();
-    let scope = Scope {
-        level: WorldLevel::Nodes,
-        node: elements[0],
-        heading: 30,
-        leg: None,
-        targets: vec![elements[elements.len() - 1]],
-        goal_nodes: Vec::new(),
-        goal_spaces: Vec::new(),
-        sources: Vec::new(),
-        task_nodes: Vec::new(),
-        deadline: None,
-        elements: elements.clone(),
-        object: Sym::new("ObjectAt"),
-        only: None,
-    };
+    let (elements, outside, scope) = two_spaces(&model);
     let (lazy, _) = update_domain_theory(base, &model, &scope).unwrap();
     let stored: FxHashSet<Term> = facts(base, &model, &scope)
         .unwrap()

@@ -428,8 +428,9 @@ impl FactSource for NodeFacts {
         true
     }
 
-    /// `In<Level>`, `NextNode`, `Dist`, `Bearing` and `Rotation` are answered from the
-    /// region's edges; `NextNodeToward` (an order of moves) is not.
+    /// `In<Level>` is answered from the node's elements above, `NextNode`, `Dist`,
+    /// `Bearing` and `Rotation` from the region's edges; `NextNodeToward` (an order of
+    /// moves) is not.
     fn contains(&self, name: Sym, args: &[Term]) -> Option<bool> {
         let w = self.wanted;
         if Some(name) == w.toward {

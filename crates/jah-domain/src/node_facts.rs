@@ -181,20 +181,49 @@ impl NodeFacts {
         quantised_heading(self.xy[i], e.at, self.start_heading)
     }
 
+    /// The headings the robot arrives with at the node in position `i`, one from each
+    /// neighbour, in the neighbours' order.
+    fn arrival_headings(&self, i: usize) -> impl Iterator<Item = i64> + '_ {
+        let from = &self.from[self.from_start[i] as usize..self.from_start[i + 1] as usize];
+        from.iter()
+            .map(move |&p| quantised_heading(p, self.xy[i], self.start_heading))
+    }
+
     /// The headings the robot can have at the node in position `i`, ascending: arrived
     /// from a neighbour, or its present heading if it stands there.
     fn headings_at(&self, i: usize) -> Vec<i64> {
-        let from = &self.from[self.from_start[i] as usize..self.from_start[i + 1] as usize];
-        let mut hs: Vec<i64> = from
-            .iter()
-            .map(|&p| quantised_heading(p, self.xy[i], self.start_heading))
-            .collect();
+        let mut hs: Vec<i64> = self.arrival_headings(i).collect();
         if self.robot.0 == Some(i as u32) {
             hs.push(self.robot.1);
         }
         hs.sort_unstable();
         hs.dedup();
         hs
+    }
+
+    /// Whether `h` is one of [`NodeFacts::headings_at`] `i`.
+    fn has_heading(&self, i: usize, h: i64) -> bool {
+        self.robot == (Some(i as u32), h) || self.arrival_headings(i).any(|a| a == h)
+    }
+
+    /// The edge from the node in position `i` to the node named `b`, if the region has it.
+    fn edge_to(&self, i: usize, b: &Term) -> Option<&Edge> {
+        let to = self.region.nodes()[self.position_of(b)?];
+        self.edges_of(i).iter().find(|e| e.to == to)
+    }
+
+    /// The turn from heading `h` at the node in position `i` to face along `e`: the side
+    /// (`left` or `right`) and the degrees.
+    fn turn(&self, i: usize, h: i64, e: &Edge) -> (&Term, i64) {
+        let (side, r) = turn_between(h, self.heading_along(i, e));
+        (
+            if side == "left" {
+                &self.left
+            } else {
+                &self.right
+            },
+            r,
+        )
     }
 
     fn term_of(&self, node: u32) -> Term {
@@ -279,12 +308,7 @@ impl NodeFacts {
     fn rotations_at(&self, name: Sym, i: usize, h: i64, out: &mut Vec<Term>) {
         let a = self.term_at(i);
         for e in self.edges_of(i) {
-            let (lr, r) = turn_between(h, self.heading_along(i, e));
-            let lr = if lr == "left" {
-                &self.left
-            } else {
-                &self.right
-            };
+            let (lr, r) = self.turn(i, h, e);
             out.push(app(
                 name,
                 [
@@ -373,15 +397,12 @@ impl FactSource for NodeFacts {
         };
         if Some(name) == w.rotation {
             if let Term::Int(h) = *second
-                && self.headings_at(i).contains(&h)
+                && self.has_heading(i, h)
             {
                 self.rotations_at(name, i, h, out);
             }
-        } else if let Some(j) = self.position_of(second) {
-            let to = self.region.nodes()[j];
-            if let Some(e) = self.edges_of(i).iter().find(|e| e.to == to) {
-                self.edge_fact(name, i, e, out);
-            }
+        } else if let Some(e) = self.edge_to(i, second) {
+            self.edge_fact(name, i, e, out);
         }
         true
     }
@@ -444,11 +465,7 @@ impl FactSource for NodeFacts {
             let e = lv.of_node[self.region.nodes()[i] as usize];
             return Some(args.get(1) == Some(&lv.terms[e as usize]));
         }
-        // The edge from the node in position `i` to the node named `b`.
-        let edge = |b: &Term| {
-            let to = self.region.nodes()[self.position_of(b)?];
-            self.edges_of(i).iter().find(|e| e.to == to)
-        };
+        let edge = |b: &Term| self.edge_to(i, b);
         Some(match args {
             [_, b] if Some(name) == w.next => edge(b).is_some(),
             [_, b, Term::Int(d)] if Some(name) == w.dist => {
@@ -458,21 +475,7 @@ impl FactSource for NodeFacts {
                 edge(b).is_some_and(|e| self.heading_along(i, e) == *h)
             }
             [_, Term::Int(h), b, lr, Term::Int(r)] if Some(name) == w.rotation => {
-                let from = &self.from[self.from_start[i] as usize..self.from_start[i + 1] as usize];
-                let arrived = from
-                    .iter()
-                    .any(|&p| quantised_heading(p, self.xy[i], self.start_heading) == *h);
-                let standing = self.robot == (Some(i as u32), *h);
-                (arrived || standing)
-                    && edge(b).is_some_and(|e| {
-                        let (side, turn) = turn_between(*h, self.heading_along(i, e));
-                        let side = if side == "left" {
-                            &self.left
-                        } else {
-                            &self.right
-                        };
-                        turn == *r && lr == side
-                    })
+                self.has_heading(i, *h) && edge(b).is_some_and(|e| self.turn(i, *h, e) == (lr, *r))
             }
             _ => false,
         })

@@ -148,10 +148,7 @@ impl StaticDb {
     /// source's facts by the most selective index it keeps. `None` otherwise: ask
     /// [`StaticDb::solve`], whose proof of such an atom is one resolution step.
     pub fn ground_on_demand(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<bool> {
-        let arg = |a: &Term| match a {
-            Term::Var(v) => env.get(*v).map(|t| b.deref(t).clone()),
-            other => Some(other.clone()),
-        };
+        let arg = |a: &Term| stored_arg(a, env, b);
         self.on_demand_fact(pat, arg, || b.ground_instance(pat, env), b)
     }
 
@@ -171,11 +168,7 @@ impl StaticDb {
         ground: impl FnOnce() -> Option<Term>,
         b: &Bindings,
     ) -> Option<bool> {
-        let key = pat.functor()?;
-        let on_demand = self.on_demand.get(&key)?;
-        if self.preds.contains_key(&key) {
-            return None;
-        }
+        let (key, on_demand) = self.source_only(pat)?;
         // Arguments that are constants or integers (set or bound so): the source may
         // answer without producing its facts.
         let args: Option<smallvec::SmallVec<[Term; 6]>> = pat
@@ -201,16 +194,9 @@ impl StaticDb {
     /// index for the arguments bound. Each solution of the atom is one of them that
     /// unifies with it. `None` for another predicate.
     pub fn on_demand_candidates(&self, pat: &Term, env: &Env, b: &Bindings) -> Option<Arc<[Term]>> {
-        let key = pat.functor()?;
-        let on_demand = self.on_demand.get(&key)?;
-        if self.preds.contains_key(&key) {
-            return None;
-        }
+        let (key, on_demand) = self.source_only(pat)?;
         // An argument past the arity, or a variable not set, is no key.
-        let arg = |i: usize| match pat.args().get(i)? {
-            Term::Var(v) => env.get(*v).map(|t| b.deref(t).clone()),
-            other => Some(other.clone()),
-        };
+        let arg = |i: usize| stored_arg(pat.args().get(i)?, env, b);
         let first = arg(0);
         let first_key = index_key(first.as_ref(), b);
         Some(facts_by_arguments(
@@ -221,6 +207,14 @@ impl StaticDb {
             arg(1),
             arg(2),
         ))
+    }
+
+    /// The predicate of atom `pat` and its source, when a [`FactSource`] alone produces its
+    /// facts (no stored clause).
+    fn source_only(&self, pat: &Term) -> Option<((Sym, usize), &OnDemand)> {
+        let key = pat.functor()?;
+        let on_demand = self.on_demand.get(&key)?;
+        (!self.preds.contains_key(&key)).then_some((key, on_demand))
     }
 
     /// Whether the conjunction has a solution. Bindings are undone.
@@ -438,6 +432,15 @@ fn on_demand_facts(
     let second = atom.args().get(1).map(|a| b.deref(a).clone());
     let third = atom.args().get(2).map(|a| b.deref(a).clone());
     facts_by_arguments(on_demand, predicate, b, (first_key, first), second, third)
+}
+
+/// Argument `a` of a stored atom, its local variables set in `env`, under `b`: `None` for
+/// a variable not set.
+fn stored_arg(a: &Term, env: &Env, b: &Bindings) -> Option<Term> {
+    match a {
+        Term::Var(v) => env.get(*v).map(|t| b.deref(t).clone()),
+        other => Some(other.clone()),
+    }
 }
 
 /// [`on_demand_facts`] of an atom whose first three arguments are `first` (with its key),

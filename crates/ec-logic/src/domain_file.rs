@@ -22,7 +22,7 @@
 use crate::syntax;
 use crate::theory::{ActionKind, ClauseError, NameKind, Origin, Problem, Theory};
 use file_error::FileError;
-use file_error::location::parse_ron;
+use file_error::location::{LineIndex, parse_ron};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -255,8 +255,8 @@ fn add_part<'p>(
 /// The string literals of a RON text, in order, with where their contents start.
 struct StringLiterals {
     items: Vec<Literal>,
-    /// The byte offset at which each line of the text starts.
-    lines: Vec<usize>,
+    /// Where the text's lines start.
+    lines: LineIndex,
 }
 
 struct Literal {
@@ -365,24 +365,10 @@ impl StringLiterals {
                 _ => i += 1,
             }
         }
-        let lines = std::iter::once(0)
-            .chain(
-                b.iter()
-                    .enumerate()
-                    .filter(|(_, c)| **c == b'\n')
-                    .map(|(i, _)| i + 1),
-            )
-            .collect();
-        StringLiterals { items, lines }
-    }
-
-    /// [`file_error::location::line_col`] of byte `offset` of `text` (the scanned text), by
-    /// the line index.
-    fn line_col(&self, text: &str, offset: usize) -> (usize, usize) {
-        let offset = offset.min(text.len());
-        let line = self.lines.partition_point(|&start| start <= offset);
-        let start = self.lines[line - 1];
-        (line, text[start..offset].chars().count() + 1)
+        StringLiterals {
+            items,
+            lines: LineIndex::new(text),
+        }
     }
 
     fn cursor(&self) -> Cursor<'_> {
@@ -418,6 +404,7 @@ impl Located<'_> {
         self.idx.map_or((0, 0), |i| {
             let l = &self.literals.items[i];
             self.literals
+                .lines
                 .line_col(self.text, l.offsets[offset.min(l.offsets.len() - 1)])
         })
     }
@@ -480,15 +467,16 @@ mod tests {
 
     #[test]
     fn literal_positions_are_those_of_counting_from_the_start() {
-        // The line index against `line_col` at every character boundary, on a text of
-        // several lines, escapes, raw strings and letters beyond ASCII.
+        // The literals' offsets and the line index against `line_col` at every character
+        // boundary, on a text of several lines, escapes, raw strings and letters beyond
+        // ASCII.
         let text =
             "(\n  fluents: [\"Ö(x)\", r#\"B\"#],\n\n  // é\n  axioms: [\"a\\\"b\", \"ü ü\"],\n)";
         let literals = StringLiterals::scan(text);
         assert_eq!(literals.items.len(), 4);
         for offset in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
             let counted = file_error::location::line_col(text, offset);
-            assert_eq!(literals.line_col(text, offset), counted, "{offset}");
+            assert_eq!(literals.lines.line_col(text, offset), counted, "{offset}");
         }
         for l in &literals.items {
             assert!(l.offsets.iter().all(|&o| text.is_char_boundary(o)));

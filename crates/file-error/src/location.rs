@@ -12,6 +12,30 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, before[line_start..].chars().count() + 1)
 }
 
+/// Where each line of a text starts, for a reader that locates many offsets in it:
+/// [`line_col`] by a search of the lines instead of a count from the text's start.
+pub struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    /// The lines of `text`.
+    pub fn new(text: &str) -> LineIndex {
+        let ends = text.bytes().enumerate().filter(|&(_, c)| c == b'\n');
+        LineIndex {
+            starts: std::iter::once(0).chain(ends.map(|(i, _)| i + 1)).collect(),
+        }
+    }
+
+    /// [`line_col`] of byte `offset` in `text`, the text indexed.
+    pub fn line_col(&self, text: &str, offset: usize) -> (usize, usize) {
+        let offset = offset.min(text.len());
+        let line = self.starts.partition_point(|&start| start <= offset);
+        let start = self.starts[line - 1];
+        (line, text[start..offset].chars().count() + 1)
+    }
+}
+
 /// 1-based line and column (in characters) of the `nth` (0-based) occurrence of
 /// `"name"` (with its quotes) in `text`, counting from the field `section` when given and
 /// found; `(0, 0)` when there is no such occurrence.
@@ -67,6 +91,19 @@ pub fn ron_error(e: ron::error::SpannedError, path: &Path) -> FileError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_line_index_finds_what_counting_from_the_start_does() {
+        let text = "(\n  a: [\"Ö(x)\"],\n\n  // é\n  b: [\"ü ü\"],\n)\n";
+        let index = LineIndex::new(text);
+        for offset in (0..=text.len() + 2).filter(|&i| i > text.len() || text.is_char_boundary(i)) {
+            assert_eq!(
+                index.line_col(text, offset),
+                line_col(text, offset),
+                "{offset}"
+            );
+        }
+    }
 
     #[test]
     fn positions_count_characters_from_one() {

@@ -52,6 +52,9 @@ struct LevelSearch {
     proves: bool,
     /// Whether every mode that ended so far ended with its search space exhausted.
     exhausted: bool,
+    /// Whether relaxed reachability was asked about this search's goal (its answer does
+    /// not change from one mode to the next).
+    reachability_asked: bool,
     /// The last failure of a mode.
     last: Option<Fail>,
 }
@@ -307,6 +310,7 @@ impl Run<'_> {
             what,
             proves,
             exhausted: true,
+            reachability_asked: false,
             last: None,
         })
     }
@@ -321,11 +325,9 @@ impl Run<'_> {
             let mode = s.modes[s.mode];
             // Before a search that may not end, a proof that it cannot succeed: above L0
             // (where the analysis is cheap), or at L0 once a search has failed.
-            if s.proves
-                && mode != Abduce::Compounds
-                && s.tried.is_empty()
+            if mode != Abduce::Compounds
                 && (s.level > 0 || s.mode > 0)
-                && let Some(f) = self.unreachable(s, REACHABILITY_WORK)
+                && let Some(f) = self.unreachable_once(s)
             {
                 return Err(f);
             }
@@ -355,7 +357,25 @@ impl Run<'_> {
                 }
             }
         }
+        // Every mode ran out of a budget (the depth or events bound) without the proof
+        // asked for: one now answers `no_plan` where the budget alone would answer
+        // `budget_exhausted`.
+        if !s.exhausted
+            && let Some(f) = self.unreachable_once(s)
+        {
+            return Err(f);
+        }
         Ok(None)
+    }
+
+    /// [`Run::unreachable`] for `s`'s goal, when `s` ends in an answer about the whole
+    /// task, no plan of it has been returned yet, and the analysis was not asked before.
+    fn unreachable_once(&mut self, s: &mut LevelSearch) -> Option<Fail> {
+        if !s.proves || !s.tried.is_empty() || s.reachability_asked {
+            return None;
+        }
+        s.reachability_asked = true;
+        self.unreachable(s, REACHABILITY_WORK)
     }
 
     /// A proof that `s`'s goal is unreachable, when relaxed reachability finds one within

@@ -215,6 +215,28 @@ fn impossible_variants_answer_with_no_plan() {
         );
         assert_eq!(r.status, Status::NoPlan, "{d}: {:?}", r.reason);
     }
+    // The robot in the attic, for every planner: the flat search, abducing primitives on
+    // the L0 world, runs into its depth bound (no move leaves the attic); the proof after
+    // it answers.
+    let mut w = attic.into_world();
+    w.robot.node = "a1".into();
+    let shut_in = check_world(w, "shut-in").unwrap();
+    for planner in [
+        PlannerKind::Hipawo,
+        PlannerKind::Hp,
+        PlannerKind::Ca,
+        PlannerKind::Flat,
+    ] {
+        let (r, _) = run(
+            &domain("navigation", None),
+            &shut_in,
+            "At(h1)",
+            planner,
+            Duration::from_secs(10),
+        );
+        assert_eq!(r.status, Status::NoPlan, "{planner:?}: {:?}", r.reason);
+        assert!(r.primitives.is_empty());
+    }
     // One object wanted at two places: nothing proves it impossible short of searching
     // every plan, so the budget ends it — without a plan.
     let (r, _) = run(

@@ -87,9 +87,9 @@ pub fn graph_quality(args: &[String]) -> Result<(), String> {
         params.seed
     );
     println!(
-        "| map | rooms | nodes | dead ends | nodes / room | dead ends / room | coverage | stretch median | p95 | max | pairs (unrouted) | spurs shorter than their clearance | nodes outside the largest component (free space apart) |"
+        "| map | rooms | nodes | dead ends | nodes / room | dead ends / room | coverage | stretch median | p95 | max | pairs (unrouted) | spurs shorter than their clearance | node pairs a cell apart (in one cell) | nodes outside the largest component (free space apart) |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (name, grid) in grids()? {
         let built = build_world(&grid, &gvd, &SegmentationParams::default(), None)
             .map_err(|e| format!("{name}: {e}"))?;
@@ -97,7 +97,7 @@ pub fn graph_quality(args: &[String]) -> Result<(), String> {
         let q = measure(&grid, &field, &built.graph, &params);
         let rooms = built.world.rooms.len().max(1) as f64;
         println!(
-            "| {name} | {} | {} | {} | {:.1} | {:.1} | {:.4} | {:.3} | {:.3} | {:.3} | {} ({}) | {} | {} ({}) |",
+            "| {name} | {} | {} | {} | {:.1} | {:.1} | {:.4} | {:.3} | {:.3} | {:.3} | {} ({}) | {} | {} ({}) | {} ({}) |",
             built.world.rooms.len(),
             q.nodes,
             q.dead_ends,
@@ -110,6 +110,8 @@ pub fn graph_quality(args: &[String]) -> Result<(), String> {
             q.stretch.len(),
             q.unrouted,
             q.short_spurs,
+            q.crowded.0,
+            q.crowded.1,
             q.stranded,
             q.stranded_apart
         );

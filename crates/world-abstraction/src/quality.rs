@@ -80,6 +80,9 @@ pub struct GraphQuality {
     pub dead_ends: usize,
     /// Dead-end branches shorter than the clearance at their junction.
     pub short_spurs: usize,
+    /// Pairs of nodes in one cell or in two touching cells (a robot's step of a few
+    /// centimetres between them), and of those (`.1`) the pairs in one cell.
+    pub crowded: (usize, usize),
     /// Nodes outside the largest connected component.
     pub stranded: usize,
     /// Of those, the nodes from which the robot cannot reach the largest component's.
@@ -269,6 +272,7 @@ pub fn measure(
             .filter(|n| n.kind == NodeKind::DeadEnd)
             .count(),
         short_spurs: short_spurs(graph),
+        crowded: crowded(graph),
         stranded,
         stranded_apart,
     }
@@ -421,6 +425,28 @@ fn short_spurs(graph: &NodeGraph) -> usize {
     count
 }
 
+/// Pairs of nodes at most one cell apart (8-neighbours), and of those the pairs in one cell.
+fn crowded(graph: &NodeGraph) -> (usize, usize) {
+    let mut at: rustc_hash::FxHashMap<(usize, usize), usize> = rustc_hash::FxHashMap::default();
+    for n in graph.node_weights() {
+        *at.entry(n.cell).or_default() += 1;
+    }
+    let (mut near, mut same) = (0, 0);
+    for (&(x, y), &k) in &at {
+        same += k * (k - 1) / 2;
+        // Each touching pair of cells once: the four neighbours after this cell.
+        for (dx, dy) in [(1isize, 0isize), (-1, 1), (0, 1), (1, 1)] {
+            let (Some(nx), Some(ny)) = (x.checked_add_signed(dx), y.checked_add_signed(dy)) else {
+                continue;
+            };
+            if let Some(&m) = at.get(&(nx, ny)) {
+                near += k * m;
+            }
+        }
+    }
+    (near + same, same)
+}
+
 /// Nodes outside the graph's largest connected component, and of those the ones whose
 /// piece of the free space holds none of the largest component's nodes.
 fn stranded(graph: &NodeGraph, free: &Free) -> (usize, usize) {
@@ -543,5 +569,27 @@ mod tests {
         }
         // The junction's clearance is 0.5 m; the branch to (50, 55) is 0.25 m long.
         assert_eq!(short_spurs(&g), 1);
+    }
+
+    #[test]
+    fn nodes_in_one_cell_or_touching_cells_are_crowded() {
+        let grid = walled(102, 102, |_, _| false);
+        let mut g = NodeGraph::default();
+        // Two in (10, 10), one touching them diagonally, one two cells off, one apart;
+        // (0, 5) beside (1, 4) tests the neighbour to the left.
+        for c in [
+            (10, 10),
+            (10, 10),
+            (11, 11),
+            (12, 10),
+            (50, 50),
+            (1, 4),
+            (0, 5),
+        ] {
+            g.add_node(node(&grid, c));
+        }
+        // Pairs: the two in (10, 10); each of them with (11, 11); (11, 11) with (12, 10);
+        // (1, 4) with (0, 5).
+        assert_eq!(crowded(&g), (5, 1));
     }
 }

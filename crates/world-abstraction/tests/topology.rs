@@ -208,9 +208,9 @@ fn real_maps_give_clear_graphs() {
 }
 
 /// The graphs `world build` makes of the shared maps, furnished or not: no dead-end branch
-/// shorter than the clearance at its junction (shortcuts make none), and no node outside
+/// shorter than the clearance at its junction (shortcuts make none), no node outside
 /// the largest piece of the graph but where the free space at the robot's radius is
-/// itself apart (bridges join the rest).
+/// itself apart (bridges join the rest), no two nodes in one cell.
 #[test]
 fn built_graphs_have_no_spurs_and_no_stranded_nodes_where_the_robot_fits() {
     use world_abstraction::build::build_world;
@@ -257,6 +257,13 @@ fn built_graphs_have_no_spurs_and_no_stranded_nodes_where_the_robot_fits() {
             );
             assert_eq!(q.short_spurs, 0, "{label}");
             assert_eq!(q.stranded, q.stranded_apart, "{label}");
+            // Paths that leave a large cluster of the skeleton share cells: they share
+            // their nodes there too, so no two nodes are in one cell and no edge is
+            // shorter than a cell.
+            assert_eq!(q.crowded.1, 0, "{label}: {:?}", q.crowded);
+            for e in built.graph.edge_weights() {
+                assert!(e.length >= grid.resolution * 0.999, "{label}: {e:?}");
+            }
         }
     }
 }

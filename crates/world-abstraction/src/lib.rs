@@ -5,7 +5,7 @@
 //! y up, or [`scene`] rasterises a building drawn as parry2d shapes; [`distance`] is the
 //! exact Euclidean distance transform; [`gvd`] the generalized Voronoi diagram with the
 //! robot radius as clearance; [`topology`] the L0 node graph (junctions, dead ends, nodes
-//! along long edges; edges with length, bearing and clearance); [`segmentation`] rooms by
+//! along long edges, one a cell; edges with length, bearing and clearance); [`segmentation`] rooms by
 //! Voronoi critical points, regions of alike width ([`thickness`]) and openings in walls
 //! ([`wall_ends`]), into [`labels`], scored against a ground truth by [`scoring`];
 //! [`bridges`] join the graph's pieces where the robot fits through a gap the GVD leaves
@@ -74,5 +74,6 @@ pub mod shortcuts;
 pub mod thickness;
 pub mod topology;
 pub mod wall_ends;
+mod waypoints;
 
 pub use occupancy::{MapError, OccupancyGrid, load_map};

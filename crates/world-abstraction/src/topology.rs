@@ -11,6 +11,7 @@
 use crate::distance::DistanceField;
 use crate::gvd::{self, CellSet, GvdParams};
 use crate::occupancy::OccupancyGrid;
+use crate::waypoints;
 use petgraph::graph::{NodeIndex, UnGraph};
 use rustc_hash::FxHashMap;
 
@@ -543,7 +544,7 @@ impl SkeletonGraph {
             .iter()
             .filter(|p| p.alive)
             .map(|p| Path {
-                cells: without_backtracks(&p.cells),
+                cells: waypoints::without_backtracks(&p.cells),
                 ..p.clone()
             })
             // A ring that only went out and back is no ring.
@@ -554,7 +555,6 @@ impl SkeletonGraph {
             *pair_count.entry((p.a.min(p.b), p.a.max(p.b))).or_insert(0) += 1;
         }
         for p in &paths {
-            let n = p.cells.len();
             let length = p.length();
             // Evenly spaced waypoints; a ring needs two, a parallel path one, so that the
             // graph has neither self-loops nor parallel edges.
@@ -564,24 +564,9 @@ impl SkeletonGraph {
             } else if pair_count[&(p.a.min(p.b), p.a.max(p.b))] > 1 {
                 pieces = pieces.max(2);
             }
-            let step = length / pieces as f64;
-            // A cell that holds a node already is a cut, and the spacing goes on from it.
-            let mut cuts = vec![0usize];
-            let mut along = 0.0;
-            let mut next = step;
-            for i in 1..n - 1 {
-                let (a, b) = (p.cells[i - 1], p.cells[i]);
-                along +=
-                    ((a.0 as f64 - b.0 as f64).powi(2) + (a.1 as f64 - b.1 as f64).powi(2)).sqrt();
-                if at_cell.contains_key(&b) {
-                    cuts.push(i);
-                    next = along + step;
-                } else if along >= next && length - along >= step / 2.0 {
-                    cuts.push(i);
-                    next += step;
-                }
-            }
-            cuts.push(n - 1);
+            let mut cuts = waypoints::cuts(&p.cells, length / pieces as f64, |c| {
+                at_cell.contains_key(&c)
+            });
             // Split any segment that does not keep the robot's clearance.
             let mut i = 0;
             while i + 1 < cuts.len() {
@@ -627,30 +612,6 @@ impl SkeletonGraph {
         }
         graph
     }
-}
-
-/// `cells` (a path's, from end to end) without the stretches it walks twice: from a
-/// cell's first visit on, everything up to its last visit goes (an excursion out and back
-/// along the same cells, left where routes inside a dissolved cluster overlap). The two
-/// ends stay, so a ring still starts and ends at its vertex.
-fn without_backtracks(cells: &[(usize, usize)]) -> Vec<(usize, usize)> {
-    let n = cells.len();
-    if n < 3 {
-        return cells.to_vec();
-    }
-    let mut last: FxHashMap<(usize, usize), usize> = FxHashMap::default();
-    for (i, &c) in cells.iter().enumerate().take(n - 1).skip(1) {
-        last.insert(c, i);
-    }
-    let mut out = vec![cells[0]];
-    let mut i = 1;
-    while i < n - 1 {
-        let c = cells[i];
-        out.push(c);
-        i = last[&c] + 1;
-    }
-    out.push(cells[n - 1]);
-    out
 }
 
 /// The vertex (cluster) of each non-path skeleton cell, by grid index.
@@ -780,28 +741,5 @@ fn walk(
             }
             None => return (None, cells, None),
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::without_backtracks;
-
-    #[test]
-    fn a_path_loses_the_stretches_it_walks_twice_and_keeps_its_ends() {
-        let c = |x: usize| (x, 0);
-        // In to the cluster's representative (4) and back out the same way: 2 3 4 3 2.
-        let path = [c(0), c(1), c(2), c(3), c(4), c(3), c(2), c(5), c(6)];
-        assert_eq!(without_backtracks(&path), [c(0), c(1), c(2), c(5), c(6)]);
-        // A ring keeps its vertex at both ends; one that only went out and back is left
-        // with three cells.
-        let ring = [c(0), c(1), c(2), c(7), c(8), c(0)];
-        assert_eq!(without_backtracks(&ring), ring);
-        let spur = [c(0), c(1), c(2), c(1), c(0)];
-        assert_eq!(without_backtracks(&spur), [c(0), c(1), c(0)]);
-        // Two excursions, one inside the other's reach.
-        let path = [c(0), c(1), c(2), c(1), c(3), c(4), c(3), c(9)];
-        assert_eq!(without_backtracks(&path), [c(0), c(1), c(3), c(9)]);
-        assert_eq!(without_backtracks(&[c(0), c(1)]), [c(0), c(1)]);
     }
 }

@@ -41,6 +41,8 @@ const REACHABILITY_WORK_UP_FRONT: u64 = 100_000;
 /// The search of one level for a goal, asked for one plan after another.
 struct LevelSearch {
     level: usize,
+    /// The robot's node when the search starts.
+    robot_node: u32,
     theory: Theory,
     problem: Problem,
     modes: Vec<Abduce>,
@@ -298,6 +300,7 @@ impl Run<'_> {
         };
         Ok(LevelSearch {
             level,
+            robot_node: state.node,
             modes: abduction_modes(&theory, &sub_goal, self.planner),
             problem: Problem {
                 initially: self.abstract_state(level, state),
@@ -391,13 +394,27 @@ impl Run<'_> {
                 stop: false,
                 budget: None,
                 reason: format!(
-                    "no sequence of level L{}'s primitive actions makes `{}{}` hold from the robot's state, even ignoring what actions undo (relaxed reachability)",
+                    "no sequence of level L{}'s primitive actions makes `{}{}` hold from the robot's state, even ignoring what actions undo (relaxed reachability){}",
                     s.level,
                     if lit.positive { "" } else { "not " },
-                    crate::goal::written(&lit.fluent)
+                    crate::goal::written(&lit.fluent),
+                    self.stranded_robot(s.robot_node)
                 ),
             }),
             Reachability::Unknown => None,
+        }
+    }
+
+    /// What an answer that nothing reaches the goal adds when the robot's node has no
+    /// edge: a change set closed it, or it stands apart from the rest of the graph.
+    fn stranded_robot(&self, node: u32) -> String {
+        if self.model.edges[node as usize].is_empty() {
+            format!(
+                "; the robot's node `{}` has no edge to another node (a closed node keeps none)",
+                self.model.levels[0].names[node as usize]
+            )
+        } else {
+            String::new()
         }
     }
 

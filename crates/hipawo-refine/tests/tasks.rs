@@ -236,6 +236,9 @@ fn impossible_variants_answer_with_no_plan() {
         );
         assert_eq!(r.status, Status::NoPlan, "{planner:?}: {:?}", r.reason);
         assert!(r.primitives.is_empty());
+        // The answer says why: the robot's node has no edge.
+        let reason = r.reason.as_deref().unwrap_or_default();
+        assert!(reason.contains("`a1` has no edge"), "{planner:?}: {reason}");
     }
     // One object wanted at two places: nothing proves it impossible short of searching
     // every plan, so the budget ends it — without a plan.

@@ -604,13 +604,59 @@ impl SkeletonGraph {
                 prev = here;
             }
         }
-        // A waypoint that shared stretches branch from is a junction.
+        drop_short_spurs(&mut graph);
+        // A waypoint that shared stretches branch from is a junction; a junction a spur
+        // left is one no more.
         for i in graph.node_indices() {
-            if graph[i].kind == NodeKind::Waypoint && graph.edges(i).count() >= 3 {
-                graph[i].kind = NodeKind::Junction;
-            }
+            graph[i].kind = match (graph[i].kind, graph.edges(i).count()) {
+                (_, 3..) => NodeKind::Junction,
+                (NodeKind::Junction, 2) => NodeKind::Waypoint,
+                (NodeKind::Junction, _) => NodeKind::DeadEnd,
+                (kind, _) => kind,
+            };
         }
         graph
+    }
+}
+
+/// Drops the dead-end branches shorter than the clearance at the junction they leave,
+/// until none is left: the skeleton's pruning measures a branch from its cluster's
+/// representative cell, and where paths that share cells part nearer the dead end, the
+/// branch from there can be that short.
+fn drop_short_spurs(graph: &mut NodeGraph) {
+    use petgraph::visit::EdgeRef;
+    loop {
+        let mut dropped = vec![false; graph.node_count()];
+        let mut any = false;
+        for start in graph.node_indices() {
+            if dropped[start.index()] || graph.neighbors(start).count() != 1 {
+                continue;
+            }
+            let Some(first) = graph.edges(start).find(|e| e.target() != start) else {
+                continue;
+            };
+            let (at, length) = along_waypoints(graph, start, first);
+            if at == start || graph.neighbors(at).count() < 3 || length >= graph[at].clearance {
+                continue;
+            }
+            let (mut prev, mut here) = (start, first.target());
+            dropped[start.index()] = true;
+            while here != at {
+                dropped[here.index()] = true;
+                let Some(next) = graph.neighbors(here).find(|&m| m != prev) else {
+                    break;
+                };
+                (prev, here) = (here, next);
+            }
+            any = true;
+        }
+        if !any {
+            return;
+        }
+        *graph = graph.filter_map(
+            |i, n| (!dropped[i.index()]).then(|| n.clone()),
+            |_, e| Some(e.clone()),
+        );
     }
 }
 

@@ -207,8 +207,8 @@ fn real_maps_give_clear_graphs() {
     }
 }
 
-/// The graphs `world build` makes of the shared maps, furnished or not: no dead-end branch
-/// shorter than the clearance at its junction (shortcuts make none), no node outside
+/// The graphs `world build` makes of the shared maps, furnished or not, with shortcuts and
+/// without: no dead-end branch shorter than the clearance at its junction, no node outside
 /// the largest piece of the graph but where the free space at the robot's radius is
 /// itself apart (bridges join the rest), no two nodes in one cell.
 #[test]
@@ -240,12 +240,19 @@ fn built_graphs_have_no_spurs_and_no_stranded_nodes_where_the_robot_fits() {
             furn.origin = plain.origin;
             grids.push((format!("{name} (furnished)"), furn));
         }
-        for (label, grid) in grids {
-            let params = GvdParams::default();
-            let built = build_world(&grid, &params, &SegmentationParams::default(), None).unwrap();
-            let field = DistanceField::of_free_space(&grid);
+        // By default, and with the GVD's edges alone (no shortcut joins a dead end).
+        let gvd_only = GvdParams {
+            shortcut_length: 0.0,
+            ..GvdParams::default()
+        };
+        let builds = grids
+            .iter()
+            .flat_map(|g| [(g, GvdParams::default()), (g, gvd_only)]);
+        for ((label, grid), params) in builds {
+            let built = build_world(grid, &params, &SegmentationParams::default(), None).unwrap();
+            let field = DistanceField::of_free_space(grid);
             let q = measure(
-                &grid,
+                grid,
                 &field,
                 &built.graph,
                 &QualityParams {

@@ -619,10 +619,11 @@ impl SkeletonGraph {
     }
 }
 
-/// Drops the dead-end branches shorter than the clearance at the junction they leave,
-/// until none is left: the skeleton's pruning measures a branch from its cluster's
-/// representative cell, and where paths that share cells part nearer the dead end, the
-/// branch from there can be that short.
+/// Drops the dead-end branches shorter than the clearance at the junction they leave
+/// where that junction is a waypoint (paths that shared cells part there), until none is
+/// left: the skeleton's pruning measured the branch from its cluster's representative
+/// cell, and from where the shared stretch ends it can be that short. Branches from the
+/// skeleton's own junctions passed its pruning and stay.
 fn drop_short_spurs(graph: &mut NodeGraph) {
     use petgraph::visit::EdgeRef;
     loop {
@@ -636,7 +637,11 @@ fn drop_short_spurs(graph: &mut NodeGraph) {
                 continue;
             };
             let (at, length) = along_waypoints(graph, start, first);
-            if at == start || graph.neighbors(at).count() < 3 || length >= graph[at].clearance {
+            if at == start
+                || graph[at].kind != NodeKind::Waypoint
+                || graph.neighbors(at).count() < 3
+                || length >= graph[at].clearance
+            {
                 continue;
             }
             let (mut prev, mut here) = (start, first.target());

@@ -605,25 +605,28 @@ impl SkeletonGraph {
             }
         }
         drop_short_spurs(&mut graph);
-        // A waypoint that shared stretches branch from is a junction; a junction a spur
-        // left is one no more.
-        for i in graph.node_indices() {
-            graph[i].kind = match (graph[i].kind, graph.edges(i).count()) {
-                (_, 3..) => NodeKind::Junction,
-                (NodeKind::Junction, 2) => NodeKind::Waypoint,
-                (NodeKind::Junction, _) => NodeKind::DeadEnd,
-                (kind, _) => kind,
-            };
-        }
+        settle_kinds(&mut graph);
         graph
     }
 }
 
-/// Drops the dead-end branches shorter than the clearance at the junction they leave
-/// where that junction is a waypoint (paths that shared cells part there), until none is
-/// left: the skeleton's pruning measured the branch from its cluster's representative
-/// cell, and from where the shared stretch ends it can be that short. Branches from the
-/// skeleton's own junctions passed its pruning and stay.
+/// Each node's kind as its edges make it: a waypoint that shared stretches branch from is
+/// a junction; a junction the spurs left is one no more, and a node they left at the end
+/// of a branch is a dead end.
+fn settle_kinds(graph: &mut NodeGraph) {
+    for i in graph.node_indices() {
+        graph[i].kind = match (graph[i].kind, graph.edges(i).count()) {
+            (_, 3..) => NodeKind::Junction,
+            (_, 0 | 1) => NodeKind::DeadEnd,
+            (NodeKind::Junction, _) => NodeKind::Waypoint,
+            (kind, _) => kind,
+        };
+    }
+}
+
+/// Drops, until none is left, the dead-end branches shorter than the clearance at the
+/// waypoint they leave (where paths that shared cells part: the skeleton's pruning
+/// measured them from their cluster's representative cell, and passed them).
 fn drop_short_spurs(graph: &mut NodeGraph) {
     use petgraph::visit::EdgeRef;
     loop {

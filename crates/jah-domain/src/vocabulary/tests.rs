@@ -47,6 +47,12 @@ fn small_building(diagonals: f64) -> (world_model::world::World, crate::Hierarch
     (building(&params), crate::load_hierarchy(&dir).unwrap())
 }
 
+/// [`small_building`]'s world model, and the domain.
+fn small_building_model(diagonals: f64) -> (WorldModel, crate::Hierarchy) {
+    let (world, h) = small_building(diagonals);
+    (WorldModel::new(check_world(world, "generated").unwrap()), h)
+}
+
 /// The nodes of two adjacent spaces of `model` (ascending), a node outside them, and an L0
 /// scope over them: the robot at the first node facing 30°, two targets (one of them
 /// outside: no facts for it), one with a source elsewhere.
@@ -82,8 +88,7 @@ fn two_spaces(model: &WorldModel) -> (Vec<u32>, u32, Scope) {
 #[test]
 fn node_facts_on_demand_answer_as_stored_ones() {
     // With diagonals: nodes of several degrees and headings.
-    let (world, h) = small_building(0.5);
-    let model = WorldModel::new(check_world(world, "generated").unwrap());
+    let (model, h) = small_building_model(0.5);
     let base = &h.levels[0].theory;
     let (elements, outside, scope) = two_spaces(&model);
     let (lazy, generated) = update_domain_theory(base, &model, &scope).unwrap();
@@ -213,8 +218,7 @@ fn ground_node_facts_are_answered_as_the_stored_facts_say() {
     // `NextNode(a, b)`, `Dist(a, b, d)`, … asked ground (as executing an action asks
     // them): the source's direct answer against membership in the facts stored up front,
     // for every fact and for each with one argument changed.
-    let (world, h) = small_building(0.5);
-    let model = WorldModel::new(check_world(world, "generated").unwrap());
+    let (model, h) = small_building_model(0.5);
     let base = &h.levels[0].theory;
     let (elements, outside, scope) = two_spaces(&model);
     let (lazy, _) = update_domain_theory(base, &model, &scope).unwrap();
@@ -428,8 +432,7 @@ fn an_order_changes_the_order_of_the_choices_and_nothing_else() {
 
 #[test]
 fn a_scope_limited_to_some_statics_gets_their_facts_only_and_the_same_ones() {
-    let (world, h) = small_building(BuildingParams::default().diagonals);
-    let model = WorldModel::new(check_world(world, "generated").unwrap());
+    let (model, h) = small_building_model(BuildingParams::default().diagonals);
     let base = &h.levels[0].theory;
     let whole = Scope::whole_level(&model, WorldLevel::Nodes);
     let wanted = [(Sym::new("NextNode"), 2), (Sym::new("ObjectAt"), 2)];

@@ -564,7 +564,7 @@ impl SkeletonGraph {
             } else if pair_count[&(p.a.min(p.b), p.a.max(p.b))] > 1 {
                 pieces = pieces.max(2);
             }
-            let mut cuts = waypoints::cuts(&p.cells, length / pieces as f64, |c| {
+            let mut cuts = waypoints::cuts(&p.cells, length, length / pieces as f64, |c| {
                 at_cell.contains_key(&c)
             });
             // Split any segment that does not keep the robot's clearance.

@@ -28,16 +28,17 @@ pub(crate) fn without_backtracks(cells: &[(usize, usize)]) -> Vec<(usize, usize)
     out
 }
 
-/// The cut points along `cells` (a path's, from end to end), as indices: both ends, a cut
-/// each `step` cells of length, and every cell for which `holds_node` is true — the
-/// spacing going on from there. No cut falls within half a step of the far end.
+/// The cut points along `cells` (a path's, from end to end, `length` cells long), as
+/// indices: both ends, a cut each `step` cells of length, and every cell for which
+/// `holds_node` is true — the spacing going on from there. No cut falls within half a
+/// step of the far end.
 pub(crate) fn cuts(
     cells: &[(usize, usize)],
+    length: f64,
     step: f64,
     holds_node: impl Fn((usize, usize)) -> bool,
 ) -> Vec<usize> {
     let n = cells.len();
-    let length: f64 = cells.windows(2).map(|w| cell_distance(w[0], w[1])).sum();
     let mut cuts = vec![0usize];
     let mut along = 0.0;
     let mut next = step;
@@ -87,12 +88,15 @@ mod tests {
     #[test]
     fn cuts_are_spaced_evenly_and_fall_on_every_cell_that_holds_a_node() {
         let path: Vec<(usize, usize)> = (0..21).map(|x| (x, 0)).collect();
-        assert_eq!(cuts(&path, 5.0, |_| false), [0, 5, 10, 15, 20]);
+        assert_eq!(cuts(&path, 20.0, 5.0, |_| false), [0, 5, 10, 15, 20]);
         // A node at 7: the spacing goes on from it.
-        assert_eq!(cuts(&path, 5.0, |c| c.0 == 7), [0, 5, 7, 12, 17, 20]);
-        assert_eq!(cuts(&path, 5.0, |c| c.0 == 18), [0, 5, 10, 15, 18, 20]);
+        assert_eq!(cuts(&path, 20.0, 5.0, |c| c.0 == 7), [0, 5, 7, 12, 17, 20]);
+        assert_eq!(
+            cuts(&path, 20.0, 5.0, |c| c.0 == 18),
+            [0, 5, 10, 15, 18, 20]
+        );
         // Nothing within half a step of the far end.
-        assert_eq!(cuts(&path, 6.0, |_| false), [0, 6, 12, 20]);
-        assert_eq!(cuts(&path[..2], 5.0, |_| true), [0, 1]);
+        assert_eq!(cuts(&path, 20.0, 6.0, |_| false), [0, 6, 12, 20]);
+        assert_eq!(cuts(&path[..2], 1.0, 5.0, |_| true), [0, 1]);
     }
 }
